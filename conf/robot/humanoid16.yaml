@@ -1,0 +1,30 @@
+# The 16-joint humanoid (assets/humanoid16.urdf, written by assets/make_humanoid16.py).
+# Per-joint entries are fnmatch patterns over the URDF's joint names; the first match wins.
+# Sign conventions: hip/shoulder pitch > 0 swings the limb backwards; knee and elbow > 0 flex;
+# left hip/shoulder roll > 0 moves the limb outwards, the right side mirrors it.
+name: humanoid16
+urdf: assets/humanoid16.urdf
+base_link: pelvis
+feet: [left_foot, right_foot]
+end_effectors: [left_hand, right_hand, left_foot, right_foot]
+spawn_height: 0.745    # m: pelvis height at the default pose with the soles on z = 0 (0.739) plus 6 mm
+action_scale: 0.5      # rad: PD target = default_pose + action_scale * action
+armature: 0.01         # kg m^2 per joint (reflected rotor inertia); keeps the stiff PD loops stable
+stiffness:             # N m / rad
+  "*_hip_yaw": 80
+  "*_hip_roll": 120
+  "*_hip_pitch": 200
+  "*_knee": 250
+  "*_ankle_pitch": 200
+  "*_shoulder_*": 30
+  "*_elbow": 20
+damping:               # N m s / rad
+  "*_hip_*": 5
+  "*_knee": 6
+  "*_ankle_pitch": 5
+  "*_shoulder_*": 1
+  "*_elbow": 1
+default_pose:          # rad; a slight crouch with flat feet (hip + knee + ankle = 0)
+  "*_hip_pitch": -0.2
+  "*_knee": 0.4
+  "*_ankle_pitch": -0.2

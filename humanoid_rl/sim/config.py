@@ -1,0 +1,148 @@
+"""Plain, typed settings for the simulation core, built from mappings (Hydra config at the edge).
+
+Every ``from_dict`` rejects unknown keys by name, so a typo in a config or an override fails
+loudly instead of being ignored.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, TypeVar
+
+__all__ = [
+    "FrictionRandomization",
+    "MassRandomization",
+    "PushRandomization",
+    "RandomizationConfig",
+    "SimConfig",
+    "TerrainConfig",
+    "dataclass_from_dict",
+]
+
+T = TypeVar("T")
+
+
+def dataclass_from_dict(cls: type[T], data: Mapping[str, Any] | None, *, where: str) -> T:
+    """Build dataclass ``cls`` from ``data``; nested dataclass fields are built recursively.
+
+    ``where`` names the config section in error messages (for example ``"sim"``).
+    """
+    data = dict(data or {})
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in config section '{where}'; known keys: {sorted(fields)}")
+    kwargs = {}
+    for name, value in data.items():
+        ftype = fields[name].type
+        sub = _DATACLASSES.get(ftype if isinstance(ftype, str) else getattr(ftype, "__name__", ""))
+        if sub is not None and isinstance(value, Mapping):
+            value = dataclass_from_dict(sub, value, where=f"{where}.{name}")
+        elif isinstance(value, list):
+            value = tuple(value)
+        kwargs[name] = value
+    return cls(**kwargs)
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Time stepping and solver settings.
+
+    The policy acts at ``policy_hz`` (the paper's 60 Hz); each action is held for ``substeps``
+    physics steps of ``1 / (policy_hz * substeps)`` seconds (1/240 s by default).
+    """
+
+    policy_hz: float = 60.0
+    substeps: int = 4
+    solver: str = "mujoco"
+    iterations: int = 10  # MuJoCo Newton-solver iterations per physics step
+    ls_iterations: int = 20  # line-search iterations
+    njmax: int = 256  # constraint rows per world (a robot lying on rough ground used < 100)
+    nconmax: int = 128  # contact candidates per world (lying on rough ground: ~90)
+    contact_force_threshold: float = 1.0  # N: a body touches the ground above this normal force
+    graph_capture: bool = True
+
+    def __post_init__(self) -> None:
+        if self.policy_hz <= 0 or self.substeps < 1:
+            raise ValueError(f"sim.policy_hz must be > 0 and sim.substeps >= 1, got {self.policy_hz}, {self.substeps}")
+        if self.solver != "mujoco":
+            raise ValueError(f"sim.solver: only 'mujoco' (SolverMuJoCo) is supported, got {self.solver!r}")
+
+    @property
+    def physics_dt(self) -> float:
+        return 1.0 / (self.policy_hz * self.substeps)
+
+    @property
+    def policy_dt(self) -> float:
+        return 1.0 / self.policy_hz
+
+
+@dataclass(frozen=True)
+class TerrainConfig:
+    """Ground: ``flat`` plane or ``rough`` heightfield (paper §4.1.2: heights within +-0.05 m).
+
+    Rough ground is random heights on a coarse grid of ``bump_size`` metres, bilinearly
+    interpolated onto a heightfield of ``resolution`` metres, so slopes stay walkable.
+    """
+
+    kind: str = "rough"
+    size: float = 40.0  # m, side of the square heightfield centred on the origin
+    height_range: float = 0.05  # m, heights uniform in [-height_range, +height_range]
+    bump_size: float = 0.4  # m, spacing of the random heights
+    resolution: float = 0.1  # m, heightfield cell size
+    friction: float = 1.0  # static and dynamic friction (MuJoCo has one sliding coefficient)
+    seed: int = 0
+    spawn_xy_range: float = 5.0  # m, a reset places the root at a uniform x, y offset in +-this
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("flat", "rough"):
+            raise ValueError(f"terrain.kind must be 'flat' or 'rough', got {self.kind!r}")
+        if self.kind == "rough" and self.spawn_xy_range + 2.0 > self.size / 2:
+            raise ValueError(
+                f"terrain.spawn_xy_range={self.spawn_xy_range} leaves no room on a heightfield of size {self.size} m"
+            )
+
+
+@dataclass(frozen=True)
+class FrictionRandomization:
+    """Per-world friction of the robot's shapes, drawn once at start-up (paper: U(0.25, 1.75))."""
+
+    enabled: bool = True
+    range: tuple[float, float] = (0.25, 1.75)
+
+
+@dataclass(frozen=True)
+class MassRandomization:
+    """Per-world mass (and inertia) scale of the named links, drawn once at start-up (paper: 5%)."""
+
+    enabled: bool = True
+    range: tuple[float, float] = (0.95, 1.05)
+    links: tuple[str, ...] = ("pelvis", "torso", "*_hip_*", "*_thigh", "*_shin", "*_foot")
+
+
+@dataclass(frozen=True)
+class PushRandomization:
+    """Periodic pushes: every ``interval_s`` each world's base gets a horizontal velocity change of
+    uniform direction and a magnitude uniform in [0, max_velocity] m/s.
+
+    A velocity impulse is used instead of the paper's 0.3 N force, which would barely move a 25 kg
+    robot: 0.5 m/s on 25 kg is an impulse of 12.5 N s (for example 125 N for 0.1 s).
+    """
+
+    enabled: bool = True
+    interval_s: float = 5.0
+    max_velocity: float = 0.5
+
+
+@dataclass(frozen=True)
+class RandomizationConfig:
+    friction: FrictionRandomization = field(default_factory=FrictionRandomization)
+    mass: MassRandomization = field(default_factory=MassRandomization)
+    push: PushRandomization = field(default_factory=PushRandomization)
+
+
+_DATACLASSES = {
+    c.__name__: c for c in (FrictionRandomization, MassRandomization, PushRandomization, RandomizationConfig)
+}

@@ -1,0 +1,351 @@
+"""N humanoid worlds stepped together by Newton's SolverMuJoCo on a Warp device (CPU or CUDA).
+
+The simulator speaks Newton's words and hands out zero-copy torch views of Newton's state
+(``wp.to_torch``). Inputs are full-batch tensors plus boolean masks: no shape depends on data, so
+nothing forces a host sync and the substep loop runs as one captured Warp graph.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+
+import numpy as np
+import torch
+import warp as wp
+
+import newton
+from newton.sensors import SensorContact
+from newton.solvers import SolverMuJoCo
+
+from .config import RandomizationConfig, SimConfig, TerrainConfig
+from .robot import RobotSpec
+from .terrain import add_terrain
+
+__all__ = ["HumanoidSim"]
+
+_ROOT_COORDS = 7  # free joint: position (3) + quaternion x, y, z, w (4)
+_ROOT_DOFS = 6  # free joint: linear (3) + angular (3) velocity, world frame
+
+
+class HumanoidSim:
+    """``world_count`` copies of one robot on shared ground, with domain randomization.
+
+    State views, all in the world frame and refreshed in place by :meth:`step` and :meth:`reset`:
+    ``root_pos`` (N, 3) [m], ``root_quat`` (N, 4) [x, y, z, w], ``root_lin_vel`` / ``root_ang_vel``
+    (N, 3) [m/s, rad/s], ``joint_pos`` / ``joint_vel`` (N, J) [rad, rad/s] in ``joint_names`` order,
+    ``body_pos`` (N, B, 3), ``body_quat`` (N, B, 4), ``body_lin_vel`` / ``body_ang_vel`` (N, B, 3) in
+    ``body_names`` order, ``joint_torque`` (N, J) [N m] applied by the PD actuators in the last
+    physics step. Flags after each step: ``body_contact`` (N, B), ``foot_contact`` (N, F),
+    ``fallen`` (N,) (a body other than a foot touches the ground, paper eq. 15) and ``invalid`` (N,)
+    (non-finite state or a solver buffer overflow: reset that world).
+    """
+
+    def __init__(
+        self,
+        robot: RobotSpec,
+        *,
+        world_count: int,
+        device: str = "cpu",
+        sim: SimConfig | None = None,
+        terrain: TerrainConfig | None = None,
+        randomization: RandomizationConfig | None = None,
+        seed: int = 0,
+    ) -> None:
+        if world_count < 1:
+            raise ValueError(f"world_count must be >= 1, got {world_count}")
+        self.cfg = sim or SimConfig()
+        self.terrain_cfg = terrain or TerrainConfig()
+        self.rand_cfg = randomization or RandomizationConfig()
+        self.world_count = world_count
+        wp.init()
+        self.wp_device = wp.get_device(device)
+        self.device = torch.device("cuda", self.wp_device.ordinal) if self.wp_device.is_cuda else torch.device("cpu")
+        if self.wp_device.is_cuda:
+            # Warp launches go on torch's stream, so torch ops on the views are ordered with them.
+            wp.set_stream(wp.stream_from_torch(torch.cuda.current_stream(self.device)), device=self.wp_device)
+        self.generator = torch.Generator(device=self.device).manual_seed(seed)
+        self._np_rng = np.random.default_rng(seed)
+
+        self.robot, robot_builder = self._build_robot(robot)
+        builder = newton.ModelBuilder()
+        SolverMuJoCo.register_custom_attributes(builder)
+        builder.replicate(robot_builder, world_count)
+        self.ground_shapes = add_terrain(builder, self.terrain_cfg)
+        self.model = builder.finalize(device=self.wp_device)
+
+        n = world_count
+        self.bodies_per_world = self.model.body_count // n
+        self.body_names = tuple(label.split("/")[-1] for label in self.model.body_label[: self.bodies_per_world])
+        self.joint_names = self.robot.joint_names
+        self.num_joints = self.robot.num_joints
+        self.foot_ids = tuple(self.body_names.index(f) for f in self.robot.feet)
+        self.end_effector_ids = tuple(self.body_names.index(e) for e in self.robot.end_effectors)
+        self.base_id = self.body_names.index(self.robot.base_link)
+
+        self._setup_materials()
+        self.solver = SolverMuJoCo(
+            self.model,
+            iterations=self.cfg.iterations,
+            ls_iterations=self.cfg.ls_iterations,
+            njmax=self.cfg.njmax,
+            nconmax=self.cfg.nconmax,
+        )
+        self.state_0 = self.model.state()
+        self.state_1 = self.model.state()
+        self.control = self.model.control()
+        newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
+
+        # Contact forces between every robot body and the ground, exported by the solver.
+        self.contacts = newton.CollisionPipeline(
+            self.model, rigid_contact_max=self.solver.get_max_contact_count(), soft_contact_max=0
+        ).contacts()
+        self.contact_sensor = SensorContact(
+            self.model,
+            sensing_bodies=list(range(self.model.body_count)),
+            counterpart_shapes=self.ground_shapes,
+            measure_total=False,
+            request_contact_attributes=False,
+        )
+        kinds = set(self.contact_sensor.solver_observable_kinds)
+        kinds |= {SolverMuJoCo.ObservableKind.QFRC_ACTUATOR, SolverMuJoCo.ObservableKind.OVERFLOW}
+        self.observables = self.solver.observables(kinds=kinds, contacts=self.contacts)
+
+        self._make_views()
+        self._randomize_dynamics()
+        self._time_since_push = torch.zeros(n, device=self.device)
+        self._push_phase = torch.rand(n, generator=self.generator, device=self.device) * self.rand_cfg.push.interval_s
+        self._world_mask = torch.zeros(n + 1, dtype=torch.bool, device=self.device)  # + global world -1
+        self._world_mask_wp = wp.from_torch(self._world_mask, dtype=wp.bool)
+        self.joint_targets.copy_(self.default_joint_pos.expand(n, -1))
+
+        self.graph = None
+        if self.cfg.graph_capture:
+            self._capture()
+
+    # ------------------------------------------------------------------ building
+    def _build_robot(self, spec: RobotSpec) -> tuple[RobotSpec, newton.ModelBuilder]:
+        b = newton.ModelBuilder()
+        SolverMuJoCo.register_custom_attributes(b)
+        b.default_joint_cfg = newton.ModelBuilder.JointDofConfig(armature=spec.armature)
+        b.add_urdf(
+            str(spec.urdf),
+            xform=wp.transform((0.0, 0.0, spec.spawn_height), wp.quat_identity()),
+            floating=True,
+            enable_self_collisions=False,
+            collapse_fixed_joints=False,  # keep torso and hands as bodies: their poses are observed
+        )
+        # Newton orders joints depth-first; the spec follows whatever order it chose.
+        dof_joints = [
+            (label.split("/")[-1], b.joint_qd_start[j])
+            for j, label in enumerate(b.joint_label)
+            if b.joint_type[j] in (newton.JointType.REVOLUTE, newton.JointType.PRISMATIC)
+        ]
+        names = [name for name, _ in sorted(dof_joints, key=lambda t: t[1])]
+        spec = spec.reordered(names)
+        if b.joint_dof_count != _ROOT_DOFS + spec.num_joints:
+            raise ValueError(f"{spec.urdf}: expected a floating base and {spec.num_joints} 1-DOF joints")
+        for i in range(spec.num_joints):
+            dof = _ROOT_DOFS + i
+            b.joint_target_ke[dof] = spec.stiffness[i]
+            b.joint_target_kd[dof] = spec.damping[i]
+            b.joint_target_mode[dof] = int(newton.JointTargetMode.POSITION)
+            b.joint_q[_ROOT_COORDS + i] = spec.default_joint_pos[i]
+            b.joint_target_q[_ROOT_COORDS + i] = spec.default_joint_pos[i]
+        return spec, b
+
+    def _robot_shapes(self) -> np.ndarray:
+        return np.flatnonzero(self.model.shape_body.numpy() >= 0)
+
+    def _setup_materials(self) -> None:
+        # MuJoCo takes the larger friction of a contact pair unless one geom has higher priority.
+        # Robot geoms get priority 1, so a contact uses the robot shape's (per-world) friction;
+        # it defaults to the terrain's friction and is what friction randomization draws.
+        shapes = self._robot_shapes()
+        priority = self.model.mujoco.geom_priority.numpy()
+        priority[shapes] = 1
+        self.model.mujoco.geom_priority.assign(priority)
+        mu = self.model.shape_material_mu.numpy()
+        mu[shapes] = self.terrain_cfg.friction
+        self.model.shape_material_mu.assign(mu)
+
+    def _randomize_dynamics(self) -> None:
+        """Start-up randomization: per-world friction and link masses, pushed to the solver."""
+        n, rc = self.world_count, self.rand_cfg
+        self.friction = torch.full((n,), self.terrain_cfg.friction, device=self.device)
+        self.mass_scale = torch.ones(n, self.bodies_per_world, device=self.device)
+        if rc.friction.enabled:
+            lo, hi = rc.friction.range
+            per_world = self._np_rng.uniform(lo, hi, size=n)
+            shapes = self._robot_shapes()
+            mu = self.model.shape_material_mu.numpy()
+            mu[shapes] = per_world[self.model.shape_world.numpy()[shapes]]
+            self.model.shape_material_mu.assign(mu)
+            self.friction.copy_(torch.as_tensor(per_world, dtype=torch.float32))
+        if rc.mass.enabled:
+            lo, hi = rc.mass.range
+            chosen = [i for i, name in enumerate(self.body_names) if any(fnmatch.fnmatchcase(name, p) for p in rc.mass.links)]
+            scale = np.ones((n, self.bodies_per_world), dtype=np.float32)
+            scale[:, chosen] = self._np_rng.uniform(lo, hi, size=(n, len(chosen)))
+            self.set_mass_scale(torch.as_tensor(scale, device=self.device))
+        self.solver.notify_model_changed(newton.ModelFlags.SHAPE_PROPERTIES | newton.ModelFlags.BODY_INERTIAL_PROPERTIES)
+
+    def set_mass_scale(self, scale: torch.Tensor) -> None:
+        """Scale each world's link masses and inertias by ``scale`` (N, B) relative to the URDF."""
+        flat = (scale / self.mass_scale).reshape(-1)
+        mass, inv_mass = wp.to_torch(self.model.body_mass), wp.to_torch(self.model.body_inv_mass)
+        inertia, inv_inertia = wp.to_torch(self.model.body_inertia), wp.to_torch(self.model.body_inv_inertia)
+        mass.mul_(flat)
+        inv_mass.div_(flat)
+        inertia.mul_(flat[:, None, None])
+        inv_inertia.div_(flat[:, None, None])
+        self.mass_scale.copy_(scale)
+        self.solver.notify_model_changed(newton.ModelFlags.BODY_INERTIAL_PROPERTIES)
+
+    def _make_views(self) -> None:
+        n, b, j = self.world_count, self.bodies_per_world, self.num_joints
+        self._q = wp.to_torch(self.state_0.joint_q).view(n, _ROOT_COORDS + j)
+        self._qd = wp.to_torch(self.state_0.joint_qd).view(n, _ROOT_DOFS + j)
+        body_q = wp.to_torch(self.state_0.body_q).view(n, b, 7)
+        body_qd = wp.to_torch(self.state_0.body_qd).view(n, b, 6)
+        self.root_pos, self.root_quat = self._q[:, 0:3], self._q[:, 3:7]
+        self.joint_pos, self.joint_vel = self._q[:, _ROOT_COORDS:], self._qd[:, _ROOT_DOFS:]
+        self.body_pos, self.body_quat = body_q[..., 0:3], body_q[..., 3:7]
+        self.body_lin_vel, self.body_ang_vel = body_qd[..., 0:3], body_qd[..., 3:6]
+        self.root_lin_vel, self.root_ang_vel = self.body_lin_vel[:, self.base_id], self.body_ang_vel[:, self.base_id]
+        self.joint_targets = wp.to_torch(self.control.joint_target_q).view(n, _ROOT_COORDS + j)[:, _ROOT_COORDS:]
+        self.joint_torque = wp.to_torch(self.observables.qfrc_actuator).view(n, _ROOT_DOFS + j)[:, _ROOT_DOFS:]
+        self._overflow = wp.to_torch(self.observables.overflow)
+        self._contact_force = wp.to_torch(self.contact_sensor.force_matrix).view(n, b, -1, 3)
+        self.default_joint_pos = torch.tensor(self.robot.default_joint_pos, device=self.device)
+        self.joint_lower = torch.tensor(self.robot.joint_lower, device=self.device)
+        self.joint_upper = torch.tensor(self.robot.joint_upper, device=self.device)
+        self.body_contact = torch.zeros(n, b, dtype=torch.bool, device=self.device)
+        self.foot_contact = torch.zeros(n, len(self.foot_ids), dtype=torch.bool, device=self.device)
+        self.fallen = torch.zeros(n, dtype=torch.bool, device=self.device)
+        self.invalid = torch.zeros(n, dtype=torch.bool, device=self.device)
+        self._non_foot = torch.ones(b, dtype=torch.bool, device=self.device)
+        self._non_foot[list(self.foot_ids)] = False
+
+    # ------------------------------------------------------------------ stepping
+    def _simulate(self) -> None:
+        """One policy step: ``substeps`` physics steps, then the contact sensor."""
+        dt, k = self.cfg.physics_dt, self.cfg.substeps
+        for i in range(k):
+            last = i == k - 1
+            self.state_0.clear_forces()
+            self.solver.step(
+                self.state_0, self.state_1, self.control, self.contacts, dt, observables=self.observables if last else None
+            )
+            if last and k % 2 == 1:
+                self.state_0.assign(self.state_1)  # keep the views on state_0 valid
+            else:
+                self.state_0, self.state_1 = self.state_1, self.state_0
+        self.contact_sensor.update(self.state_0, self.contacts, observables=self.observables)
+
+    def _capture(self) -> None:
+        # One uncaptured step first: the solver allocates lazily. Then restore the state.
+        saved_q, saved_qd = self._q.clone(), self._qd.clone()
+        self._simulate()
+        self._q.copy_(saved_q)
+        self._qd.copy_(saved_qd)
+        newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
+        self.solver.reset(self.state_0, flags=0)
+        with wp.ScopedCapture(device=self.wp_device) as capture:
+            self._simulate()
+        self.graph = capture.graph
+
+    def step(self) -> None:
+        """Advance one policy step (1 / policy_hz s) holding ``joint_targets``, then refresh the flags."""
+        self._apply_scheduled_pushes()
+        if self.graph is not None:
+            wp.capture_launch(self.graph)
+        else:
+            self._simulate()
+        self._update_flags()
+
+    def _update_flags(self) -> None:
+        force = self._contact_force.norm(dim=-1).amax(dim=-1)  # (N, B) [N]
+        torch.gt(force, self.cfg.contact_force_threshold, out=self.body_contact)
+        self.foot_contact.copy_(self.body_contact[:, list(self.foot_ids)])
+        torch.any(self.body_contact & self._non_foot, dim=-1, out=self.fallen)
+        finite = torch.isfinite(self._q).all(-1) & torch.isfinite(self._qd).all(-1)
+        self.invalid.copy_(~finite | (self._overflow != 0))
+
+    def set_joint_targets(self, targets: torch.Tensor) -> None:
+        """PD position targets (N, J) [rad], held until the next call."""
+        self.joint_targets.copy_(targets)
+
+    # ------------------------------------------------------------------ resets and pushes
+    def reset(
+        self,
+        mask: torch.Tensor,
+        *,
+        joint_pos: torch.Tensor | None = None,
+        joint_vel: torch.Tensor | None = None,
+        root_pos: torch.Tensor | None = None,
+        root_quat: torch.Tensor | None = None,
+        root_lin_vel: torch.Tensor | None = None,
+        root_ang_vel: torch.Tensor | None = None,
+        random_xy: bool = True,
+    ) -> None:
+        """Reset the worlds where ``mask`` (N,) is true; all other worlds are left bit-identical.
+
+        Every argument is a full batch (N, ...); None means the default (default pose, zero
+        velocity, base at ``spawn_height`` above the origin, upright, facing +x). ``root_pos`` z is
+        the height above the ground; with ``random_xy`` a uniform x, y offset of
+        +-``terrain.spawn_xy_range`` is added (paper §4.1.2).
+        """
+        n, dev = self.world_count, self.device
+        m = mask.to(device=dev, dtype=torch.bool).view(n, 1)
+        if joint_pos is None:
+            joint_pos = self.default_joint_pos.expand(n, -1)
+        if root_pos is None:
+            root_pos = torch.tensor([0.0, 0.0, self.robot.spawn_height], device=dev).expand(n, 3)
+        root_pos = root_pos.clone()
+        if random_xy and self.terrain_cfg.spawn_xy_range > 0:
+            r = self.terrain_cfg.spawn_xy_range
+            root_pos[:, :2] += (torch.rand(n, 2, generator=self.generator, device=dev) * 2 - 1) * r
+        if self.terrain_cfg.kind == "rough":
+            root_pos[:, 2] += self.terrain_cfg.height_range  # clear the highest bump
+        if root_quat is None:
+            root_quat = torch.tensor([0.0, 0.0, 0.0, 1.0], device=dev).expand(n, 4)
+        zeros3 = torch.zeros(n, 3, device=dev)
+        q = torch.cat([root_pos, root_quat, joint_pos], dim=-1)
+        qd = torch.cat(
+            [
+                root_lin_vel if root_lin_vel is not None else zeros3,
+                root_ang_vel if root_ang_vel is not None else zeros3,
+                joint_vel if joint_vel is not None else torch.zeros(n, self.num_joints, device=dev),
+            ],
+            dim=-1,
+        )
+        self._q.copy_(torch.where(m, q, self._q))
+        self._qd.copy_(torch.where(m, qd, self._qd))
+        self.joint_targets.copy_(torch.where(m, joint_pos, self.joint_targets))
+        self._world_mask[:n].copy_(m.view(n))
+        newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0, mask=self._world_mask_wp[:n])
+        self.solver.reset(self.state_0, world_mask=self._world_mask_wp, flags=0)  # clears MuJoCo's warm start
+        keep = ~m.view(n)
+        self._time_since_push.mul_(keep)
+        for flag in (self.fallen, self.invalid):
+            flag.logical_and_(keep)
+        self.body_contact.logical_and_(keep[:, None])
+        self.foot_contact.logical_and_(keep[:, None])
+
+    def push(self, mask: torch.Tensor, delta_v: torch.Tensor) -> None:
+        """Add ``delta_v`` (N, 3) [m/s] to the base velocity of the worlds where ``mask`` is true."""
+        self._qd[:, 0:3].add_(delta_v * mask.view(-1, 1))
+
+    def _apply_scheduled_pushes(self) -> None:
+        cfg = self.rand_cfg.push
+        if not cfg.enabled:
+            return
+        self._time_since_push.add_(self.cfg.policy_dt)
+        due = (self._time_since_push + self._push_phase) >= cfg.interval_s
+        n = self.world_count
+        angle = torch.rand(n, generator=self.generator, device=self.device) * (2 * torch.pi)
+        speed = torch.rand(n, generator=self.generator, device=self.device) * cfg.max_velocity
+        dv = torch.stack([speed * torch.cos(angle), speed * torch.sin(angle), torch.zeros_like(speed)], dim=-1)
+        self.push(due, dv)
+        self._time_since_push.masked_fill_(due, 0.0)
+        self._push_phase.masked_fill_(due, 0.0)

@@ -1,0 +1,46 @@
+"""Ground for the simulated worlds: a flat plane or a rough heightfield shared by all worlds.
+
+Worlds never collide with each other, so every robot stands on the same ground; a random x, y
+offset at reset (paper §4.1.2) puts each one on a different patch of it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+import newton
+
+from .config import TerrainConfig
+
+__all__ = ["add_terrain", "rough_heights"]
+
+
+def rough_heights(cfg: TerrainConfig) -> np.ndarray:
+    """(n, n) heights [m] in [-height_range, +height_range]: uniform noise on a ``bump_size`` grid,
+    bilinearly interpolated to ``resolution``. Row index is y, column index is x."""
+    rng = np.random.default_rng(cfg.seed)
+    coarse_n = int(round(cfg.size / cfg.bump_size)) + 1
+    coarse = rng.uniform(-cfg.height_range, cfg.height_range, size=(coarse_n, coarse_n))
+    n = int(round(cfg.size / cfg.resolution)) + 1
+    t = np.linspace(0.0, coarse_n - 1, n)
+    i0 = np.minimum(np.floor(t).astype(int), coarse_n - 2)
+    w = t - i0
+    rows = coarse[i0] * (1 - w)[:, None] + coarse[i0 + 1] * w[:, None]  # interpolate along y
+    return rows[:, i0] * (1 - w)[None, :] + rows[:, i0 + 1] * w[None, :]  # then along x
+
+
+def add_terrain(builder: newton.ModelBuilder, cfg: TerrainConfig) -> list[int]:
+    """Add the ground to ``builder`` and return its shape indices (all global, world -1)."""
+    shape_cfg = newton.ModelBuilder.ShapeConfig(mu=cfg.friction)
+    if cfg.kind == "flat":
+        return [builder.add_ground_plane(cfg=shape_cfg, label="ground")]
+    heights = rough_heights(cfg)
+    n = heights.shape[0]
+    field = newton.Heightfield(
+        data=heights.astype(np.float32), nrow=n, ncol=n, hx=cfg.size / 2, hy=cfg.size / 2,
+        min_z=float(heights.min()), max_z=float(heights.max()),
+    )  # fmt: skip
+    hfield = builder.add_shape_heightfield(heightfield=field, cfg=shape_cfg, label="terrain")
+    # A plane just below the lowest point catches a robot that walks off the heightfield's edge.
+    plane = builder.add_ground_plane(height=-cfg.height_range - 1e-3, cfg=shape_cfg, label="ground")
+    return [hfield, plane]
