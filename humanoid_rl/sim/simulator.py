@@ -7,6 +7,7 @@ nothing forces a host sync and the substep loop runs as one captured Warp graph.
 
 from __future__ import annotations
 
+import contextlib
 import fnmatch
 
 import numpy as np
@@ -60,9 +61,12 @@ class HumanoidSim:
         wp.init()
         self.wp_device = wp.get_device(device)
         self.device = torch.device("cuda", self.wp_device.ordinal) if self.wp_device.is_cuda else torch.device("cpu")
+        self._torch_stream = self._warp_stream = None
         if self.wp_device.is_cuda:
-            # Warp launches go on torch's stream, so torch ops on the views are ordered with them.
-            wp.set_stream(wp.stream_from_torch(torch.cuda.current_stream(self.device)), device=self.wp_device)
+            # Warp keeps its own stream (graphs cannot be captured on torch's legacy default stream);
+            # _warp_after_torch orders the two with events, without a host sync.
+            self._torch_stream = wp.stream_from_torch(torch.cuda.current_stream(self.device))
+            self._warp_stream = wp.get_stream(self.wp_device)
         self.generator = torch.Generator(device=self.device).manual_seed(seed)
         self._np_rng = np.random.default_rng(seed)
 
@@ -119,8 +123,20 @@ class HumanoidSim:
         self.joint_targets.copy_(self.default_joint_pos.expand(n, -1))
 
         self.graph = None
+        self._sync()
         if self.cfg.graph_capture:
             self._capture()
+
+    @contextlib.contextmanager
+    def _warp_after_torch(self):
+        """Warp work inside runs after the torch work queued before it, and torch work queued
+        after it waits for it (CUDA stream events; nothing to do on CPU)."""
+        if self._warp_stream is None:
+            yield
+            return
+        self._warp_stream.wait_stream(self._torch_stream)
+        yield
+        self._torch_stream.wait_stream(self._warp_stream)
 
     # ------------------------------------------------------------------ building
     def _build_robot(self, spec: RobotSpec) -> tuple[RobotSpec, newton.ModelBuilder]:
@@ -199,7 +215,8 @@ class HumanoidSim:
         inertia.mul_(flat[:, None, None])
         inv_inertia.div_(flat[:, None, None])
         self.mass_scale.copy_(scale)
-        self.solver.notify_model_changed(newton.ModelFlags.BODY_INERTIAL_PROPERTIES)
+        with self._warp_after_torch():
+            self.solver.notify_model_changed(newton.ModelFlags.BODY_INERTIAL_PROPERTIES)
 
     def _make_views(self) -> None:
         n, b, j = self.world_count, self.bodies_per_world, self.num_joints
@@ -217,6 +234,8 @@ class HumanoidSim:
         self._overflow = wp.to_torch(self.observables.overflow)
         self._contact_force = wp.to_torch(self.contact_sensor.force_matrix).view(n, b, -1, 3)
         self.default_joint_pos = torch.tensor(self.robot.default_joint_pos, device=self.device)
+        self._spawn_pos = torch.tensor([0.0, 0.0, self.robot.spawn_height], device=self.device).expand(n, 3)
+        self._identity_quat = torch.tensor([0.0, 0.0, 0.0, 1.0], device=self.device).expand(n, 4)
         self.joint_lower = torch.tensor(self.robot.joint_lower, device=self.device)
         self.joint_upper = torch.tensor(self.robot.joint_upper, device=self.device)
         self.body_contact = torch.zeros(n, b, dtype=torch.bool, device=self.device)
@@ -243,24 +262,35 @@ class HumanoidSim:
         self.contact_sensor.update(self.state_0, self.contacts, observables=self.observables)
 
     def _capture(self) -> None:
-        # One uncaptured step first: the solver allocates lazily. Then restore the state.
+        # One uncaptured step first (the solver allocates lazily), then restore the state. Build
+        # time only, so plain device syncs keep torch and Warp in order here.
         saved_q, saved_qd = self._q.clone(), self._qd.clone()
+        self._sync()
         self._simulate()
+        self._sync()
         self._q.copy_(saved_q)
         self._qd.copy_(saved_qd)
+        self._sync()
         newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
         self.solver.reset(self.state_0, flags=0)
         with wp.ScopedCapture(device=self.wp_device) as capture:
             self._simulate()
         self.graph = capture.graph
+        self._sync()
+
+    def _sync(self) -> None:
+        wp.synchronize_device(self.wp_device)
+        if self.device.type == "cuda":
+            torch.cuda.synchronize(self.device)
 
     def step(self) -> None:
         """Advance one policy step (1 / policy_hz s) holding ``joint_targets``, then refresh the flags."""
         self._apply_scheduled_pushes()
-        if self.graph is not None:
-            wp.capture_launch(self.graph)
-        else:
-            self._simulate()
+        with self._warp_after_torch():
+            if self.graph is not None:
+                wp.capture_launch(self.graph)
+            else:
+                self._simulate()
         self._update_flags()
 
     def _update_flags(self) -> None:
@@ -299,16 +329,14 @@ class HumanoidSim:
         m = mask.to(device=dev, dtype=torch.bool).view(n, 1)
         if joint_pos is None:
             joint_pos = self.default_joint_pos.expand(n, -1)
-        if root_pos is None:
-            root_pos = torch.tensor([0.0, 0.0, self.robot.spawn_height], device=dev).expand(n, 3)
-        root_pos = root_pos.clone()
+        root_pos = (self._spawn_pos if root_pos is None else root_pos).clone()
         if random_xy and self.terrain_cfg.spawn_xy_range > 0:
             r = self.terrain_cfg.spawn_xy_range
             root_pos[:, :2] += (torch.rand(n, 2, generator=self.generator, device=dev) * 2 - 1) * r
         if self.terrain_cfg.kind == "rough":
             root_pos[:, 2] += self.terrain_cfg.height_range  # clear the highest bump
         if root_quat is None:
-            root_quat = torch.tensor([0.0, 0.0, 0.0, 1.0], device=dev).expand(n, 4)
+            root_quat = self._identity_quat
         zeros3 = torch.zeros(n, 3, device=dev)
         q = torch.cat([root_pos, root_quat, joint_pos], dim=-1)
         qd = torch.cat(
@@ -323,8 +351,9 @@ class HumanoidSim:
         self._qd.copy_(torch.where(m, qd, self._qd))
         self.joint_targets.copy_(torch.where(m, joint_pos, self.joint_targets))
         self._world_mask[:n].copy_(m.view(n))
-        newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0, mask=self._world_mask_wp[:n])
-        self.solver.reset(self.state_0, world_mask=self._world_mask_wp, flags=0)  # clears MuJoCo's warm start
+        with self._warp_after_torch():
+            newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0, mask=self._world_mask_wp[:n])
+            self.solver.reset(self.state_0, world_mask=self._world_mask_wp, flags=0)  # clears MuJoCo's warm start
         keep = ~m.view(n)
         self._time_since_push.mul_(keep)
         for flag in (self.fallen, self.invalid):

@@ -1,0 +1,6 @@
+defaults:
+  - default
+  - _self_
+friction: {enabled: false}
+mass: {enabled: false}
+push: {enabled: false}

@@ -1,0 +1,12 @@
+# Newton SolverMuJoCo stepping. The policy acts at 60 Hz (paper §3.2.4); each action is held for
+# 4 physics steps of 1/240 s: stiff PD gains (up to 250 N m/rad on ~1 kg links) stay stable with
+# the implicit-fast integrator at this step, and 4 substeps cost half of 1/480 s x 8.
+policy_hz: 60
+substeps: 4
+solver: mujoco
+iterations: 10
+ls_iterations: 20
+njmax: 256
+nconmax: 128
+contact_force_threshold: 1.0   # N: a body touches the ground above this contact force
+graph_capture: true

@@ -1,0 +1,4 @@
+defaults:
+  - rough
+  - _self_
+kind: flat

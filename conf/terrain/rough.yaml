@@ -1,0 +1,9 @@
+# Rough ground (paper §4.1.2): random heights within +-0.05 m on a 0.4 m grid, friction 1.0.
+kind: rough
+size: 40.0
+height_range: 0.05
+bump_size: 0.4
+resolution: 0.1
+friction: 1.0
+seed: 0
+spawn_xy_range: 5.0

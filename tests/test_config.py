@@ -1,0 +1,52 @@
+"""The Hydra configs compose and build a simulation; bad keys fail by name."""
+
+from __future__ import annotations
+
+import pytest
+import torch
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.sim import sim_from_config
+
+CONF = str(PROJECT_ROOT / "conf")
+
+
+def compose_plain(overrides=()) -> dict:
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        return OmegaConf.to_container(compose("config", overrides=list(overrides)), resolve=True)
+
+
+def test_default_config_builds_the_rough_randomized_sim():
+    cfg = compose_plain(["device=cpu"])
+    assert cfg["terrain"]["kind"] == "rough" and cfg["randomization"]["push"]["interval_s"] == 5.0
+    sim = sim_from_config(cfg, world_count=3)
+    assert sim.world_count == 3 and sim.terrain_cfg.kind == "rough"
+    assert sim.cfg.physics_dt == pytest.approx(1 / 240)
+    f = sim.friction
+    assert ((f >= 0.25) & (f <= 1.75)).all() and f.unique().numel() == 3
+    scale = sim.mass_scale
+    legs = [sim.body_names.index(n) for n in ("pelvis", "left_thigh", "right_foot")]
+    arms = [sim.body_names.index(n) for n in ("left_forearm", "right_hand")]
+    assert (scale[:, arms] == 1).all() and ((scale[:, legs] - 1).abs() <= 0.05 + 1e-6).all()
+    assert (scale[:, legs] != 1).all()
+    sim.reset(torch.ones(3, dtype=torch.bool))
+    sim.step()
+    assert not sim.invalid.any()
+
+
+def test_groups_switch_and_overrides_apply():
+    cfg = compose_plain(["terrain=flat", "randomization=none", "sim.substeps=8", "robot.action_scale=0.25"])
+    assert cfg["terrain"]["kind"] == "flat" and cfg["terrain"]["friction"] == 1.0
+    assert not cfg["randomization"]["friction"]["enabled"] and not cfg["randomization"]["push"]["enabled"]
+    assert cfg["sim"]["substeps"] == 8 and cfg["robot"]["action_scale"] == 0.25
+
+
+def test_unknown_keys_fail_with_their_section():
+    cfg = compose_plain(["+sim.dtt=0.01"])
+    with pytest.raises(ValueError, match=r"'dtt'.*section 'sim'"):
+        sim_from_config(cfg, world_count=1, device="cpu")
+    cfg = compose_plain(["+robot.stifness=3"])
+    with pytest.raises(ValueError, match="stifness"):
+        sim_from_config(cfg, world_count=1, device="cpu")

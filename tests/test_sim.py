@@ -1,0 +1,207 @@
+"""The simulation core on the CPU Warp device with a few worlds."""
+
+from __future__ import annotations
+
+import newton
+import numpy as np
+import pytest
+import torch
+
+from humanoid_rl.sim import FrictionRandomization, MassRandomization, RandomizationConfig, SimConfig, TerrainConfig
+from humanoid_rl.sim.terrain import rough_heights
+
+from conftest import NO_RANDOMIZATION, make_sim, zero_gains
+
+ALL = torch.ones(4, dtype=torch.bool)
+
+
+def upright(sim) -> torch.Tensor:
+    """z of the base's up axis: 1 when upright."""
+    x, y = sim.root_quat[:, 0], sim.root_quat[:, 1]
+    return 1 - 2 * (x * x + y * y)
+
+
+def run(sim, seconds: float) -> None:
+    for _ in range(round(seconds * sim.cfg.policy_hz)):
+        sim.step()
+
+
+def test_views_are_zero_copy_and_shaped(flat_sim):
+    sim = flat_sim
+    n, j, b = 4, 16, sim.bodies_per_world
+    assert sim.joint_pos.shape == (n, j) and sim.body_pos.shape == (n, b, 3) and sim.joint_torque.shape == (n, j)
+    assert sim.joint_names[:5] == ("left_hip_yaw", "left_hip_roll", "left_hip_pitch", "left_knee", "left_ankle_pitch")
+    assert len(sim.joint_names) == 16 and "left_hand" in sim.body_names and "torso" in sim.body_names
+    assert sim.body_pos.data_ptr() != 0
+    sim.reset(ALL, random_xy=False)
+    z = sim.root_pos[:, 2].clone()
+    sim.step()
+    assert not torch.equal(z, sim.root_pos[:, 2])  # the same tensor object sees the new state
+
+
+def test_stands_for_two_seconds_at_the_default_pose(flat_sim):
+    sim = flat_sim
+    sim.reset(ALL, random_xy=False)
+    for _ in range(round(2.5 * sim.cfg.policy_hz)):
+        sim.step()
+        assert not sim.fallen.any()
+    assert (sim.root_pos[:, 2] > 0.7).all()
+    assert (upright(sim) > 0.98).all()
+    assert sim.foot_contact.all()
+    assert not sim.invalid.any()
+    # PD holds the pose: the knees carry the body's weight with torques of several N m
+    knee = sim.joint_torque[:, sim.joint_names.index("left_knee")]
+    assert (knee.abs() > 2.0).all()
+
+
+def test_falls_without_gains_and_fallen_becomes_true(spec):
+    sim = make_sim(zero_gains(spec), 2)
+    sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
+    seen = torch.zeros(2, dtype=torch.bool)
+    for _ in range(round(3.0 * sim.cfg.policy_hz)):
+        sim.step()
+        seen |= sim.fallen
+    assert seen.all()
+    assert (sim.root_pos[:, 2] < 0.4).all()
+
+
+def test_masked_reset_changes_only_masked_worlds(flat_sim):
+    sim = flat_sim
+    sim.reset(ALL, random_xy=False)
+    sim.push(ALL, torch.tensor([[0.3, 0.0, 0.0]]).expand(4, 3))
+    run(sim, 0.3)
+    before_q, before_body = sim._q.clone(), sim.body_pos.clone()
+    mask = torch.tensor([True, False, True, False])
+    sim.reset(mask, random_xy=True)
+    assert torch.equal(sim._q[~mask], before_q[~mask])
+    assert torch.equal(sim.body_pos[~mask], before_body[~mask])
+    assert torch.allclose(sim.joint_pos[mask], sim.default_joint_pos.expand(2, -1))
+    assert (sim.root_pos[mask, :2].abs() <= sim.terrain_cfg.spawn_xy_range).all()
+    assert not torch.allclose(sim.root_pos[0, :2], sim.root_pos[2, :2])  # random x, y per world
+    assert torch.allclose(sim.root_lin_vel[mask], torch.zeros(2, 3))
+    # forward kinematics ran for the reset worlds: the base body sits where the root was put
+    assert torch.allclose(sim.body_pos[mask, sim.base_id], sim.root_pos[mask], atol=1e-5)
+
+
+def test_push_moves_only_the_pushed_world(flat_sim):
+    sim = flat_sim
+    sim.reset(ALL, random_xy=False)
+    start = sim.root_pos.clone()
+    mask = torch.tensor([False, True, False, False])
+    sim.push(mask, torch.tensor([[0.0, 0.8, 0.0]]).expand(4, 3))
+    run(sim, 0.25)
+    moved = (sim.root_pos[:, :2] - start[:, :2]).norm(dim=-1)
+    assert moved[1] > 0.05
+    assert (moved[[0, 2, 3]] < 0.01).all()
+
+
+def test_scheduled_pushes_follow_the_interval(spec):
+    from humanoid_rl.sim import PushRandomization
+
+    cfg = RandomizationConfig(
+        friction=FrictionRandomization(enabled=False),
+        mass=MassRandomization(enabled=False),
+        push=PushRandomization(enabled=True, interval_s=0.2, max_velocity=1.0),
+    )
+    sim = make_sim(spec, 2, randomization=cfg, seed=3)
+    sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
+    speeds = []
+    for _ in range(30):
+        before = sim._qd[:, 0:2].clone()
+        sim._apply_scheduled_pushes()
+        speeds.append((sim._qd[:, 0:2] - before).norm(dim=-1))
+    kicks = (torch.stack(speeds) > 1e-6).sum(0)
+    # 30 steps at 60 Hz = 0.5 s: every world is pushed two or three times, never every step
+    assert ((kicks >= 2) & (kicks <= 3)).all()
+
+
+def test_heavier_world_needs_more_torque(flat_sim):
+    sim = flat_sim
+    scale = torch.ones(4, sim.bodies_per_world)
+    scale[2] = 1.4
+    sim.set_mass_scale(scale)
+    try:
+        sim.reset(ALL, random_xy=False)
+        run(sim, 1.0)
+        knee = sim.joint_torque[:, sim.joint_names.index("left_knee")].abs()
+        assert knee[2] > 1.25 * knee[[0, 1, 3]].max()
+    finally:
+        sim.set_mass_scale(torch.ones(4, sim.bodies_per_world))
+
+
+def test_friction_randomization_reaches_the_solver_and_changes_sliding(spec):
+    cfg = RandomizationConfig(
+        friction=FrictionRandomization(enabled=True, range=(0.25, 1.75)), mass=MassRandomization(enabled=False),
+        push=NO_RANDOMIZATION.push,
+    )  # fmt: skip
+    sim = make_sim(spec, 4, randomization=cfg, seed=1)
+    mu = sim.friction.numpy()
+    assert ((mu >= 0.25) & (mu <= 1.75)).all() and np.ptp(mu) > 0.1
+    geom_mu = sim.solver.mjw_model.geom_friction.numpy()[..., 0]  # (worlds, geoms)
+    robot_geoms = geom_mu.max(axis=0) != geom_mu.min(axis=0)
+    assert np.allclose(geom_mu[:, robot_geoms].mean(axis=1), mu, atol=1e-6)
+    # same low/high pair in two worlds each, then the same sideways shove: the slippery feet slide further
+    lo_hi = torch.tensor([0.25, 1.75, 0.25, 1.75])
+    shapes = np.flatnonzero(sim.model.shape_body.numpy() >= 0)
+    mu_shapes = sim.model.shape_material_mu.numpy()
+    mu_shapes[shapes] = lo_hi.numpy()[sim.model.shape_world.numpy()[shapes]]
+    sim.model.shape_material_mu.assign(mu_shapes)
+    sim.solver.notify_model_changed(newton.ModelFlags.SHAPE_PROPERTIES)
+    sim.reset(ALL, random_xy=False, root_lin_vel=torch.tensor([[0.0, 1.5, 0.0]]).expand(4, 3))
+    feet = list(sim.foot_ids)
+    start = sim.body_pos[:, feet, 1].clone()
+    run(sim, 0.2)
+    slide = (sim.body_pos[:, feet, 1] - start).abs().mean(-1)
+    assert slide[[0, 2]].min() > 1.3 * slide[[1, 3]].max()
+
+
+def test_nan_in_one_world_is_reported_for_that_world_only_and_reset_clears_it(flat_sim):
+    sim = flat_sim
+    sim.reset(ALL, random_xy=False)
+    run(sim, 0.1)
+    sim._qd[1, 8] = float("nan")
+    sim.step()
+    assert sim.invalid.tolist() == [False, True, False, False]
+    others = torch.tensor([0, 2, 3])
+    assert torch.isfinite(sim._q[others]).all() and torch.isfinite(sim.body_pos[others]).all()
+    sim.reset(sim.invalid.clone(), random_xy=False)
+    run(sim, 0.5)
+    assert not sim.invalid.any()
+    assert torch.isfinite(sim._q).all()
+    assert not sim.fallen.any()
+
+
+def test_graph_capture_matches_the_uncaptured_loop(spec):
+    a = make_sim(spec, 2, seed=0)
+    b = make_sim(spec, 2, seed=0, sim=SimConfig(graph_capture=False))
+    assert a.graph is not None and b.graph is None
+    for sim in (a, b):
+        sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
+        sim.push(torch.ones(2, dtype=torch.bool), torch.tensor([[0.2, -0.1, 0.0]]).expand(2, 3))
+        run(sim, 0.5)
+    assert torch.allclose(a._q, b._q, atol=1e-5)
+
+
+def test_rough_ground_heights_and_contact(spec):
+    cfg = TerrainConfig(kind="rough", seed=4)
+    h = rough_heights(cfg)
+    assert h.shape == (round(cfg.size / cfg.resolution) + 1,) * 2
+    assert h.min() >= -cfg.height_range and h.max() <= cfg.height_range and np.ptp(h) > 1.5 * cfg.height_range
+    # neighbouring cells differ by far less than the full range: walkable slopes
+    assert np.abs(np.diff(h, axis=1)).max() < 0.5 * cfg.height_range
+    sim = make_sim(spec, 2, terrain="rough")
+    sim.reset(torch.ones(2, dtype=torch.bool))
+    run(sim, 0.5)
+    assert sim.foot_contact.any(dim=-1).all()  # the heightfield is a counterpart of the contact sensor
+    assert (sim.root_pos[:, 2] > 0.5).all()
+
+
+def test_config_rejects_unknown_keys():
+    from humanoid_rl.sim.config import dataclass_from_dict
+
+    with pytest.raises(ValueError, match=r"unknown key\(s\) \['substep'\] in config section 'sim'"):
+        dataclass_from_dict(SimConfig, {"substep": 4}, where="sim")
+    cfg = dataclass_from_dict(RandomizationConfig, {"push": {"interval_s": 2.0}}, where="randomization")
+    assert cfg.push.interval_s == 2.0 and cfg.friction.enabled
+    with pytest.raises(ValueError, match="randomization.mass"):
+        dataclass_from_dict(RandomizationConfig, {"mass": {"rnage": [1, 2]}}, where="randomization")
