@@ -207,6 +207,7 @@ class HumanoidSim:
 
     def set_mass_scale(self, scale: torch.Tensor) -> None:
         """Scale each world's link masses and inertias by ``scale`` (N, B) relative to the URDF."""
+        self._sync()  # rare (start-up, tests): let Warp's pending writes to the model land first
         flat = (scale / self.mass_scale).reshape(-1)
         mass, inv_mass = wp.to_torch(self.model.body_mass), wp.to_torch(self.model.body_inv_mass)
         inertia, inv_inertia = wp.to_torch(self.model.body_inertia), wp.to_torch(self.model.body_inv_inertia)
