@@ -205,3 +205,34 @@ def test_config_rejects_unknown_keys():
     assert cfg.push.interval_s == 2.0 and cfg.friction.enabled
     with pytest.raises(ValueError, match="randomization.mass"):
         dataclass_from_dict(RandomizationConfig, {"mass": {"rnage": [1, 2]}}, where="randomization")
+
+
+def test_another_urdf_and_yaml_work_without_code_changes(tmp_path, robot_dict):
+    """A robot whose URDF lists its joints in another order, with renamed joints, builds and stands."""
+    import re
+
+    from humanoid_rl import PROJECT_ROOT
+    from humanoid_rl.sim import RobotSpec
+
+    text = (PROJECT_ROOT / "assets" / "humanoid16.urdf").read_text()
+    joints = re.findall(r"  <joint .*?</joint>\n", text, flags=re.S)
+    arms_first = [j for j in joints if "shoulder" in j or "elbow" in j or "hand" in j or "torso" in j]
+    legs = [j for j in joints if j not in arms_first]
+    body = text.replace("".join(joints), "".join(arms_first + legs)).replace("_knee\"", "_knee_joint\"")
+    urdf = tmp_path / "variant.urdf"
+    urdf.write_text(body)
+    stiffness = {k.replace("*_knee", "*_knee_joint"): v for k, v in robot_dict["stiffness"].items()}
+    damping = {k.replace("*_knee", "*_knee_joint"): v for k, v in robot_dict["damping"].items()}
+    pose = {k.replace("*_knee", "*_knee_joint"): v for k, v in robot_dict["default_pose"].items()}
+    variant = RobotSpec.from_dict(
+        {**robot_dict, "name": "variant", "urdf": str(urdf), "stiffness": stiffness, "damping": damping, "default_pose": pose},
+        source="variant.yaml",
+    )
+    sim = make_sim(variant, 2)
+    assert sim.joint_names[0] == "left_shoulder_pitch" and "left_knee_joint" in sim.joint_names
+    knee = sim.joint_names.index("left_knee_joint")
+    assert sim.default_joint_pos[knee] == pytest.approx(0.4)
+    assert sim.robot.stiffness[knee] == robot_dict["stiffness"]["*_knee"]
+    sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
+    run(sim, 1.0)
+    assert not sim.fallen.any() and (upright(sim) > 0.98).all()

@@ -243,6 +243,7 @@ class HumanoidSim:
         self.foot_contact = torch.zeros(n, len(self.foot_ids), dtype=torch.bool, device=self.device)
         self.fallen = torch.zeros(n, dtype=torch.bool, device=self.device)
         self.invalid = torch.zeros(n, dtype=torch.bool, device=self.device)
+        self._foot_index = torch.tensor(self.foot_ids, device=self.device)
         self._non_foot = torch.ones(b, dtype=torch.bool, device=self.device)
         self._non_foot[list(self.foot_ids)] = False
 
@@ -297,7 +298,7 @@ class HumanoidSim:
     def _update_flags(self) -> None:
         force = self._contact_force.norm(dim=-1).amax(dim=-1)  # (N, B) [N]
         torch.gt(force, self.cfg.contact_force_threshold, out=self.body_contact)
-        self.foot_contact.copy_(self.body_contact[:, list(self.foot_ids)])
+        self.foot_contact.copy_(self.body_contact[:, self._foot_index])
         torch.any(self.body_contact & self._non_foot, dim=-1, out=self.fallen)
         finite = torch.isfinite(self._q).all(-1) & torch.isfinite(self._qd).all(-1)
         self.invalid.copy_(~finite | (self._overflow != 0))
