@@ -99,10 +99,9 @@ class HumanoidSim:
         self.control = self.model.control()
         newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
 
-        # Contact forces between every robot body and the ground, exported by the solver.
-        self.contacts = newton.CollisionPipeline(
-            self.model, rigid_contact_max=self.solver.get_max_contact_count(), soft_contact_max=0
-        ).contacts()
+        # MuJoCo finds the contacts; this buffer only receives them with their forces, which the
+        # sensor sums per (robot body, ground shape).
+        self.contacts = newton.Contacts(self.solver.get_max_contact_count(), 0, device=self.wp_device)
         self.contact_sensor = SensorContact(
             self.model,
             sensing_bodies=list(range(self.model.body_count)),
