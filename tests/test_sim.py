@@ -236,3 +236,23 @@ def test_another_urdf_and_yaml_work_without_code_changes(tmp_path, robot_dict):
     sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
     run(sim, 1.0)
     assert not sim.fallen.any() and (upright(sim) > 0.98).all()
+
+
+def test_buffer_overflow_flags_the_world_but_iteration_limits_do_not(spec):
+    # One solver iteration: the iteration-limit bit is set nearly every step, the state stays valid.
+    sim = make_sim(spec, 2, sim=SimConfig(iterations=1, ls_iterations=1))
+    sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
+    limited = False
+    for _ in range(30):
+        sim.step()
+        limited |= bool((sim._overflow != 0).any())
+        assert not sim.invalid.any()
+    assert limited
+    # Room for the contacts of a standing robot only: a limp robot lying down overflows it.
+    sim = make_sim(zero_gains(spec), 2, sim=SimConfig(nconmax=8, njmax=64))
+    sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
+    seen = torch.zeros(2, dtype=torch.bool)
+    for _ in range(round(3.0 * sim.cfg.policy_hz)):
+        sim.step()
+        seen |= sim.invalid
+    assert seen.all()

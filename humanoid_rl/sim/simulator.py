@@ -14,6 +14,7 @@ import numpy as np
 import torch
 import warp as wp
 
+import mujoco_warp as mjw
 import newton
 from newton.sensors import SensorContact
 from newton.solvers import SolverMuJoCo
@@ -26,6 +27,9 @@ __all__ = ["HumanoidSim"]
 
 _ROOT_COORDS = 7  # free joint: position (3) + quaternion x, y, z, w (4)
 _ROOT_DOFS = 6  # free joint: linear (3) + angular (3) velocity, world frame
+# Hitting the solver's iteration limits leaves a valid (slightly less converged) state; every other
+# overflow bit means a buffer dropped constraints or contacts, so that world is flagged invalid.
+_ITERATION_LIMITS = int(mjw.OverflowType.ITERATIONS | mjw.OverflowType.LS_ITERATIONS)
 
 
 class HumanoidSim:
@@ -94,6 +98,8 @@ class HumanoidSim:
             njmax=self.cfg.njmax,
             nconmax=self.cfg.nconmax,
         )
+        # The iteration limits are a deliberate speed/accuracy choice: don't print them every step.
+        self.solver.mjw_model.opt.warn_overflow &= ~_ITERATION_LIMITS
         self.state_0 = self.model.state()
         self.state_1 = self.model.state()
         self.control = self.model.control()
@@ -300,7 +306,7 @@ class HumanoidSim:
         self.foot_contact.copy_(self.body_contact[:, self._foot_index])
         torch.any(self.body_contact & self._non_foot, dim=-1, out=self.fallen)
         finite = torch.isfinite(self._q).all(-1) & torch.isfinite(self._qd).all(-1)
-        self.invalid.copy_(~finite | (self._overflow != 0))
+        self.invalid.copy_(~finite | ((self._overflow & ~_ITERATION_LIMITS) != 0))
 
     def set_joint_targets(self, targets: torch.Tensor) -> None:
         """PD position targets (N, J) [rad], held until the next call."""
