@@ -14,6 +14,7 @@ import argparse
 import json
 import platform
 import time
+import warnings
 
 import torch
 import warp as wp
@@ -41,8 +42,19 @@ def measure(cfg: dict, worlds: int, device: str, capture: bool, seconds: float) 
         sim.step()
         sim.reset(sim.fallen | sim.invalid)
 
-    for _ in range(10):  # warm-up: kernels load, first launches
+    for _ in range(5):  # warm-up: kernels load, first launches
         one_step()
+    host_syncs = None
+    if device.startswith("cuda"):
+        # torch reports every host synchronization it makes (an .item(), a data-dependent shape)
+        torch.cuda.synchronize()
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            torch.cuda.set_sync_debug_mode("warn")
+            for _ in range(5):
+                one_step()
+            torch.cuda.set_sync_debug_mode("default")
+        host_syncs = sum("synchroniz" in str(w.message) for w in caught)
     sync = torch.cuda.synchronize if device.startswith("cuda") else (lambda: None)
     sync()
     steps, t0 = 0, time.perf_counter()
@@ -63,6 +75,7 @@ def measure(cfg: dict, worlds: int, device: str, capture: bool, seconds: float) 
     }
     if device.startswith("cuda"):
         row["gpu_mem_mb"] = (free_before - torch.cuda.mem_get_info()[0]) / 2**20
+        row["torch_host_syncs_in_5_steps"] = host_syncs
     del sim
     return row
 
@@ -83,13 +96,13 @@ def main() -> None:
     wp.init()
     card = wp.get_device(args.device).name if args.device.startswith("cuda") else platform.processor() or "cpu"
     print(f"device {args.device} ({card}), overrides {args.overrides}, torch threads {torch.get_num_threads()}")
-    print(f"{'worlds':>7} {'capture':>7} {'env-steps/s':>12} {'physics-steps/s':>16} {'build s':>8} {'GPU MB':>8}")
+    print(f"{'worlds':>7} {'capture':>7} {'env-steps/s':>12} {'physics-steps/s':>16} {'build s':>8} {'GPU MB':>8} {'syncs':>6}")
     rows = []
     for worlds in args.worlds:
         for capture in modes:
             row = measure(cfg, worlds, args.device, capture, args.seconds)
             rows.append(row)
-            mem = f"{row['gpu_mem_mb']:8.0f}" if "gpu_mem_mb" in row else f"{'-':>8}"
+            mem = f"{row['gpu_mem_mb']:8.0f} {row['torch_host_syncs_in_5_steps']:6d}" if "gpu_mem_mb" in row else f"{'-':>8} {'-':>6}"
             print(
                 f"{worlds:7d} {str(capture):>7} {row['env_steps_per_s']:12,.0f} {row['physics_steps_per_s']:16,.0f}"
                 f" {row['build_s']:8.1f} {mem}",
