@@ -205,6 +205,16 @@ def test_config_rejects_unknown_keys():
     assert cfg.push.interval_s == 2.0 and cfg.friction.enabled
     with pytest.raises(ValueError, match="randomization.mass"):
         dataclass_from_dict(RandomizationConfig, {"mass": {"rnage": [1, 2]}}, where="randomization")
+    with pytest.raises(ValueError, match=r"randomization.friction.range must be \[low, high\]"):
+        dataclass_from_dict(RandomizationConfig, {"friction": {"range": [1.5, 0.5]}}, where="randomization")
+    with pytest.raises(ValueError, match="friction=0"):
+        TerrainConfig(friction=0)
+
+
+def test_mass_pattern_that_matches_no_link_is_an_error(spec):
+    cfg = RandomizationConfig(mass=MassRandomization(links=("pelvis", "*_wing")), push=NO_RANDOMIZATION.push)
+    with pytest.raises(ValueError, match=r"\['\*_wing'\] match no link"):
+        make_sim(spec, 1, randomization=cfg)
 
 
 def test_another_urdf_and_yaml_work_without_code_changes(tmp_path, robot_dict):

@@ -97,12 +97,22 @@ class TerrainConfig:
     spawn_xy_range: float = 5.0  # m, a reset places the root at a uniform x, y offset in +-this
 
     def __post_init__(self) -> None:
+        if self.friction <= 0 or self.height_range < 0 or self.resolution <= 0 or self.bump_size < self.resolution:
+            raise ValueError(
+                "terrain needs friction > 0, height_range >= 0 and bump_size >= resolution > 0, got "
+                f"friction={self.friction} height_range={self.height_range} bump_size={self.bump_size} resolution={self.resolution}"
+            )
         if self.kind not in ("flat", "rough"):
             raise ValueError(f"terrain.kind must be 'flat' or 'rough', got {self.kind!r}")
         if self.kind == "rough" and self.spawn_xy_range + 2.0 > self.size / 2:
             raise ValueError(
                 f"terrain.spawn_xy_range={self.spawn_xy_range} leaves no room on a heightfield of size {self.size} m"
             )
+
+
+def _check_range(value: tuple[float, float], name: str, *, minimum: float) -> None:
+    if len(value) != 2 or not minimum <= value[0] <= value[1]:
+        raise ValueError(f"{name} must be [low, high] with {minimum} <= low <= high, got {list(value)}")
 
 
 @dataclass(frozen=True)
@@ -112,6 +122,9 @@ class FrictionRandomization:
     enabled: bool = True
     range: tuple[float, float] = (0.25, 1.75)
 
+    def __post_init__(self) -> None:
+        _check_range(self.range, "randomization.friction.range", minimum=0.0)
+
 
 @dataclass(frozen=True)
 class MassRandomization:
@@ -120,6 +133,9 @@ class MassRandomization:
     enabled: bool = True
     range: tuple[float, float] = (0.95, 1.05)
     links: tuple[str, ...] = ("pelvis", "torso", "*_hip_*", "*_thigh", "*_shin", "*_foot")
+
+    def __post_init__(self) -> None:
+        _check_range(self.range, "randomization.mass.range", minimum=1e-3)
 
 
 @dataclass(frozen=True)
@@ -134,6 +150,12 @@ class PushRandomization:
     enabled: bool = True
     interval_s: float = 5.0
     max_velocity: float = 0.5
+
+    def __post_init__(self) -> None:
+        if self.interval_s <= 0 or self.max_velocity < 0:
+            raise ValueError(
+                f"randomization.push needs interval_s > 0 and max_velocity >= 0, got {self.interval_s}, {self.max_velocity}"
+            )
 
 
 @dataclass(frozen=True)

@@ -204,6 +204,9 @@ class HumanoidSim:
             self.friction.copy_(torch.as_tensor(per_world, dtype=torch.float32))
         if rc.mass.enabled:
             lo, hi = rc.mass.range
+            unmatched = [p for p in rc.mass.links if not fnmatch.filter(self.body_names, p)]
+            if unmatched:
+                raise ValueError(f"randomization.mass.links {unmatched} match no link; links are {list(self.body_names)}")
             chosen = [i for i, name in enumerate(self.body_names) if any(fnmatch.fnmatchcase(name, p) for p in rc.mass.links)]
             scale = np.ones((n, self.bodies_per_world), dtype=np.float32)
             scale[:, chosen] = self._np_rng.uniform(lo, hi, size=(n, len(chosen)))
