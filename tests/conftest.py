@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import dataclasses
+import os
 
 import pytest
+import torch
 import warp as wp
 import yaml
 
@@ -20,6 +22,11 @@ from humanoid_rl.sim import (
 )
 
 wp.config.log_level = wp.LOG_WARNING
+
+# The suite runs on the CPU Warp device; HUMANOID_RL_TEST_DEVICE=cuda:0 runs it on a GPU instead.
+DEVICE = os.environ.get("HUMANOID_RL_TEST_DEVICE", "cpu")
+if DEVICE != "cpu":
+    torch.set_default_device(DEVICE)
 
 ROBOT_YAML = PROJECT_ROOT / "conf" / "robot" / "humanoid16.yaml"
 
@@ -42,7 +49,7 @@ def spec(robot_dict) -> RobotSpec:
 
 def make_sim(spec: RobotSpec, world_count: int = 4, *, terrain: str = "flat", randomization=NO_RANDOMIZATION, **kw):
     return HumanoidSim(
-        spec, world_count=world_count, device="cpu", terrain=TerrainConfig(kind=terrain), randomization=randomization, **kw
+        spec, world_count=world_count, device=DEVICE, terrain=TerrainConfig(kind=terrain), randomization=randomization, **kw
     )
 
 

@@ -135,7 +135,7 @@ def test_friction_randomization_reaches_the_solver_and_changes_sliding(spec):
         push=NO_RANDOMIZATION.push,
     )  # fmt: skip
     sim = make_sim(spec, 4, randomization=cfg, seed=1)
-    mu = sim.friction.numpy()
+    mu = sim.friction.cpu().numpy()
     assert ((mu >= 0.25) & (mu <= 1.75)).all() and np.ptp(mu) > 0.1
     geom_mu = sim.solver.mjw_model.geom_friction.numpy()[..., 0]  # (worlds, geoms)
     robot_geoms = geom_mu.max(axis=0) != geom_mu.min(axis=0)
@@ -144,7 +144,7 @@ def test_friction_randomization_reaches_the_solver_and_changes_sliding(spec):
     lo_hi = torch.tensor([0.25, 1.75, 0.25, 1.75])
     shapes = np.flatnonzero(sim.model.shape_body.numpy() >= 0)
     mu_shapes = sim.model.shape_material_mu.numpy()
-    mu_shapes[shapes] = lo_hi.numpy()[sim.model.shape_world.numpy()[shapes]]
+    mu_shapes[shapes] = lo_hi.cpu().numpy()[sim.model.shape_world.numpy()[shapes]]
     sim.model.shape_material_mu.assign(mu_shapes)
     sim.solver.notify_model_changed(newton.ModelFlags.SHAPE_PROPERTIES)
     sim.reset(ALL, random_xy=False, root_lin_vel=torch.tensor([[0.0, 1.5, 0.0]]).expand(4, 3))

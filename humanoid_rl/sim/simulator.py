@@ -339,7 +339,7 @@ class HumanoidSim:
         m = mask.to(device=dev, dtype=torch.bool).view(n, 1)
         if joint_pos is None:
             joint_pos = self.default_joint_pos.expand(n, -1)
-        root_pos = (self._spawn_pos if root_pos is None else root_pos).clone()
+        root_pos = (self._spawn_pos if root_pos is None else root_pos).to(dev, copy=True)
         if random_xy and self.terrain_cfg.spawn_xy_range > 0:
             r = self.terrain_cfg.spawn_xy_range
             root_pos[:, :2] += (torch.rand(n, 2, generator=self.generator, device=dev) * 2 - 1) * r
@@ -348,18 +348,18 @@ class HumanoidSim:
         if root_quat is None:
             root_quat = self._identity_quat
         zeros3 = torch.zeros(n, 3, device=dev)
-        q = torch.cat([root_pos, root_quat, joint_pos], dim=-1)
+        q = torch.cat([root_pos.to(dev), root_quat.to(dev), joint_pos.to(dev)], dim=-1)
         qd = torch.cat(
             [
-                root_lin_vel if root_lin_vel is not None else zeros3,
-                root_ang_vel if root_ang_vel is not None else zeros3,
-                joint_vel if joint_vel is not None else torch.zeros(n, self.num_joints, device=dev),
+                root_lin_vel.to(dev) if root_lin_vel is not None else zeros3,
+                root_ang_vel.to(dev) if root_ang_vel is not None else zeros3,
+                joint_vel.to(dev) if joint_vel is not None else torch.zeros(n, self.num_joints, device=dev),
             ],
             dim=-1,
         )
         self._q.copy_(torch.where(m, q, self._q))
         self._qd.copy_(torch.where(m, qd, self._qd))
-        self.joint_targets.copy_(torch.where(m, joint_pos, self.joint_targets))
+        self.joint_targets.copy_(torch.where(m, joint_pos.to(dev), self.joint_targets))
         self._world_mask[:n].copy_(m.view(n))
         with self._warp_after_torch():
             newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0, mask=self._world_mask_wp[:n])
@@ -373,7 +373,7 @@ class HumanoidSim:
 
     def push(self, mask: torch.Tensor, delta_v: torch.Tensor) -> None:
         """Add ``delta_v`` (N, 3) [m/s] to the base velocity of the worlds where ``mask`` is true."""
-        self._qd[:, 0:3].add_(delta_v * mask.view(-1, 1))
+        self._qd[:, 0:3].add_(delta_v.to(self.device) * mask.to(self.device).view(-1, 1))
 
     def _apply_scheduled_pushes(self) -> None:
         cfg = self.rand_cfg.push
