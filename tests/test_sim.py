@@ -189,11 +189,16 @@ def test_rough_ground_heights_and_contact(spec):
     assert h.min() >= -cfg.height_range and h.max() <= cfg.height_range and np.ptp(h) > 1.5 * cfg.height_range
     # neighbouring cells differ by far less than the full range: walkable slopes
     assert np.abs(np.diff(h, axis=1)).max() < 0.5 * cfg.height_range
-    sim = make_sim(spec, 2, terrain="rough")
-    sim.reset(torch.ones(2, dtype=torch.bool))
-    run(sim, 0.5)
+    sim = make_sim(spec, 4, terrain="rough")
+    sim.reset(torch.ones(4, dtype=torch.bool))
+    run(sim, 0.4)
     assert sim.foot_contact.any(dim=-1).all()  # the heightfield is a counterpart of the contact sensor
-    assert (sim.root_pos[:, 2] > 0.5).all()
+    # the sampled ground height is where MuJoCo puts it: a sole in contact rests on it
+    feet = list(sim.foot_ids)
+    sole_centre = sim.body_pos[:, feet] + torch.tensor([0.025, 0.0, -0.05])  # feet barely rotate here
+    gap = sole_centre[..., 2] - sim.ground_height(sole_centre[..., :2])
+    assert gap[sim.foot_contact].abs().max() < 0.02
+    assert sim.ground_height(torch.tensor([[30.0, 0.0]])).item() < -cfg.height_range
 
 
 def test_config_rejects_unknown_keys():

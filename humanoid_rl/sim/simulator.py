@@ -21,7 +21,7 @@ from newton.solvers import SolverMuJoCo
 
 from .config import RandomizationConfig, SimConfig, TerrainConfig
 from .robot import RobotSpec
-from .terrain import add_terrain
+from .terrain import GroundHeight, add_terrain
 
 __all__ = ["HumanoidSim"]
 
@@ -79,6 +79,7 @@ class HumanoidSim:
         SolverMuJoCo.register_custom_attributes(builder)
         builder.replicate(robot_builder, world_count)
         self.ground_shapes = add_terrain(builder, self.terrain_cfg)
+        self.ground_height = GroundHeight(self.terrain_cfg, self.device)
         self.model = builder.finalize(device=self.wp_device)
 
         n = world_count
@@ -245,6 +246,8 @@ class HumanoidSim:
         self.default_joint_pos = torch.tensor(self.robot.default_joint_pos, device=self.device)
         self._spawn_pos = torch.tensor([0.0, 0.0, self.robot.spawn_height], device=self.device).expand(n, 3)
         self._identity_quat = torch.tensor([0.0, 0.0, 0.0, 1.0], device=self.device).expand(n, 4)
+        r = torch.linspace(-0.2, 0.2, 5, device=self.device)  # m: covers both soles around the base
+        self._foot_patch = torch.stack(torch.meshgrid(r, r, indexing="ij"), dim=-1).reshape(1, -1, 2)
         self.joint_lower = torch.tensor(self.robot.joint_lower, device=self.device)
         self.joint_upper = torch.tensor(self.robot.joint_upper, device=self.device)
         self.body_contact = torch.zeros(n, b, dtype=torch.bool, device=self.device)
@@ -332,7 +335,7 @@ class HumanoidSim:
 
         Every argument is a full batch (N, ...); None means the default (default pose, zero
         velocity, base at ``spawn_height`` above the origin, upright, facing +x). ``root_pos`` z is
-        the height above the ground; with ``random_xy`` a uniform x, y offset of
+        the height above the highest ground within 0.2 m; with ``random_xy`` a uniform x, y offset of
         +-``terrain.spawn_xy_range`` is added (paper §4.1.2).
         """
         n, dev = self.world_count, self.device
@@ -344,7 +347,9 @@ class HumanoidSim:
             r = self.terrain_cfg.spawn_xy_range
             root_pos[:, :2] += (torch.rand(n, 2, generator=self.generator, device=dev) * 2 - 1) * r
         if self.terrain_cfg.kind == "rough":
-            root_pos[:, 2] += self.terrain_cfg.height_range  # clear the highest bump
+            # stand on the highest ground within reach of the feet, so no sole starts below it
+            patch = root_pos[:, None, :2] + self._foot_patch
+            root_pos[:, 2] += self.ground_height(patch).amax(dim=1)
         if root_quat is None:
             root_quat = self._identity_quat
         zeros3 = torch.zeros(n, 3, device=dev)

@@ -7,12 +7,13 @@ offset at reset (paper §4.1.2) puts each one on a different patch of it.
 from __future__ import annotations
 
 import numpy as np
+import torch
 
 import newton
 
 from .config import TerrainConfig
 
-__all__ = ["add_terrain", "rough_heights"]
+__all__ = ["GroundHeight", "add_terrain", "rough_heights"]
 
 
 def rough_heights(cfg: TerrainConfig) -> np.ndarray:
@@ -44,3 +45,39 @@ def add_terrain(builder: newton.ModelBuilder, cfg: TerrainConfig) -> list[int]:
     # A plane just below the lowest point catches a robot that walks off the heightfield's edge.
     plane = builder.add_ground_plane(height=-cfg.height_range - 1e-3, cfg=shape_cfg, label="ground")
     return [hfield, plane]
+
+
+class GroundHeight:
+    """Ground height [m] under world-frame x, y points, on the same grid MuJoCo collides with.
+
+    Heightfield element ``[row, col]`` sits at ``x = -size/2 + col * resolution`` and
+    ``y = -size/2 + row * resolution``; between elements the height is bilinear (MuJoCo's
+    triangles differ from that by well under a millimetre on this smooth ground). Off the
+    heightfield, the catch plane's height.
+    """
+
+    def __init__(self, cfg: TerrainConfig, device: torch.device) -> None:
+        self.flat = cfg.kind == "flat"
+        self.half = cfg.size / 2
+        self.outside = -cfg.height_range - 1e-3
+        heights = np.zeros((2, 2)) if self.flat else rough_heights(cfg)
+        self.heights = torch.as_tensor(heights, dtype=torch.float32, device=device)
+        self.cell = cfg.size / (heights.shape[0] - 1)
+
+    def __call__(self, xy: torch.Tensor) -> torch.Tensor:
+        """xy: (..., 2) [m] -> (...,) [m]."""
+        if self.flat:
+            return torch.zeros(xy.shape[:-1], device=xy.device)
+        n = self.heights.shape[0]
+        u = (xy + self.half) / self.cell  # (..., 2): column (x), row (y) in cells
+        inside = ((u >= 0) & (u <= n - 1)).all(-1)
+        u = u.clamp(0, n - 1 - 1e-4)
+        i0 = u.floor().long()
+        w = u - i0
+        c0, r0 = i0[..., 0], i0[..., 1]
+        h = self.heights
+        wx, wy = w[..., 0], w[..., 1]
+        top = h[r0, c0] * (1 - wx) + h[r0, c0 + 1] * wx
+        bottom = h[r0 + 1, c0] * (1 - wx) + h[r0 + 1, c0 + 1] * wx
+        z = top * (1 - wy) + bottom * wy
+        return torch.where(inside, z, torch.full_like(z, self.outside))
