@@ -246,7 +246,7 @@ def test_another_urdf_and_yaml_work_without_code_changes(tmp_path, robot_dict):
     sim = make_sim(variant, 2)
     assert sim.joint_names[0] == "left_shoulder_pitch" and "left_knee_joint" in sim.joint_names
     knee = sim.joint_names.index("left_knee_joint")
-    assert sim.default_joint_pos[knee] == pytest.approx(0.4)
+    assert sim.default_joint_pos[knee].item() == pytest.approx(0.4)
     assert sim.robot.stiffness[knee] == robot_dict["stiffness"]["*_knee"]
     sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
     run(sim, 1.0)
