@@ -26,6 +26,15 @@ def run(sim, seconds: float) -> None:
         sim.step()
 
 
+def ever(sim, flag: str, seconds: float) -> torch.Tensor:
+    """Step for ``seconds``; per world, whether ``sim.<flag>`` was true after any step."""
+    seen = torch.zeros(sim.world_count, dtype=torch.bool, device=sim.device)
+    for _ in range(round(seconds * sim.cfg.policy_hz)):
+        sim.step()
+        seen |= getattr(sim, flag)
+    return seen
+
+
 def test_views_are_zero_copy_and_shaped(flat_sim):
     sim = flat_sim
     n, j, b = 4, 16, sim.bodies_per_world
@@ -57,11 +66,7 @@ def test_stands_for_two_seconds_at_the_default_pose(flat_sim):
 def test_falls_without_gains_and_fallen_becomes_true(spec):
     sim = make_sim(zero_gains(spec), 2)
     sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
-    seen = torch.zeros(2, dtype=torch.bool)
-    for _ in range(round(3.0 * sim.cfg.policy_hz)):
-        sim.step()
-        seen |= sim.fallen
-    assert seen.all()
+    assert ever(sim, "fallen", 3.0).all()
     assert (sim.root_pos[:, 2] < 0.4).all()
 
 
@@ -266,8 +271,4 @@ def test_buffer_overflow_flags_the_world_but_iteration_limits_do_not(spec):
     # Room for the contacts of a standing robot only: a limp robot lying down overflows it.
     sim = make_sim(zero_gains(spec), 2, sim=SimConfig(nconmax=8, njmax=64))
     sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
-    seen = torch.zeros(2, dtype=torch.bool)
-    for _ in range(round(3.0 * sim.cfg.policy_hz)):
-        sim.step()
-        seen |= sim.invalid
-    assert seen.all()
+    assert ever(sim, "invalid", 3.0).all()

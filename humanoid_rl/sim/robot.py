@@ -110,12 +110,10 @@ class RobotSpec:
         if not urdf.is_file():
             raise ValueError(f"{source}: urdf '{data['urdf']}' not found (looked for {urdf})")
         urdf_joints, links = read_urdf_joints(urdf)
-        # Newton imports joints depth-first from the root; the spec keeps the URDF's names and the
-        # simulator checks that its order matches.
+        # File order here; the simulator reorders the spec to Newton's depth-first joint order.
         names = [j.name for j in urdf_joints]
-        for key in ("base_link",):
-            if data[key] not in links:
-                raise ValueError(f"{source}: {key} '{data[key]}' is not a link of {urdf}")
+        if data["base_link"] not in links:
+            raise ValueError(f"{source}: base_link '{data['base_link']}' is not a link of {urdf}")
         for key in ("feet", "end_effectors"):
             bad = [link for link in data[key] if link not in links]
             if bad:

@@ -340,6 +340,8 @@ class HumanoidSim:
         """
         n, dev = self.world_count, self.device
         m = mask.to(device=dev, dtype=torch.bool).view(n, 1)
+        if dev.type == "cpu" and not m.any():
+            return  # nothing to reset; on a GPU this test would cost a host sync, so it runs anyway
         if joint_pos is None:
             joint_pos = self.default_joint_pos.expand(n, -1)
         root_pos = (self._spawn_pos if root_pos is None else root_pos).to(dev, copy=True)
