@@ -1,0 +1,86 @@
+"""Reference clips from the command line.
+
+    python -m humanoid_rl.clips generate --out clips/walk.txt [--speed 0.4 --period 1.0 ...]
+    python -m humanoid_rl.clips stand --out clips/stand.txt
+    python -m humanoid_rl.clips check clips/walk.txt
+    python -m humanoid_rl.clips show clips/walk.txt [--out walk.png]
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from pathlib import Path
+
+import yaml
+
+from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.motion import GaitParams, clip_report, generate_stand, generate_walk, load_clip, save_clip
+from humanoid_rl.sim.robot import RobotSpec
+
+__all__ = ["main"]
+
+
+def _spec(robot: str) -> RobotSpec:
+    path = Path(robot)
+    if not path.suffix:
+        path = PROJECT_ROOT / "conf" / "robot" / f"{robot}.yaml"
+    return RobotSpec.from_dict(yaml.safe_load(path.read_text()), source=str(path))
+
+
+def _print_report(report: dict[str, float]) -> None:
+    width = max(map(len, report))
+    for key, value in report.items():
+        print(f"  {key:<{width}}  {value:10.4f}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="python -m humanoid_rl.clips", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+    sub = p.add_subparsers(dest="command", required=True)
+    gen = sub.add_parser("generate", help="write a walking cycle made by inverse kinematics")
+    gen.add_argument("--out", required=True)
+    gen.add_argument("--robot", default="humanoid16", help="robot yaml name in conf/robot or a path")
+    for f in dataclasses.fields(GaitParams):
+        gen.add_argument(f"--{f.name.replace('_', '-')}", type=float, default=f.default, help=f"default {f.default}")
+    stand = sub.add_parser("stand", help="write a standing clip at the default pose")
+    stand.add_argument("--out", required=True)
+    stand.add_argument("--robot", default="humanoid16")
+    stand.add_argument("--seconds", type=float, default=1.0)
+    check = sub.add_parser("check", help="validate a clip and print its plausibility numbers")
+    check.add_argument("clip")
+    check.add_argument("--robot", default="humanoid16")
+    show = sub.add_parser("show", help="PNG of keyframes (side view) and joint angles over the cycle")
+    show.add_argument("clip")
+    show.add_argument("--out", help="PNG path (default: next to the clip)")
+    show.add_argument("--robot", default="humanoid16")
+    args = p.parse_args(argv)
+
+    spec = _spec(args.robot)
+    if args.command == "generate":
+        params = GaitParams(**{f.name: getattr(args, f.name) for f in dataclasses.fields(GaitParams)})
+        clip = generate_walk(spec, params)
+        report = clip_report(clip, spec)
+        save_clip(clip, args.out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
+        print(f"wrote {args.out} ({clip.num_frames} rows)")
+        _print_report(report)
+    elif args.command == "stand":
+        clip = generate_stand(spec, seconds=args.seconds)
+        save_clip(clip, args.out)
+        print(f"wrote {args.out} ({clip.num_frames} rows)")
+    elif args.command == "check":
+        clip = load_clip(args.clip)
+        print(f"{args.clip}: {clip.num_frames} rows, {clip.fps:g} fps, loop {clip.loop}")
+        _print_report(clip_report(clip, spec))
+    elif args.command == "show":
+        from humanoid_rl.motion.plot import plot_clip
+
+        out = args.out or str(Path(args.clip).with_suffix(".png"))
+        plot_clip(load_clip(args.clip), spec, out)
+        print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,221 @@
+"""A steady walking cycle made from foot and pelvis trajectories and inverse kinematics.
+
+The pelvis moves forward at constant speed with a small vertical bob; each foot is planted flat
+for ``duty`` of the cycle and swings forward one stride in the rest, on a smooth profile that lifts
+its sole by ``clearance``. The leg angles come from Gauss-Newton inverse kinematics on the
+robot's own kinematics (the URDF), solving every frame at once; the arms swing opposite to the
+legs. :func:`clip_report` measures what makes a clip usable: speed, foot slide, sole penetration,
+clearance, joint-limit margins, arm/leg phase and the seam of the loop.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from humanoid_rl.sim.robot import RobotSpec
+
+from .clip import Clip
+from .kinematics import Kinematics, quat_to_matrix
+
+__all__ = ["GaitParams", "clip_report", "generate_stand", "generate_walk", "sole_corners"]
+
+
+@dataclass(frozen=True)
+class GaitParams:
+    speed: float = 0.4  # m/s, forward
+    period: float = 1.0  # s, one full cycle (two steps)
+    clearance: float = 0.06  # m, swing sole lift at mid-swing
+    duty: float = 0.6  # fraction of the cycle each foot is planted (0.5 = no double support)
+    pelvis_height: float = 0.725  # m, mean base height above the ground (knees >= 0.4 rad)
+    bob: float = 0.01  # m, base height oscillation (highest at mid-stance)
+    arm_swing: float = 0.35  # rad, shoulder pitch amplitude
+    elbow: float = 0.35  # rad, mean elbow flexion
+    fps: float = 60.0
+
+    @property
+    def stride(self) -> float:
+        """m: how far the root advances per cycle (each foot moves this far per swing)."""
+        return self.speed * self.period
+
+
+def _smooth(u: np.ndarray) -> np.ndarray:
+    """0 -> 1 with zero velocity at both ends (cycloid)."""
+    return u - np.sin(2 * np.pi * u) / (2 * np.pi)
+
+
+def _foot_track(phase: np.ndarray, swing_start: float, p: GaitParams) -> tuple[np.ndarray, np.ndarray]:
+    """Sole-centre x and height for a foot that lifts off at ``swing_start`` (in cycles).
+
+    Each stance is centred under the base (base x = stride * phase), so a foot lands half a
+    stance ahead of the base and leaves half a stance behind it."""
+    swing = 1.0 - p.duty
+    mid_stance = swing_start + swing + p.duty / 2
+    cycle = np.floor(phase - swing_start)
+    u = phase - swing_start - cycle  # time since this cycle's lift-off, in cycles
+    plant = p.stride * (mid_stance + cycle)  # where the foot stands after this cycle's swing
+    s = np.clip(u / swing, 0.0, 1.0)
+    in_swing = u < swing
+    x = np.where(in_swing, plant - p.stride + p.stride * _smooth(s), plant)
+    z = np.where(in_swing, p.clearance * (1 - np.cos(2 * np.pi * s)) / 2, 0.0)
+    return x, z
+
+
+def sole_corners(kin: Kinematics, link: str) -> np.ndarray:
+    """(4, 3) bottom corners of the link's box collision geometry, in the link frame."""
+    return kin.box_bottom_corners(link)
+
+
+def _solve_leg(kin, root_pos, root_quat, q, dofs, foot_idx, sole_offset, target_pos, iters: int = 30) -> None:
+    """Gauss-Newton on ``q[:, dofs]`` (in place) so the sole centre reaches ``target_pos`` with the
+    sole level and facing +x. Finite-difference Jacobian, all frames at once."""
+
+    def residual(qq):
+        tf = kin.link_transforms(root_pos, root_quat, qq)[:, foot_idx]
+        sole = tf[:, :3, :3] @ sole_offset + tf[:, :3, 3]
+        rot = tf[:, :3, :3]
+        # orientation error: the sole frame's x and y axes should be world x and y
+        return np.concatenate([sole - target_pos, 0.2 * (rot[:, :, 0] - [1, 0, 0]), 0.2 * (rot[:, :, 1] - [0, 1, 0])], 1)
+
+    eps = 1e-5
+    for _ in range(iters):
+        r = residual(q)
+        jac = np.empty((q.shape[0], r.shape[1], len(dofs)))
+        for k, d in enumerate(dofs):
+            dq = q.copy()
+            dq[:, d] += eps
+            jac[:, :, k] = (residual(dq) - r) / eps
+        jt = jac.transpose(0, 2, 1)
+        step = np.linalg.solve(jt @ jac + 1e-6 * np.eye(len(dofs)), jt @ r[..., None])[..., 0]
+        q[:, dofs] -= step
+        if np.abs(step).max() < 1e-9:
+            break
+
+
+def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
+    """One walking cycle (``period * fps + 1`` rows, the last closing the loop)."""
+    p = params
+    kin = Kinematics(spec.urdf, spec.joint_names)
+    frames = int(round(p.period * p.fps))
+    phase = np.arange(frames + 1) / frames  # 0 .. 1 inclusive
+    f = phase.shape[0]
+    left, right = spec.feet
+    root_pos = np.zeros((f, 3))
+    root_pos[:, 0] = p.stride * phase
+    # mid-stances at phase 0.2 (right) and 0.7 (left) with the swing phases below
+    root_pos[:, 2] = p.pelvis_height + p.bob * np.cos(4 * np.pi * (phase - 0.2))
+    root_quat = np.tile([0.0, 0.0, 0.0, 1.0], (f, 1))
+    q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (f, 1))
+
+    # Arms swing opposite to the legs: an arm is furthest back when its own foot is furthest forward.
+    swing_start = {left: 0.0, right: 0.5}
+    for side, foot in (("left", left), ("right", right)):
+        landing = swing_start[foot] + (1 - p.duty)
+        for name, value in (
+            (f"{side}_shoulder_pitch", p.arm_swing * np.cos(2 * np.pi * (phase - landing))),
+            (f"{side}_elbow", p.elbow + 0.15 * np.cos(2 * np.pi * (phase - landing - 0.5))),
+            (f"{side}_shoulder_roll", np.full(f, 0.1 if side == "left" else -0.1)),
+        ):
+            if name in spec.joint_names:
+                q[:, spec.joint_names.index(name)] = value
+
+    tf0 = kin.link_transforms(root_pos[:1], root_quat[:1], q[:1])
+    for foot in (left, right):
+        idx = kin.link_names.index(foot)
+        corners = sole_corners(kin, foot)
+        sole_offset = corners.mean(0)
+        x, z = _foot_track(phase, swing_start[foot], p)
+        # the foot stays at its lateral position under the hip in the default pose
+        y = (tf0[0, idx, :3, :3] @ sole_offset + tf0[0, idx, :3, 3])[1]
+        target = np.stack([x, np.full(f, y), z], 1)
+        _solve_leg(kin, root_pos, root_quat, q, [spec.joint_names.index(n) for n in kin.chain_joints(foot)], idx, sole_offset, target)
+    q[-1] = q[0]  # the closing row repeats the first pose exactly (it already does to solver precision)
+    return Clip(
+        robot=_relative_robot_path(spec),
+        fps=p.fps,
+        loop="wrap",
+        feet=(left, right),
+        joint_names=spec.joint_names,
+        root_pos=root_pos,
+        root_quat=root_quat,
+        joint_pos=q,
+        header={"generator": "humanoid_rl.motion.gait", **{k: f"{v:g}" for k, v in vars(p).items()}},
+    )
+
+
+def generate_stand(spec: RobotSpec, *, seconds: float = 1.0, fps: float = 60.0) -> Clip:
+    """Standing still at the default pose, soles on the ground."""
+    kin = Kinematics(spec.urdf, spec.joint_names)
+    f = int(round(seconds * fps)) + 1
+    q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (f, 1))
+    root_quat = np.tile([0.0, 0.0, 0.0, 1.0], (f, 1))
+    root_pos = np.zeros((f, 3))
+    lowest = min(
+        (kin.link_transforms(root_pos[:1], root_quat[:1], q[:1])[0, kin.link_names.index(foot)] @ np.c_[sole_corners(kin, foot), np.ones(4)].T)[2].min()
+        for foot in spec.feet
+    )
+    root_pos[:, 2] = -lowest
+    return Clip(
+        robot=_relative_robot_path(spec), fps=fps, loop="wrap", feet=tuple(spec.feet), joint_names=spec.joint_names,
+        root_pos=root_pos, root_quat=root_quat, joint_pos=q, header={"generator": "humanoid_rl.motion.gait (stand)"},
+    )  # fmt: skip
+
+
+def _relative_robot_path(spec: RobotSpec) -> str:
+    from humanoid_rl import PROJECT_ROOT
+
+    try:
+        return str(spec.urdf.relative_to(PROJECT_ROOT))
+    except ValueError:
+        return str(spec.urdf)
+
+
+def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
+    """Measured plausibility numbers of a clip (see the module docstring)."""
+    spec = spec.reordered(list(clip.joint_names)) if tuple(spec.joint_names) != clip.joint_names else spec
+    kin = Kinematics(spec.urdf, clip.joint_names)
+    tf = kin.link_transforms(clip.root_pos, clip.root_quat, clip.joint_pos)
+    out: dict[str, float] = {}
+    out["period_s"] = clip.duration
+    displacement = clip.root_pos[-1] - clip.root_pos[0]
+    out["speed_m_s"] = float(np.linalg.norm(displacement[:2]) / clip.duration) if clip.duration > 0 else 0.0
+    lowest_all, slide_all, clear_all = np.inf, 0.0, np.inf
+    for foot in clip.feet:
+        idx = kin.link_names.index(foot)
+        corners = np.c_[sole_corners(kin, foot), np.ones(4)]  # (4, 4)
+        world = np.einsum("fij,cj->fci", tf[:, idx], corners)[..., :3]  # (F, 4, 3)
+        low = world[..., 2].min(1)
+        lowest_all = min(lowest_all, float(low.min()))
+        stance = low < 2e-3  # sole within 2 mm of the ground
+        centre = world.mean(1)
+        both = stance[1:] & stance[:-1]
+        slide = np.linalg.norm(np.diff(centre[:, :2], axis=0), axis=1)[both].sum()
+        out[f"{foot}_stance_slide_mm"] = float(slide * 1e3)
+        slide_all = max(slide_all, float(slide * 1e3))
+        if (~stance).any():
+            clear_all = min(clear_all, float(low[~stance].max()))
+    out["max_stance_slide_mm"] = slide_all
+    out["lowest_sole_point_m"] = lowest_all
+    out["swing_clearance_m"] = 0.0 if clear_all == np.inf else clear_all
+    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
+    margin = np.minimum(clip.joint_pos - lo, hi - clip.joint_pos).min(0)
+    out["min_joint_margin_rad"] = float(margin.min())
+    out["min_joint_margin_pct"] = float((margin / (hi - lo)).min() * 100)
+    corr = []
+    for side in ("left", "right"):
+        a, b = f"{side}_shoulder_pitch", f"{side}_hip_pitch"
+        if a in clip.joint_names and b in clip.joint_names:
+            x, y = clip.joint_pos[:, clip.joint_names.index(a)], clip.joint_pos[:, clip.joint_names.index(b)]
+            if x.std() > 1e-6 and y.std() > 1e-6:
+                corr.append(float(np.corrcoef(x, y)[0, 1]))
+    out["arm_leg_correlation"] = min(corr) if corr else 0.0  # < 0: arm swings back as the leg swings forward
+    if clip.loop == "wrap":
+        # the seam: the velocity into the last row and out of the first should match the rest
+        v = np.diff(clip.joint_pos, axis=0) * clip.fps
+        out["loop_pose_gap_rad"] = float(np.abs(clip.joint_pos[-1] - clip.joint_pos[0]).max())
+        out["loop_velocity_jump_rad_s"] = float(np.abs(v[0] - v[-1]).max())
+        out["max_velocity_step_rad_s"] = float(np.abs(np.diff(v, axis=0)).max())
+        r = quat_to_matrix(clip.root_quat[[0, -1]])
+        out["loop_turn_rad"] = float(np.arccos(np.clip((np.trace(r[0].T @ r[1]) - 1) / 2, -1, 1)))
+    return out

@@ -1,0 +1,180 @@
+"""The reference motion on a torch device, evaluated for N worlds at once.
+
+Everything per frame is precomputed when the clip is loaded: joint angles and velocities, root
+pose and velocities (finite differences, wrapping for looping clips) and every link's position
+from forward kinematics. Evaluation at times ``t`` (N,) interpolates between frames; a looping
+clip repeats with the root advancing one stride per cycle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from .clip import Clip
+from .kinematics import Kinematics, quat_to_matrix
+
+__all__ = ["ReferenceFrame", "ReferenceMotion", "heading_quat", "quat_rotate_inv", "to_heading_frame"]
+
+
+def quat_rotate_inv(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
+    """Rotate ``v`` (..., 3) by the inverse of unit quaternions ``q`` (..., 4) x, y, z, w."""
+    xyz, w = -q[..., :3], q[..., 3:4]
+    t = 2 * torch.linalg.cross(xyz, v, dim=-1)
+    return v + w * t + torch.linalg.cross(xyz, t, dim=-1)
+
+
+def heading_quat(q: torch.Tensor) -> torch.Tensor:
+    """The yaw-only part of ``q`` (..., 4) x, y, z, w: rotation about world z by the facing angle."""
+    x, y, z, w = q.unbind(-1)
+    yaw = torch.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    zeros = torch.zeros_like(yaw)
+    return torch.stack([zeros, zeros, torch.sin(yaw / 2), torch.cos(yaw / 2)], -1)
+
+
+def to_heading_frame(points: torch.Tensor, origin: torch.Tensor, quat: torch.Tensor) -> torch.Tensor:
+    """World points (N, ..., 3) into the local heading frame of a base at ``origin`` (N, 3) with
+    orientation ``quat`` (N, 4): origin at the base, x along its facing direction, z up (§3.2.1)."""
+    h = heading_quat(quat)
+    shape = (h.shape[0],) + (1,) * (points.dim() - 2) + (4,)
+    rel = points - origin.view(origin.shape[0], *([1] * (points.dim() - 2)), 3)
+    return quat_rotate_inv(h.view(shape).expand(*points.shape[:-1], 4), rel)
+
+
+@dataclass
+class ReferenceFrame:
+    """The reference at N times; world frame, quaternions x, y, z, w."""
+
+    phase: torch.Tensor  # (N,) in [0, 1)
+    joint_pos: torch.Tensor  # (N, J) [rad]
+    joint_vel: torch.Tensor  # (N, J) [rad/s]
+    root_pos: torch.Tensor  # (N, 3) [m]
+    root_quat: torch.Tensor  # (N, 4)
+    root_lin_vel: torch.Tensor  # (N, 3) [m/s]
+    root_ang_vel: torch.Tensor  # (N, 3) [rad/s]
+    link_pos: torch.Tensor  # (N, L, 3) [m], links in ``ReferenceMotion.link_names`` order
+
+
+class ReferenceMotion:
+    """A clip ready for batched evaluation. ``joint_names`` / ``link_names`` choose the output
+    order (the simulator's); by default the clip's joints and every URDF link."""
+
+    def __init__(
+        self,
+        clip: Clip,
+        *,
+        device: str | torch.device = "cpu",
+        joint_names: tuple[str, ...] | list[str] | None = None,
+        link_names: tuple[str, ...] | list[str] | None = None,
+    ) -> None:
+        self.clip = clip
+        self.device = torch.device(device)
+        kin = Kinematics(clip.urdf_path, clip.joint_names)
+        self.joint_names = tuple(joint_names or clip.joint_names)
+        missing = [n for n in self.joint_names if n not in clip.joint_names]
+        if missing or len(self.joint_names) != len(clip.joint_names):
+            raise ValueError(f"{clip.source}: clip joints {clip.joint_names} do not match {self.joint_names}")
+        self.link_names = tuple(link_names or kin.link_names)
+        unknown = [n for n in self.link_names if n not in kin.link_names]
+        if unknown:
+            raise ValueError(f"{clip.source}: links {unknown} are not in {clip.urdf_path}")
+        order = [clip.joint_names.index(n) for n in self.joint_names]
+        fps, loop = clip.fps, clip.loop == "wrap"
+        q = clip.joint_pos[:, order]
+        pos, quat = clip.root_pos, clip.root_quat
+        # A wrapping clip's last row closes the cycle: keep rows 0..F-2 and the stride.
+        self.loop = loop
+        self.stride = (pos[-1] - pos[0]) if loop else np.zeros(3)
+        self.period = clip.duration
+        frames = clip.num_frames - 1 if loop else clip.num_frames
+        self.num_frames = frames
+        self.dt = 1.0 / fps
+
+        def diff(x: np.ndarray, closing: np.ndarray | None) -> np.ndarray:
+            """Central differences; across the loop point for a wrapping clip."""
+            return _wrap_gradient(x, closing, self.dt) if loop else np.gradient(x, self.dt, axis=0)
+
+        jv = diff(q[:frames], q[-1] if loop else None)
+        lv = diff(pos[:frames], pos[-1] if loop else None)
+        av = _angular_velocity(quat[: frames + (1 if loop else 0)], self.dt, loop)
+        links = kin.link_positions(pos, quat, clip.joint_pos, self.link_names)  # (F, L, 3)
+        t = lambda a: torch.as_tensor(np.ascontiguousarray(a), dtype=torch.float32, device=self.device)  # noqa: E731
+        self._q, self._qd = t(q[:frames]), t(jv)
+        self._pos, self._quat, self._lin, self._ang = t(pos[:frames]), t(quat[:frames]), t(lv), t(av)
+        self._links = t(links[:frames])
+        self._stride = t(self.stride)
+        # wrap-around neighbours: frame ``frames`` is frame 0 of the next cycle
+        self._next = torch.arange(1, frames + 1, device=self.device) % frames if loop else torch.clamp(
+            torch.arange(1, frames + 1, device=self.device), max=frames - 1
+        )
+
+    def phase(self, t: torch.Tensor) -> torch.Tensor:
+        """(N,) seconds -> (N,) phase in [0, 1) of the cycle."""
+        return torch.remainder(t / self.period, 1.0) if self.loop else torch.clamp(t / self.period, 0.0, 1.0)
+
+    def evaluate(self, t: torch.Tensor) -> ReferenceFrame:
+        """The reference at times ``t`` (N,) [s] since the clip's first row."""
+        t = t.to(self.device, torch.float32)
+        if self.loop:
+            cycles = torch.floor(t / self.period)
+            local = t - cycles * self.period
+        else:
+            cycles = torch.zeros_like(t)
+            local = torch.clamp(t, 0.0, self.period)
+        x = local / self.dt
+        i0 = torch.clamp(torch.floor(x).long(), 0, self.num_frames - 1)
+        i1 = self._next[i0]
+        w = (x - i0).clamp(0.0, 1.0).unsqueeze(-1)
+        # crossing from the last row into the next cycle's first: that one is a stride ahead
+        ahead = (i1 < i0).float().unsqueeze(-1) * self._stride
+        offset = cycles.unsqueeze(-1) * self._stride
+
+        def lerp(a):
+            return a[i0] * (1 - w.view(-1, *([1] * (a.dim() - 1)))) + a[i1] * w.view(-1, *([1] * (a.dim() - 1)))
+
+        q0, q1 = self._quat[i0], self._quat[i1]
+        q1 = torch.where((q0 * q1).sum(-1, keepdim=True) < 0, -q1, q1)
+        quat = torch.nn.functional.normalize(q0 * (1 - w) + q1 * w, dim=-1)
+        pos = self._pos[i0] * (1 - w) + (self._pos[i1] + ahead) * w + offset
+        links = self._links[i0] * (1 - w[..., None]) + (self._links[i1] + ahead[:, None]) * w[..., None]
+        return ReferenceFrame(
+            phase=self.phase(t),
+            joint_pos=lerp(self._q),
+            joint_vel=lerp(self._qd),
+            root_pos=pos,
+            root_quat=quat,
+            root_lin_vel=lerp(self._lin),
+            root_ang_vel=lerp(self._ang),
+            link_pos=links + offset[:, None],
+        )
+
+
+def _wrap_gradient(x: np.ndarray, closing: np.ndarray, dt: float) -> np.ndarray:
+    """Central differences over one cycle of rows ``x`` (F, ...), the row after the last being
+    ``closing`` (the next cycle's first row, displaced by the stride)."""
+    shift = closing - x[0]  # the stride for positions, zero for joint angles
+    nxt = np.concatenate([x[1:], closing[None]], 0)
+    prv = np.concatenate([(x[-1] - shift)[None], x[:-1]], 0)
+    return (nxt - prv) / (2 * dt)
+
+
+def _angular_velocity(quat: np.ndarray, dt: float, loop: bool) -> np.ndarray:
+    """World angular velocity [rad/s] per row from consecutive orientations (central differences)."""
+    r = quat_to_matrix(quat)
+    if loop:
+        nxt = r[1:]  # r[-1] closes the cycle (== r[0])
+        prv = np.concatenate([r[-2:-1], r[:-2]], 0)
+        cur = r[:-1]
+    else:
+        nxt = np.concatenate([r[1:], r[-1:]], 0)
+        prv = np.concatenate([r[:1], r[:-1]], 0)
+        cur = r
+    rel = nxt @ np.swapaxes(prv, -1, -2)  # rotation over two steps, world frame
+    angle = np.arccos(np.clip((np.trace(rel, axis1=-2, axis2=-1) - 1) / 2, -1, 1))
+    axis = np.stack([rel[:, 2, 1] - rel[:, 1, 2], rel[:, 0, 2] - rel[:, 2, 0], rel[:, 1, 0] - rel[:, 0, 1]], -1)
+    sin = np.sin(angle)[:, None]
+    axis = np.where(sin > 1e-9, axis / (2 * np.where(sin > 1e-9, sin, 1.0)), 0.0)
+    steps = 2.0 if loop else np.r_[1.0, np.full(len(cur) - 2, 2.0), 1.0] if len(cur) > 2 else 1.0
+    return axis * (angle[:, None] / (np.asarray(steps).reshape(-1, 1) * dt))
