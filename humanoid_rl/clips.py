@@ -4,6 +4,7 @@
     python -m humanoid_rl.clips stand --out clips/stand.txt
     python -m humanoid_rl.clips check clips/walk.txt
     python -m humanoid_rl.clips show clips/walk.txt [--out walk.png]
+    python -m humanoid_rl.clips import-deepmimic humanoid3d_walk.txt --out clips/dm_walk.txt
 """
 
 from __future__ import annotations
@@ -55,6 +56,12 @@ def main(argv: list[str] | None = None) -> int:
     show.add_argument("clip")
     show.add_argument("--out", help="PNG path (default: next to the clip)")
     show.add_argument("--robot", default="humanoid16")
+    imp = sub.add_parser("import-deepmimic", help="retarget a DeepMimic humanoid3d motion onto the robot")
+    imp.add_argument("motion", help="DeepMimic JSON motion file (Loop, Frames)")
+    imp.add_argument("--out", required=True)
+    imp.add_argument("--robot", default="humanoid16")
+    imp.add_argument("--fps", type=float, default=60.0)
+    imp.add_argument("--scale", type=float, default=None, help="horizontal length scale (default: leg-length ratio)")
     args = p.parse_args(argv)
 
     spec = _spec(args.robot)
@@ -73,6 +80,14 @@ def main(argv: list[str] | None = None) -> int:
         clip = load_clip(args.clip)
         print(f"{args.clip}: {clip.num_frames} rows, {clip.fps:g} fps, loop {clip.loop}")
         _print_report(clip_report(clip, spec))
+    elif args.command == "import-deepmimic":
+        from humanoid_rl.motion.deepmimic import import_deepmimic
+
+        clip, info = import_deepmimic(args.motion, spec, fps=args.fps, scale=args.scale)
+        report = clip_report(clip, spec)
+        save_clip(clip, args.out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
+        print(f"wrote {args.out} ({clip.num_frames} rows; {info['clamped']} angles clamped to the joint limits)")
+        _print_report(report)
     elif args.command == "show":
         from humanoid_rl.motion.plot import plot_clip
 

@@ -1,0 +1,181 @@
+"""Import DeepMimic humanoid3d motions (JSON with ``Loop`` and ``Frames``) onto this robot.
+
+A humanoid3d frame is ``[dt, root position (3), root quaternion w x y z (4), chest (4), neck (4),
+right hip (4), right knee (1), right ankle (4), right shoulder (4), right elbow (1), left hip (4),
+left knee (1), left ankle (4), left shoulder (4), left elbow (1)]``; DeepMimic is y-up with the
+character facing +x, so its z axis points to the character's right.
+
+The retargeting, in order:
+
+1. Frames: ours = C dm with C = [[1,0,0],[0,0,-1],[0,1,0]] (x stays forward, y up becomes z up,
+   z right becomes -y). Rotations are conjugated, R = C R_dm C^T.
+2. Joints (each rotation is relative to its parent, as in DeepMimic):
+   hip -> R = Rz(yaw) Rx(roll) Ry(pitch), our hip chain's order; knee and elbow (DeepMimic
+   revolute joints about its z) -> the angle about our joint's axis, ``angle * (C z) . axis``
+   (knee = -dm, elbow = +dm); ankle -> the pitch of R = Ry(pitch) Rx(.) Rz(.) (our ankle has no
+   roll or yaw); shoulder -> R = Ry(pitch) Rx(roll) Rz(.) (the twist is dropped). Chest and neck
+   are dropped: our torso is one rigid body. Angles are clamped to the joint limits and the number
+   of clamped values is reported.
+3. Lengths: horizontal root motion is scaled by ``scale`` (by default our hip-pitch-to-ankle
+   length, the third joint of the leg chain down to the foot, over humanoid3d's 0.831 m); the
+   root height is then set per frame so that the lowest
+   sole corner touches the ground.
+4. Time: resampled by linear interpolation (slerp for the root) from the file's ``dt`` to ``fps``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from humanoid_rl.sim.robot import RobotSpec
+
+from .clip import Clip, ClipError
+from .kinematics import Kinematics, quat_from_matrix, quat_to_matrix
+
+__all__ = ["DEEPMIMIC_LEG_LENGTH", "import_deepmimic", "joint_matrices", "C"]
+
+C = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])  # DeepMimic y-up -> ours z-up
+DEEPMIMIC_LEG_LENGTH = 0.831  # m, humanoid3d hip -> knee (0.4215) + knee -> ankle (0.4099)
+FRAME_SIZE = 44
+# (name, offset, size) of a humanoid3d frame after dt
+LAYOUT = (
+    ("root_pos", 1, 3), ("root_quat", 4, 4), ("chest", 8, 4), ("neck", 12, 4),
+    ("right_hip", 16, 4), ("right_knee", 20, 1), ("right_ankle", 21, 4), ("right_shoulder", 25, 4),
+    ("right_elbow", 29, 1), ("left_hip", 30, 4), ("left_knee", 34, 1), ("left_ankle", 35, 4),
+    ("left_shoulder", 39, 4), ("left_elbow", 43, 1),
+)  # fmt: skip
+
+
+def _wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
+    q = q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return quat_to_matrix(q[..., [1, 2, 3, 0]])
+
+
+def _zxy(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """R = Rz(a) Rx(b) Ry(c) -> (a, b, c)."""
+    b = np.arcsin(np.clip(r[..., 2, 1], -1, 1))
+    return np.arctan2(-r[..., 0, 1], r[..., 1, 1]), b, np.arctan2(-r[..., 2, 0], r[..., 2, 2])
+
+
+def _yxz(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """R = Ry(a) Rx(b) Rz(c) -> (a, b, c)."""
+    b = np.arcsin(np.clip(-r[..., 1, 2], -1, 1))
+    return np.arctan2(r[..., 0, 2], r[..., 2, 2]), b, np.arctan2(r[..., 1, 0], r[..., 1, 1])
+
+
+def joint_matrices(frames: np.ndarray) -> dict[str, np.ndarray]:
+    """The humanoid3d fields of ``frames`` (F, 44), rotations as matrices in our z-up frame."""
+    out = {}
+    for name, off, size in LAYOUT:
+        v = frames[:, off : off + size]
+        if name == "root_pos":
+            out[name] = v @ C.T
+        elif size == 4:
+            out[name] = C @ _wxyz_to_matrix(v) @ C.T
+        else:
+            out[name] = v[:, 0]
+    return out
+
+
+def import_deepmimic(
+    path: str | Path, spec: RobotSpec, *, fps: float = 60.0, scale: float | None = None
+) -> tuple[Clip, dict[str, int]]:
+    """Read a humanoid3d motion file and retarget it onto ``spec``'s robot (module docstring).
+
+    Returns the clip and ``{"clamped": number of angles clamped to the joint limits}``."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError) as e:
+        raise ClipError(f"{path}: not a DeepMimic motion file (JSON with 'Loop' and 'Frames'): {e}") from e
+    if not isinstance(data, dict) or "Frames" not in data:
+        raise ClipError(f"{path}: missing 'Frames'")
+    frames = np.asarray(data["Frames"], dtype=np.float64)
+    if frames.ndim != 2 or frames.shape[1] != FRAME_SIZE or len(frames) < 2:
+        raise ClipError(f"{path}: expected at least 2 frames of {FRAME_SIZE} numbers (humanoid3d), got {frames.shape}")
+    if not np.isfinite(frames).all():
+        raise ClipError(f"{path}: frame {int(np.argwhere(~np.isfinite(frames))[0, 0])} has a non-finite value")
+    loop = {"wrap": "wrap", "none": "none"}.get(str(data.get("Loop", "none")).lower(), "none")
+    kin = Kinematics(spec.urdf, spec.joint_names)
+
+    # 4. time: resample from the file's frame durations to ``fps``
+    times = np.concatenate([[0.0], np.cumsum(frames[:-1, 0])])
+    t = np.arange(0.0, times[-1] + 1e-9, 1.0 / fps)
+    if loop == "wrap" and abs(t[-1] - times[-1]) > 1e-9:
+        t = np.linspace(0.0, times[-1], int(round(times[-1] * fps)) + 1)
+    m = joint_matrices(frames)
+    idx = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
+    w = ((t - times[idx]) / np.maximum(times[idx + 1] - times[idx], 1e-12))[:, None]
+
+    def resample_rot(r: np.ndarray) -> np.ndarray:
+        q0, q1 = quat_from_matrix(r[idx]), quat_from_matrix(r[idx + 1])
+        q1 = np.where((q0 * q1).sum(-1, keepdims=True) < 0, -q1, q1)
+        q = q0 * (1 - w) + q1 * w
+        return quat_to_matrix(q / np.linalg.norm(q, axis=-1, keepdims=True))
+
+    def resample(v: np.ndarray) -> np.ndarray:
+        return v[idx] * (1 - w.reshape((-1,) + (1,) * (v.ndim - 1))) + v[idx + 1] * w.reshape((-1,) + (1,) * (v.ndim - 1))
+
+    # 2. joints
+    q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(t), 1))
+    axes = {j.name: j.axis for j in kin.robot.joints if j.name in spec.joint_names}
+
+    def put(name: str, values: np.ndarray) -> None:
+        if name in spec.joint_names:
+            q[:, spec.joint_names.index(name)] = values
+
+    dm_z = C @ np.array([0.0, 0.0, 1.0])
+    for side in ("left", "right"):
+        yaw, roll, pitch = _zxy(resample_rot(m[f"{side}_hip"]))
+        put(f"{side}_hip_yaw", yaw)
+        put(f"{side}_hip_roll", roll)
+        put(f"{side}_hip_pitch", pitch)
+        for dm, ours in (("knee", "knee"), ("elbow", "elbow")):
+            name = f"{side}_{ours}"
+            if name in axes:
+                put(name, resample(m[f"{side}_{dm}"]) * float(dm_z @ (np.asarray(axes[name]) / np.linalg.norm(axes[name]))))
+        put(f"{side}_ankle_pitch", _yxz(resample_rot(m[f"{side}_ankle"]))[0])
+        s_pitch, s_roll, _ = _yxz(resample_rot(m[f"{side}_shoulder"]))
+        put(f"{side}_shoulder_pitch", s_pitch)
+        put(f"{side}_shoulder_roll", s_roll)
+    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
+    clamped = int(((q < lo) | (q > hi)).sum())
+    q = np.clip(q, lo, hi)
+
+    # 3. lengths: scale the horizontal root path, then put the lowest sole corner on the ground
+    if scale is None:
+        names = kin.chain_joints(spec.feet[0])
+        tf0 = kin.link_transforms(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]), np.zeros((1, spec.num_joints)))
+        hip_child = next(j.child for j in kin.robot.joints if j.name == names[min(2, len(names) - 1)])
+        leg = abs(tf0[0, kin.link_names.index(hip_child), 2, 3] - tf0[0, kin.link_names.index(spec.feet[0]), 2, 3])
+        scale = leg / DEEPMIMIC_LEG_LENGTH
+    root_rot = resample_rot(m["root_quat"])
+    root_quat = quat_from_matrix(root_rot)
+    root_pos = resample(m["root_pos"]) * scale
+    root_pos[:, 2] = 0.0
+    tf = kin.link_transforms(root_pos, root_quat, q)
+    lowest = np.full(len(t), np.inf)
+    for foot in spec.feet:
+        corners = np.c_[kin.box_bottom_corners(foot), np.ones(4)]
+        z = np.einsum("fij,cj->fci", tf[:, kin.link_names.index(foot)], corners)[..., 2]
+        lowest = np.minimum(lowest, z.min(1))
+    root_pos[:, 2] = -lowest
+    if loop == "wrap":
+        q[-1] = q[0]  # DeepMimic's closing frame repeats the first pose; make it exact
+        root_quat[-1] = root_quat[0]
+    robot = spec.urdf
+    try:
+        from humanoid_rl import PROJECT_ROOT
+
+        robot = robot.relative_to(PROJECT_ROOT)
+    except ValueError:
+        pass
+    clip = Clip(
+        robot=str(robot), fps=fps, loop=loop, feet=tuple(spec.feet), joint_names=spec.joint_names,
+        root_pos=root_pos, root_quat=root_quat, joint_pos=q,
+        header={"source": f"DeepMimic {path.name}", "retarget_scale": f"{scale:.4f}"}, source=str(path),
+    )  # fmt: skip
+    return clip, {"clamped": clamped}
