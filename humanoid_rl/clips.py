@@ -17,7 +17,15 @@ from pathlib import Path
 import yaml
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.motion import GaitParams, clip_report, generate_stand, generate_walk, load_clip, save_clip
+from humanoid_rl.motion import (
+    GaitParams,
+    clip_report,
+    generate_stand,
+    generate_walk,
+    load_clip,
+    plausibility_problems,
+    save_clip,
+)
 from humanoid_rl.sim.robot import RobotSpec
 
 __all__ = ["main"]
@@ -49,8 +57,9 @@ def main(argv: list[str] | None = None) -> int:
     stand.add_argument("--out", required=True)
     stand.add_argument("--robot", default="humanoid16")
     stand.add_argument("--seconds", type=float, default=1.0)
-    check = sub.add_parser("check", help="validate a clip and print its plausibility numbers")
+    check = sub.add_parser("check", help="validate a clip and print its plausibility numbers (exit 1 if implausible)")
     check.add_argument("clip")
+    check.add_argument("--standing", action="store_true", help="skip the checks only a walk must pass")
     check.add_argument("--robot", default="humanoid16")
     show = sub.add_parser("show", help="PNG of keyframes (side view) and joint angles over the cycle")
     show.add_argument("clip")
@@ -72,6 +81,8 @@ def main(argv: list[str] | None = None) -> int:
         save_clip(clip, args.out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
         print(f"wrote {args.out} ({clip.num_frames} rows)")
         _print_report(report)
+        for problem in plausibility_problems(report):
+            print(f"  implausible: {problem}")
     elif args.command == "stand":
         clip = generate_stand(spec, seconds=args.seconds)
         save_clip(clip, args.out)
@@ -79,7 +90,13 @@ def main(argv: list[str] | None = None) -> int:
     elif args.command == "check":
         clip = load_clip(args.clip)
         print(f"{args.clip}: {clip.num_frames} rows, {clip.fps:g} fps, loop {clip.loop}")
-        _print_report(clip_report(clip, spec))
+        report = clip_report(clip, spec)
+        _print_report(report)
+        problems = plausibility_problems(report, walking=not args.standing)
+        for problem in problems:
+            print(f"  implausible: {problem}")
+        print("  plausible" if not problems else f"  {len(problems)} problem(s)")
+        return 1 if problems else 0
     elif args.command == "import-deepmimic":
         from humanoid_rl.motion.deepmimic import import_deepmimic
 

@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from humanoid_rl.motion import ClipError, Kinematics, clip_report, load_clip
+from humanoid_rl.motion import ClipError, Kinematics, clip_report, load_clip, plausibility_problems
 from humanoid_rl.motion.deepmimic import C, FRAME_SIZE, import_deepmimic
 from humanoid_rl.motion.kinematics import axis_angle_matrix, quat_from_matrix, quat_to_matrix
 
@@ -95,6 +95,7 @@ def test_a_walk_survives_the_round_trip_through_deepmimic_and_stays_plausible(tm
     assert np.abs(clip.root_pos[:, :2] - walk.root_pos[:, :2]).max() < 1e-4
     r = clip_report(clip, spec)
     assert r["lowest_sole_point_m"] >= -1e-6 and r["max_stance_slide_mm"] < 30 and r["min_joint_margin_rad"] >= 0.0
+    assert plausibility_problems(r) == []
     out = tmp_path / "imported.txt"
     from humanoid_rl.clips import main
 

@@ -9,7 +9,16 @@ import pytest
 import torch
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.motion import ClipError, Kinematics, clip_report, generate_stand, generate_walk, load_clip, save_clip
+from humanoid_rl.motion import (
+    ClipError,
+    Kinematics,
+    clip_report,
+    generate_stand,
+    generate_walk,
+    load_clip,
+    plausibility_problems,
+    save_clip,
+)
 from humanoid_rl.motion.reference import ReferenceMotion, heading_quat, to_heading_frame
 
 from conftest import make_sim
@@ -47,8 +56,8 @@ def test_committed_clips_are_the_generators_output(spec, walk):
 
 def test_walk_is_plausible_for_this_robot(walk, spec):
     r = clip_report(walk, spec)
-    assert 0.3 <= r["speed_m_s"] <= 0.6
-    assert 0.8 <= r["period_s"] <= 1.2
+    assert plausibility_problems(r) == []
+    assert 0.3 <= r["speed_m_s"] <= 0.6 and 0.8 <= r["period_s"] <= 1.2
     assert r["max_stance_slide_mm"] < 30.0
     assert r["lowest_sole_point_m"] >= -1e-4  # no part of a sole below the ground
     assert r["swing_clearance_m"] >= 0.03
@@ -56,6 +65,20 @@ def test_walk_is_plausible_for_this_robot(walk, spec):
     assert r["arm_leg_correlation"] < -0.5  # arms swing opposite to the legs
     assert r["loop_pose_gap_rad"] < 1e-3 and r["loop_turn_rad"] < 1e-6
     assert r["loop_velocity_jump_rad_s"] <= r["max_velocity_step_rad_s"]  # the seam is no rougher than the rest
+
+
+def test_implausible_clips_are_reported(spec, tmp_path):
+    from humanoid_rl.clips import main
+    from humanoid_rl.motion import GaitParams
+
+    # a walk without swing-foot lift that sinks its soles 2 cm into the ground
+    flat_swing = generate_walk(spec, GaitParams(clearance=0.0))
+    flat_swing.root_pos[:, 2] -= 0.02
+    problems = plausibility_problems(clip_report(flat_swing, spec))
+    assert any("below the ground" in p for p in problems) and any("clearance" in p for p in problems)
+    save_clip(flat_swing, tmp_path / "sunk.txt")
+    assert main(["check", str(tmp_path / "sunk.txt")]) == 1
+    assert main(["check", str(WALK)]) == 0
 
 
 def test_stand_clip_keeps_soles_on_the_ground(spec):

@@ -19,7 +19,7 @@ from humanoid_rl.sim.robot import RobotSpec
 from .clip import Clip
 from .kinematics import Kinematics, quat_to_matrix
 
-__all__ = ["GaitParams", "clip_report", "generate_stand", "generate_walk", "sole_corners"]
+__all__ = ["GaitParams", "clip_report", "generate_stand", "generate_walk", "plausibility_problems", "sole_corners"]
 
 
 @dataclass(frozen=True)
@@ -219,3 +219,32 @@ def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
         r = quat_to_matrix(clip.root_quat[[0, -1]])
         out["loop_turn_rad"] = float(np.arccos(np.clip((np.trace(r[0].T @ r[1]) - 1) / 2, -1, 1)))
     return out
+
+
+def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> list[str]:
+    """What a clip's report fails of the checks a usable walk must pass (empty when it passes).
+
+    ``walking=False`` skips the checks that only a walk has to meet (speed, period, clearance,
+    arm swing), for a standing clip."""
+    problems = []
+
+    def need(ok: bool, text: str) -> None:
+        if not ok:
+            problems.append(text)
+
+    need(report["max_stance_slide_mm"] < 30.0, f"a stance foot slides {report['max_stance_slide_mm']:.1f} mm per cycle (< 30)")
+    need(report["lowest_sole_point_m"] >= -1e-4, f"a sole goes {-report['lowest_sole_point_m'] * 1e3:.1f} mm below the ground")
+    need(report["min_joint_margin_rad"] >= 0.0, "a joint is outside its limits")
+    if "loop_pose_gap_rad" in report:
+        need(report["loop_pose_gap_rad"] < 1e-3, f"the loop does not close ({report['loop_pose_gap_rad']:.4f} rad)")
+    if walking:
+        need(0.3 <= report["speed_m_s"] <= 0.6, f"speed {report['speed_m_s']:.2f} m/s (0.3 - 0.6)")
+        need(0.8 <= report["period_s"] <= 1.2, f"period {report['period_s']:.2f} s (0.8 - 1.2)")
+        need(report["swing_clearance_m"] >= 0.03, f"swing clearance {report['swing_clearance_m'] * 100:.1f} cm (>= 3)")
+        need(report["arm_leg_correlation"] < -0.5, "the arms do not swing opposite to the legs")
+        if "loop_velocity_jump_rad_s" in report:
+            need(
+                report["loop_velocity_jump_rad_s"] <= report["max_velocity_step_rad_s"],
+                "the velocity jumps at the loop point more than anywhere else",
+            )
+    return problems
