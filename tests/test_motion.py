@@ -117,6 +117,8 @@ def test_interpolation_is_continuous_across_the_loop(walk):
     g = ref.evaluate(torch.tensor([0.3, 0.3 + 2 * walk.duration]))
     assert torch.allclose(g.root_pos[1] - g.root_pos[0], torch.as_tensor(2 * stride, dtype=torch.float32), atol=1e-5)
     assert g.phase[0].item() == pytest.approx(g.phase[1].item(), abs=1e-5)
+    h = ref.at_phase(torch.tensor([0.3 / walk.duration]), cycle=2)
+    assert torch.allclose(h.root_pos, g.root_pos[1:], atol=1e-5) and torch.allclose(h.joint_pos, g.joint_pos[1:], atol=1e-5)
 
 
 def test_velocities_are_derivatives_of_the_positions(walk):

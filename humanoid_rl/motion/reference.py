@@ -114,6 +114,10 @@ class ReferenceMotion:
         """(N,) seconds -> (N,) phase in [0, 1) of the cycle."""
         return torch.remainder(t / self.period, 1.0) if self.loop else torch.clamp(t / self.period, 0.0, 1.0)
 
+    def at_phase(self, phase: torch.Tensor, cycle: torch.Tensor | int = 0) -> ReferenceFrame:
+        """The reference at ``phase`` (N,) in [0, 1) of cycle ``cycle`` (the root ``cycle`` strides on)."""
+        return self.evaluate((phase + cycle) * self.period)
+
     def evaluate(self, t: torch.Tensor) -> ReferenceFrame:
         """The reference at times ``t`` (N,) [s] since the clip's first row."""
         t = t.to(self.device, torch.float32)
