@@ -16,11 +16,19 @@ import numpy as np
 
 from humanoid_rl import PROJECT_ROOT
 
-__all__ = ["Clip", "ClipError", "load_clip", "save_clip"]
+__all__ = ["Clip", "ClipError", "load_clip", "robot_path", "save_clip"]
 
 ROOT_COLUMNS = ("root_x", "root_y", "root_z", "root_qw", "root_qx", "root_qy", "root_qz")
 REQUIRED = ("robot", "fps", "loop", "feet", "columns")
 LOOP_TOLERANCE = 1e-3  # rad: a wrapping clip's last row must repeat the first row's angles
+
+
+def robot_path(urdf: Path) -> str:
+    """How a clip header names a URDF: relative to the project root when it lies inside it."""
+    try:
+        return str(Path(urdf).resolve().relative_to(PROJECT_ROOT))
+    except ValueError:
+        return str(urdf)
 
 
 class ClipError(ValueError):

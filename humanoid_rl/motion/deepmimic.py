@@ -32,7 +32,8 @@ import numpy as np
 
 from humanoid_rl.sim.robot import RobotSpec
 
-from .clip import Clip, ClipError
+from .clip import Clip, ClipError, robot_path
+from .gait import sole_corners_world
 from .kinematics import Kinematics, quat_from_matrix, quat_to_matrix
 
 __all__ = ["DEEPMIMIC_LEG_LENGTH", "import_deepmimic", "joint_matrices", "C"]
@@ -156,25 +157,13 @@ def import_deepmimic(
     root_quat = quat_from_matrix(root_rot)
     root_pos = resample(m["root_pos"]) * scale
     root_pos[:, 2] = 0.0
-    tf = kin.link_transforms(root_pos, root_quat, q)
-    lowest = np.full(len(t), np.inf)
-    for foot in spec.feet:
-        corners = np.c_[kin.box_bottom_corners(foot), np.ones(4)]
-        z = np.einsum("fij,cj->fci", tf[:, kin.link_names.index(foot)], corners)[..., 2]
-        lowest = np.minimum(lowest, z.min(1))
+    lowest = sole_corners_world(kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
     root_pos[:, 2] = -lowest
     if loop == "wrap":
         q[-1] = q[0]  # DeepMimic's closing frame repeats the first pose; make it exact
         root_quat[-1] = root_quat[0]
-    robot = spec.urdf
-    try:
-        from humanoid_rl import PROJECT_ROOT
-
-        robot = robot.relative_to(PROJECT_ROOT)
-    except ValueError:
-        pass
     clip = Clip(
-        robot=str(robot), fps=fps, loop=loop, feet=tuple(spec.feet), joint_names=spec.joint_names,
+        robot=robot_path(spec.urdf), fps=fps, loop=loop, feet=tuple(spec.feet), joint_names=spec.joint_names,
         root_pos=root_pos, root_quat=root_quat, joint_pos=q,
         header={"source": f"DeepMimic {path.name}", "retarget_scale": f"{scale:.4f}"}, source=str(path),
     )  # fmt: skip

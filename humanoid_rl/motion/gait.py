@@ -16,7 +16,7 @@ import numpy as np
 
 from humanoid_rl.sim.robot import RobotSpec
 
-from .clip import Clip
+from .clip import Clip, robot_path
 from .kinematics import Kinematics, quat_to_matrix
 
 __all__ = ["GaitParams", "clip_report", "generate_stand", "generate_walk", "plausibility_problems", "sole_corners"]
@@ -67,6 +67,16 @@ def sole_corners(kin: Kinematics, link: str) -> np.ndarray:
     return kin.box_bottom_corners(link)
 
 
+def sole_corners_world(kin: Kinematics, feet, root_pos, root_quat, joint_pos) -> np.ndarray:
+    """(F, len(feet), 4, 3) world positions of each foot's sole corners."""
+    tf = kin.link_transforms(root_pos, root_quat, joint_pos)
+    out = [
+        np.einsum("fij,cj->fci", tf[:, kin.link_names.index(foot)], np.c_[kin.box_bottom_corners(foot), np.ones(4)])[..., :3]
+        for foot in feet
+    ]
+    return np.stack(out, 1)
+
+
 def _solve_leg(kin, root_pos, root_quat, q, dofs, foot_idx, sole_offset, target_pos, iters: int = 30) -> None:
     """Gauss-Newton on ``q[:, dofs]`` (in place) so the sole centre reaches ``target_pos`` with the
     sole level and facing +x. Finite-difference Jacobian, all frames at once."""
@@ -103,8 +113,8 @@ def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
     left, right = spec.feet
     root_pos = np.zeros((f, 3))
     root_pos[:, 0] = p.stride * phase
-    # mid-stances at phase 0.2 (right) and 0.7 (left) with the swing phases below
-    root_pos[:, 2] = p.pelvis_height + p.bob * np.cos(4 * np.pi * (phase - 0.2))
+    # highest at each mid-stance: the left foot's is at 1 - duty / 2, the right's half a cycle later
+    root_pos[:, 2] = p.pelvis_height + p.bob * np.cos(4 * np.pi * (phase - (1 - p.duty / 2)))
     root_quat = np.tile([0.0, 0.0, 0.0, 1.0], (f, 1))
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (f, 1))
 
@@ -132,7 +142,7 @@ def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
         _solve_leg(kin, root_pos, root_quat, q, [spec.joint_names.index(n) for n in kin.chain_joints(foot)], idx, sole_offset, target)
     q[-1] = q[0]  # the closing row repeats the first pose exactly (it already does to solver precision)
     return Clip(
-        robot=_relative_robot_path(spec),
+        robot=robot_path(spec.urdf),
         fps=p.fps,
         loop="wrap",
         feet=(left, right),
@@ -151,40 +161,26 @@ def generate_stand(spec: RobotSpec, *, seconds: float = 1.0, fps: float = 60.0) 
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (f, 1))
     root_quat = np.tile([0.0, 0.0, 0.0, 1.0], (f, 1))
     root_pos = np.zeros((f, 3))
-    lowest = min(
-        (kin.link_transforms(root_pos[:1], root_quat[:1], q[:1])[0, kin.link_names.index(foot)] @ np.c_[sole_corners(kin, foot), np.ones(4)].T)[2].min()
-        for foot in spec.feet
-    )
+    lowest = sole_corners_world(kin, spec.feet, root_pos[:1], root_quat[:1], q[:1])[..., 2].min()
     root_pos[:, 2] = -lowest
     return Clip(
-        robot=_relative_robot_path(spec), fps=fps, loop="wrap", feet=tuple(spec.feet), joint_names=spec.joint_names,
+        robot=robot_path(spec.urdf), fps=fps, loop="wrap", feet=tuple(spec.feet), joint_names=spec.joint_names,
         root_pos=root_pos, root_quat=root_quat, joint_pos=q, header={"generator": "humanoid_rl.motion.gait (stand)"},
     )  # fmt: skip
-
-
-def _relative_robot_path(spec: RobotSpec) -> str:
-    from humanoid_rl import PROJECT_ROOT
-
-    try:
-        return str(spec.urdf.relative_to(PROJECT_ROOT))
-    except ValueError:
-        return str(spec.urdf)
 
 
 def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
     """Measured plausibility numbers of a clip (see the module docstring)."""
     spec = spec.reordered(list(clip.joint_names)) if tuple(spec.joint_names) != clip.joint_names else spec
     kin = Kinematics(spec.urdf, clip.joint_names)
-    tf = kin.link_transforms(clip.root_pos, clip.root_quat, clip.joint_pos)
+    corners = sole_corners_world(kin, clip.feet, clip.root_pos, clip.root_quat, clip.joint_pos)  # (F, 2, 4, 3)
     out: dict[str, float] = {}
     out["period_s"] = clip.duration
     displacement = clip.root_pos[-1] - clip.root_pos[0]
     out["speed_m_s"] = float(np.linalg.norm(displacement[:2]) / clip.duration) if clip.duration > 0 else 0.0
     lowest_all, slide_all, clear_all = np.inf, 0.0, np.inf
-    for foot in clip.feet:
-        idx = kin.link_names.index(foot)
-        corners = np.c_[sole_corners(kin, foot), np.ones(4)]  # (4, 4)
-        world = np.einsum("fij,cj->fci", tf[:, idx], corners)[..., :3]  # (F, 4, 3)
+    for k, foot in enumerate(clip.feet):
+        world = corners[:, k]  # (F, 4, 3)
         low = world[..., 2].min(1)
         lowest_all = min(lowest_all, float(low.min()))
         stance = low < 2e-3  # sole within 2 mm of the ground
