@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.sim.robot import read_urdf_joints
 
 __all__ = ["Clip", "ClipError", "load_clip", "robot_path", "save_clip"]
 
@@ -127,8 +128,6 @@ def load_clip(
         raise ClipError(f"{name}: needs at least two frames, found {len(rows)}")
 
     if urdf_joints is None or joint_limits is None:
-        from humanoid_rl.sim.robot import read_urdf_joints
-
         urdf = Path(header["robot"])
         urdf = urdf if urdf.is_absolute() else PROJECT_ROOT / urdf
         if not urdf.is_file():
