@@ -16,7 +16,53 @@ import torch
 from .clip import Clip
 from .kinematics import Kinematics, quat_to_matrix
 
-__all__ = ["ReferenceFrame", "ReferenceMotion", "heading_quat", "quat_rotate_inv", "to_heading_frame"]
+__all__ = [
+    "ReferenceFrame",
+    "ReferenceMotion",
+    "heading_quat",
+    "quat_mul",
+    "quat_rotate",
+    "quat_rotate_inv",
+    "quat_to_rot6d",
+    "to_heading_frame",
+    "yaw_quat",
+]
+
+
+def quat_mul(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """Hamilton product of (..., 4) x, y, z, w quaternions."""
+    ax, ay, az, aw = a.unbind(-1)
+    bx, by, bz, bw = b.unbind(-1)
+    return torch.stack(
+        [
+            aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz,
+        ],
+        -1,
+    )
+
+
+def quat_rotate(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
+    """Rotate ``v`` (..., 3) by unit quaternions ``q`` (..., 4) x, y, z, w."""
+    xyz, w = q[..., :3], q[..., 3:4]
+    t = 2 * torch.linalg.cross(xyz, v, dim=-1)
+    return v + w * t + torch.linalg.cross(xyz, t, dim=-1)
+
+
+def quat_to_rot6d(q: torch.Tensor) -> torch.Tensor:
+    """(..., 4) -> (..., 6): the first two columns of the rotation matrix (a continuous encoding)."""
+    x, y, z, w = q.unbind(-1)
+    c0 = torch.stack([1 - 2 * (y * y + z * z), 2 * (x * y + z * w), 2 * (x * z - y * w)], -1)
+    c1 = torch.stack([2 * (x * y - z * w), 1 - 2 * (x * x + z * z), 2 * (y * z + x * w)], -1)
+    return torch.cat([c0, c1], -1)
+
+
+def yaw_quat(yaw: torch.Tensor) -> torch.Tensor:
+    """(...,) yaw [rad] -> (..., 4) rotation about world z."""
+    zeros = torch.zeros_like(yaw)
+    return torch.stack([zeros, zeros, torch.sin(yaw / 2), torch.cos(yaw / 2)], -1)
 
 
 def quat_rotate_inv(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
@@ -29,9 +75,7 @@ def quat_rotate_inv(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
 def heading_quat(q: torch.Tensor) -> torch.Tensor:
     """The yaw-only part of ``q`` (..., 4) x, y, z, w: rotation about world z by the facing angle."""
     x, y, z, w = q.unbind(-1)
-    yaw = torch.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    zeros = torch.zeros_like(yaw)
-    return torch.stack([zeros, zeros, torch.sin(yaw / 2), torch.cos(yaw / 2)], -1)
+    return yaw_quat(torch.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
 
 
 def to_heading_frame(points: torch.Tensor, origin: torch.Tensor, quat: torch.Tensor) -> torch.Tensor:

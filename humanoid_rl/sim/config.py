@@ -168,3 +168,9 @@ class RandomizationConfig:
 _DATACLASSES = {
     c.__name__: c for c in (FrictionRandomization, MassRandomization, PushRandomization, RandomizationConfig)
 }
+
+
+def register_dataclass(cls: type) -> type:
+    """Let :func:`dataclass_from_dict` build ``cls`` when it appears as a nested field type."""
+    _DATACLASSES[cls.__name__] = cls
+    return cls

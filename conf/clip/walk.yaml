@@ -1,0 +1,1 @@
+path: clips/walk.txt

@@ -1,0 +1,9 @@
+# HumanoidWalkEnv. Commands are planar velocities in the world frame (paper §2, §4.3).
+episode_s: 20.0
+reset_mode: reference          # reference: DeepMimic's reference-state initialization; zero: the paper's start
+target_frames: [0, 6]          # reference poses in the observation: now and 0.1 s ahead
+command:
+  speed_range: [0.3, 0.5]      # m/s
+  direction_range: [-1.0472, 1.0472]   # rad from world +x (+-60 degrees)
+  resample_s: 5.0              # training: re-drawn this often (<= 0: never)
+  fixed: null                  # evaluation: [0.8660254, 0.5], the paper's c = [sqrt(3)/2, 1/2]

@@ -1,0 +1,28 @@
+"""Composing the Hydra config outside a Hydra app (tests, notebooks, evaluation) and the resolvers
+the config files use. Inner code never sees a DictConfig: this returns plain dicts."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from hydra import compose, initialize_config_dir
+from omegaconf import OmegaConf
+
+from humanoid_rl import PROJECT_ROOT
+
+__all__ = ["CONFIG_DIR", "compose_config", "register_resolvers"]
+
+CONFIG_DIR = PROJECT_ROOT / "conf"
+
+
+def register_resolvers() -> None:
+    """``${hrl.one_minus:x}`` = 1 - x, so ``reward.w_command`` follows ``reward.w_imitation``."""
+    if not OmegaConf.has_resolver("hrl.one_minus"):
+        OmegaConf.register_new_resolver("hrl.one_minus", lambda x: 1.0 - float(x))
+
+
+def compose_config(overrides: Sequence[str] = (), *, config_name: str = "config") -> dict:
+    """The resolved config as plain containers, as ``python -m humanoid_rl.train`` would see it."""
+    register_resolvers()
+    with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
+        return OmegaConf.to_container(compose(config_name, overrides=list(overrides)), resolve=True)

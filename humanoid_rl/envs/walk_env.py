@@ -1,0 +1,287 @@
+"""HumanoidWalkEnv: the TorchRL environment over the simulation core and a reference clip.
+
+The one place where Newton's names become TorchRL keys. Everything the policy sees is in the
+robot's local heading frame (origin at the base, x along its facing direction, z up; paper
+§3.2.1). The reward is left to the transforms in :mod:`humanoid_rl.rewards`, which read the
+per-step quantities this env writes under ``"info"``.
+
+Frames of the compared quantities (written under ``info``):
+- ``joint_pos`` / ``ref_joint_pos``, ``joint_vel`` / ``ref_joint_vel``: joint space.
+- ``ee_pos`` / ``ref_ee_pos``: end effectors relative to the base, in each one's heading frame.
+- ``root_pos`` / ``ref_root_pos``: world frame. The reference root trajectory is the clip's, laid
+  from the world's start position along the command's direction (re-laid from where it is when
+  the command changes), its height above the ground under the robot.
+- ``root_lin_vel`` / ``ref_root_lin_vel``: base velocity in each one's heading frame.
+- ``base_vel_xy`` / ``command``: planar base velocity and the command, world frame [m/s].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+from tensordict import TensorDict, TensorDictBase
+from torchrl.data import Bounded, Categorical, Composite, Unbounded
+from torchrl.envs import EnvBase
+
+from humanoid_rl.motion.gait import sole_corners_world
+from humanoid_rl.motion.kinematics import Kinematics
+from humanoid_rl.motion.reference import (
+    ReferenceMotion,
+    heading_quat,
+    quat_mul,
+    quat_rotate,
+    quat_rotate_inv,
+    quat_to_rot6d,
+    to_heading_frame,
+    yaw_quat,
+)
+from humanoid_rl.sim import HumanoidSim
+from humanoid_rl.sim.config import register_dataclass
+
+__all__ = ["CommandConfig", "EnvConfig", "HumanoidWalkEnv"]
+
+
+@register_dataclass
+@dataclass(frozen=True)
+class CommandConfig:
+    """The velocity command c(t): a planar velocity in the world frame (direction and speed)."""
+
+    speed_range: tuple[float, float] = (0.3, 0.5)  # m/s
+    direction_range: tuple[float, float] = (-math.pi / 3, math.pi / 3)  # rad from world +x
+    resample_s: float = 5.0  # re-drawn this often during training; <= 0: never
+    fixed: tuple[float, float] | None = None  # evaluation: this command for every world, never re-drawn
+
+    def __post_init__(self) -> None:
+        lo, hi = self.speed_range
+        if not 0 <= lo <= hi:
+            raise ValueError(f"env.command.speed_range must be [low, high] with 0 <= low <= high, got {list(self.speed_range)}")
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    episode_s: float = 20.0  # truncation
+    reset_mode: str = "reference"  # "reference": DeepMimic's RSI at a random phase; "zero": the paper's start
+    target_frames: tuple[int, ...] = (0, 6)  # reference poses shown to the policy, in frames ahead (60 Hz)
+    command: CommandConfig = field(default_factory=CommandConfig)
+
+    def __post_init__(self) -> None:
+        if self.reset_mode not in ("reference", "zero"):
+            raise ValueError(f"env.reset_mode must be 'reference' or 'zero', got {self.reset_mode!r}")
+
+
+class HumanoidWalkEnv(EnvBase):
+    """``batch_size=[N]`` worlds; action: 16 PD targets in [-1, 1] around the default pose."""
+
+    def __init__(self, sim: HumanoidSim, reference: ReferenceMotion, cfg: EnvConfig | None = None, *, seed: int = 0):
+        super().__init__(device=sim.device, batch_size=torch.Size([sim.world_count]))
+        self.sim, self.ref, self.cfg = sim, reference, cfg or EnvConfig()
+        if reference.joint_names != sim.joint_names or reference.link_names != sim.body_names:
+            raise ValueError("the reference must be built in the simulator's joint and body order")
+        n, dev = sim.world_count, sim.device
+        self.generator = torch.Generator(device=dev).manual_seed(seed)
+        self.dt = sim.cfg.policy_dt
+        self.ee_ids = torch.tensor(sim.end_effector_ids, device=dev)
+        self.action_scale = sim.robot.action_scale
+        # the paper's start stands at zero angles: its base height puts the lowest sole on the ground
+        kin = Kinematics(sim.robot.urdf, sim.joint_names)
+        zero = np.zeros((1, sim.num_joints))
+        lowest = sole_corners_world(kin, sim.robot.feet, np.zeros((1, 3)), np.array([[0, 0, 0, 1.0]]), zero)[..., 2].min()
+        self._zero_pose_height = float(-lowest) + 0.005
+        # per-world episode state
+        self.t = torch.zeros(n, device=dev)  # s since reset
+        self.ref_t0 = torch.zeros(n, device=dev)  # clip time at reset
+        self.command = torch.zeros(n, 2, device=dev)  # world frame [m/s]
+        self.since_command = torch.zeros(n, device=dev)
+        self.anchor_xy = torch.zeros(n, 2, device=dev)  # where the reference path was laid from
+        self.anchor_yaw = torch.zeros(n, device=dev)
+        self.anchor_t = torch.zeros(n, device=dev)  # clip time at the anchor
+        self.invalid_resets = torch.zeros((), dtype=torch.long, device=dev)  # worlds reset for NaN/overflow
+        self._offsets = torch.tensor(self.cfg.target_frames, device=dev, dtype=torch.float32) * self.dt
+        self._make_specs()
+
+    # ------------------------------------------------------------------ specs
+    def _obs_layout(self) -> list[tuple[str, int]]:
+        b, j, k = self.sim.bodies_per_world, self.sim.num_joints, len(self.cfg.target_frames)
+        return [
+            ("body_pos", b * 3), ("body_rot6d", b * 6), ("body_lin_vel", b * 3), ("body_ang_vel", b * 3),
+            ("joint_pos", j), ("joint_vel", j), ("ref_joint_pos", k * j), ("ref_root_pos", k * 3),
+            ("ref_root_lin_vel", 3), ("command", 2), ("phase", 2),
+        ]  # fmt: skip
+
+    @property
+    def observation_layout(self) -> dict[str, slice]:
+        """Name -> slice of the flat ``observation`` vector."""
+        out, start = {}, 0
+        for name, size in self._obs_layout():
+            out[name] = slice(start, start + size)
+            start += size
+        return out
+
+    def _make_specs(self) -> None:
+        n, dev, j = self.sim.world_count, self.device, self.sim.num_joints
+        e, obs_dim = len(self.sim.end_effector_ids), sum(size for _, size in self._obs_layout())
+        u = lambda *shape, dtype=torch.float32: Unbounded(shape=(n, *shape), dtype=dtype, device=dev)  # noqa: E731
+        info = Composite(
+            joint_pos=u(j), ref_joint_pos=u(j), joint_vel=u(j), ref_joint_vel=u(j),
+            ee_pos=u(e, 3), ref_ee_pos=u(e, 3), root_pos=u(3), ref_root_pos=u(3),
+            root_lin_vel=u(3), ref_root_lin_vel=u(3), base_vel_xy=u(2), command=u(2),
+            heading=u(), command_heading=u(), joint_torque=u(j), phase=u(),
+            fallen=Categorical(2, shape=(n,), dtype=torch.bool, device=dev),
+            invalid=Categorical(2, shape=(n,), dtype=torch.bool, device=dev),
+            shape=(n,), device=dev,
+        )  # fmt: skip
+        self.observation_spec = Composite(observation=u(obs_dim), info=info, shape=(n,), device=dev)
+        self.action_spec = Bounded(-1.0, 1.0, shape=(n, j), device=dev)
+        self.reward_spec = Unbounded(shape=(n, 1), device=dev)
+        flag = lambda: Categorical(2, shape=(n, 1), dtype=torch.bool, device=dev)  # noqa: E731
+        self.done_spec = Composite(done=flag(), terminated=flag(), truncated=flag(), shape=(n,), device=dev)
+
+    # ------------------------------------------------------------------ commands and the reference path
+    def _draw_commands(self, mask: torch.Tensor) -> None:
+        n, c = self.sim.world_count, self.cfg.command
+        if c.fixed is not None:
+            new = torch.tensor(c.fixed, device=self.device, dtype=torch.float32).expand(n, 2)
+        else:
+            r = lambda lo_hi: lo_hi[0] + (lo_hi[1] - lo_hi[0]) * torch.rand(n, generator=self.generator, device=self.device)  # noqa: E731
+            speed, angle = r(c.speed_range), r(c.direction_range)
+            new = torch.stack([speed * torch.cos(angle), speed * torch.sin(angle)], -1)
+        # re-lay the reference path from where it is now, along the new direction
+        ref_xy = self._ref_root_xy(self.ref_t0 + self.t)
+        m = mask.view(n, 1)
+        self.anchor_xy = torch.where(m, ref_xy, self.anchor_xy)
+        self.anchor_t = torch.where(mask, self.ref_t0 + self.t, self.anchor_t)
+        self.anchor_yaw = torch.where(mask, torch.atan2(new[:, 1], new[:, 0]), self.anchor_yaw)
+        self.command = torch.where(m, new, self.command)
+        self.since_command = torch.where(mask, torch.zeros_like(self.since_command), self.since_command)
+
+    def _ref_root_xy(self, tau: torch.Tensor) -> torch.Tensor:
+        """World x, y of the reference root at clip time ``tau`` along the current path."""
+        delta = self.ref.evaluate(tau).root_pos - self.ref.evaluate(self.anchor_t).root_pos
+        delta[:, 2] = 0.0
+        return self.anchor_xy + quat_rotate(yaw_quat(self.anchor_yaw), delta)[:, :2]
+
+    # ------------------------------------------------------------------ observation
+    def _observe(self) -> TensorDict:
+        sim, n = self.sim, self.sim.world_count
+        root_pos, root_quat = sim.root_pos, sim.root_quat
+        heading = heading_quat(root_quat)
+        h_b = heading[:, None].expand(-1, sim.bodies_per_world, 4)
+        body_pos = to_heading_frame(sim.body_pos, root_pos, root_quat)
+        body_rot = quat_to_rot6d(quat_mul(_conj(h_b), sim.body_quat))
+        body_lin = quat_rotate_inv(h_b, sim.body_lin_vel)
+        body_ang = quat_rotate_inv(h_b, sim.body_ang_vel)
+        tau = self.ref_t0 + self.t
+        now = self.ref.evaluate(tau)
+        ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1))
+        k = self._offsets.numel()
+        ref_q = ahead.joint_pos.view(n, k, -1)
+        # reference root ahead, in the robot's heading frame relative to its base
+        d = ahead.root_pos.view(n, k, 3) - now.root_pos[:, None]
+        d[..., 2] = 0.0
+        ref_xy = self._ref_root_xy(tau)
+        ref_root_now = torch.cat([ref_xy, (now.root_pos[:, 2] + sim.ground_height(root_pos[:, :2]))[:, None]], -1)
+        ref_root_ahead = ref_root_now[:, None] + quat_rotate(yaw_quat(self.anchor_yaw)[:, None].expand(-1, k, 4), d)
+        ref_root_local = to_heading_frame(ref_root_ahead, root_pos, root_quat)
+        ref_heading = heading_quat(now.root_quat)
+        ref_lin_local = quat_rotate_inv(ref_heading, now.root_lin_vel)
+        cmd3 = torch.cat([self.command, torch.zeros(n, 1, device=self.device)], -1)
+        cmd_local = quat_rotate_inv(heading, cmd3)[:, :2]
+        phase = now.phase * (2 * math.pi)
+        obs = torch.cat(
+            [
+                body_pos.reshape(n, -1), body_rot.reshape(n, -1), body_lin.reshape(n, -1), body_ang.reshape(n, -1),
+                sim.joint_pos, sim.joint_vel, ref_q.reshape(n, -1), ref_root_local.reshape(n, -1),
+                ref_lin_local, cmd_local, torch.stack([torch.sin(phase), torch.cos(phase)], -1),
+            ],
+            -1,
+        )  # fmt: skip
+        invalid = sim.invalid
+        obs = torch.where(invalid[:, None], torch.zeros_like(obs), obs)  # a broken world shows no NaN
+        ee = body_pos[:, self.ee_ids]
+        ref_links = to_heading_frame(now.link_pos, now.root_pos, now.root_quat)
+        yaw = lambda q: 2 * torch.atan2(q[:, 2], q[:, 3])  # noqa: E731
+        info = TensorDict(
+            {
+                "joint_pos": sim.joint_pos.clone(), "ref_joint_pos": now.joint_pos,
+                "joint_vel": sim.joint_vel.clone(), "ref_joint_vel": now.joint_vel,
+                "ee_pos": ee, "ref_ee_pos": ref_links[:, self.ee_ids],
+                "root_pos": root_pos.clone(), "ref_root_pos": ref_root_now,
+                "root_lin_vel": quat_rotate_inv(heading, sim.root_lin_vel), "ref_root_lin_vel": ref_lin_local,
+                "base_vel_xy": sim.root_lin_vel[:, :2].clone(), "command": self.command.clone(),
+                "heading": yaw(heading), "command_heading": torch.atan2(self.command[:, 1], self.command[:, 0]),
+                "joint_torque": sim.joint_torque.clone(), "phase": now.phase,
+                "fallen": sim.fallen.clone(), "invalid": invalid.clone(),
+            },
+            batch_size=[n],
+            device=self.device,
+        )  # fmt: skip
+        info = info.apply(lambda x: torch.nan_to_num(x) if x.is_floating_point() else x)
+        return TensorDict({"observation": obs, "info": info}, batch_size=[n], device=self.device)
+
+    # ------------------------------------------------------------------ EnvBase
+    def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
+        n, dev, sim = self.sim.world_count, self.device, self.sim
+        if tensordict is not None and "_reset" in tensordict.keys():
+            mask = tensordict["_reset"].view(n).to(dev)
+        else:
+            mask = torch.ones(n, dtype=torch.bool, device=dev)
+        self.invalid_resets += (mask & sim.invalid).sum()
+        if self.cfg.reset_mode == "reference":
+            t0 = torch.rand(n, generator=self.generator, device=dev) * self.ref.period
+            start = self.ref.evaluate(t0)
+            sim.reset(
+                mask, joint_pos=start.joint_pos, joint_vel=start.joint_vel,
+                root_pos=torch.cat([torch.zeros(n, 2, device=dev), start.root_pos[:, 2:]], -1),
+                root_quat=start.root_quat, root_lin_vel=start.root_lin_vel, root_ang_vel=start.root_ang_vel,
+            )  # fmt: skip
+        else:
+            t0 = torch.zeros(n, device=dev)
+            zeros = torch.zeros(n, sim.num_joints, device=dev)
+            height = torch.tensor([0.0, 0.0, self._zero_pose_height], device=dev).expand(n, 3)
+            sim.reset(mask, joint_pos=zeros, root_pos=height)
+        self.t = torch.where(mask, torch.zeros_like(self.t), self.t)
+        self.ref_t0 = torch.where(mask, t0, self.ref_t0)
+        # the reference path starts under the robot's new base
+        self.anchor_xy = torch.where(mask[:, None], sim.root_pos[:, :2], self.anchor_xy)
+        self.anchor_t = torch.where(mask, t0, self.anchor_t)
+        self._draw_commands(mask)  # lays the path from the anchor along the new command
+        out = self._observe()
+        flag = torch.zeros(n, 1, dtype=torch.bool, device=dev)
+        out.update({"done": flag, "terminated": flag.clone(), "truncated": flag.clone()})
+        return out
+
+    def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
+        sim, n = self.sim, self.sim.world_count
+        action = tensordict["action"].clamp(-1.0, 1.0)
+        targets = (sim.default_joint_pos + self.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
+        sim.set_joint_targets(targets)
+        sim.step()
+        self.t = self.t + self.dt
+        self.since_command = self.since_command + self.dt
+        c = self.cfg.command
+        if c.fixed is None and c.resample_s > 0:
+            self._draw_commands(self.since_command >= c.resample_s)
+        out = self._observe()
+        terminated = (sim.fallen | sim.invalid).view(n, 1)
+        truncated = (self.t >= self.cfg.episode_s).view(n, 1) & ~terminated
+        out.update(
+            {
+                "reward": torch.zeros(n, 1, device=self.device),
+                "done": terminated | truncated,
+                "terminated": terminated,
+                "truncated": truncated,
+            }
+        )
+        return out
+
+    def _set_seed(self, seed: int | None) -> None:
+        seed = 0 if seed is None else int(seed)
+        self.generator.manual_seed(seed)
+        self.sim.generator.manual_seed(seed + 1)
+
+
+def _conj(q: torch.Tensor) -> torch.Tensor:
+    return torch.cat([-q[..., :3], q[..., 3:]], -1)

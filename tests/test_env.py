@@ -1,0 +1,120 @@
+"""HumanoidWalkEnv and the reward transform on the CPU Warp device."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+from tensordict import TensorDict
+from torchrl.envs.utils import check_env_specs
+
+from humanoid_rl.config import compose_config
+from humanoid_rl.envs import env_from_config, make_env
+from humanoid_rl.motion.reference import yaw_quat
+from humanoid_rl.rewards import RewardConfig
+
+FLAT = ["terrain=flat", "randomization=none"]
+
+
+@pytest.fixture(scope="module")
+def env4():
+    return make_env(num_envs=4, device="cpu", overrides=FLAT)
+
+
+@pytest.mark.parametrize("n", [1, 4])
+def test_check_env_specs(n, env4):
+    env = env4 if n == 4 else make_env(num_envs=1, device="cpu", overrides=FLAT)
+    check_env_specs(env, seed=0)
+    layout = env.base_env.observation_layout
+    assert layout["phase"].stop == env.observation_spec["observation"].shape[-1]
+
+
+def test_random_rollout_stays_finite_and_resets_fallen_worlds():
+    env = make_env(num_envs=4, device="cpu")  # rough ground, randomization on
+    env.set_seed(0)
+    td = env.rollout(200, break_when_any_done=False)
+    assert torch.isfinite(td["next", "observation"]).all() and torch.isfinite(td["next", "reward"]).all()
+    assert td["next", "done"].any()  # random actions fall: those worlds were reset and went on
+    assert ((td["next", "reward"] >= 0) & (td["next", "reward"] <= 1)).all()
+    terms = td["next", "reward_terms"]
+    for name in ("joint_pos", "joint_vel", "end_effector", "root_pos", "root_vel", "imitation", "command"):
+        assert name in terms.keys()
+
+
+def test_state_set_to_the_reference_gives_imitation_reward_one(env4):
+    td = env4.reset()  # reference-state initialization: the robot is put exactly on the clip
+    out = env4.transform._step(td, td.clone())
+    assert torch.allclose(out["reward_terms", "imitation"], torch.ones(4, 1), atol=2e-3)
+    for name in ("joint_pos", "joint_vel", "end_effector", "root_pos", "root_vel"):
+        assert (out["reward_terms", name] > 0.995).all(), name
+
+
+def test_partial_reset_leaves_other_worlds_untouched(env4):
+    env4.reset()
+    td = env4.rollout(10, break_when_any_done=False)
+    base = env4.base_env
+    before = base._observe()
+    current = td[:, -1]["next"].clone()
+    current["_reset"] = torch.tensor([[False], [True], [False], [True]])
+    after = env4.reset(current)
+    now = base._observe()  # the simulated worlds themselves, not what TorchRL carried over
+    keep, reset = [0, 2], [1, 3]
+    assert torch.equal(now["observation"][keep], before["observation"][keep])
+    assert torch.equal(now["info", "root_pos"][keep], before["info", "root_pos"][keep])
+    assert not torch.equal(now["observation"][reset], before["observation"][reset])
+    assert torch.equal(after["observation"][reset], now["observation"][reset])
+    assert (base.t[reset] == 0).all() and (base.t[keep] > 0).all()
+
+
+def _rollout(env, seed: int, steps: int = 30) -> torch.Tensor:
+    env.set_seed(seed)
+    td = env.reset()
+    g = torch.Generator().manual_seed(123)
+    obs = []
+    for _ in range(steps):
+        td["action"] = torch.rand(4, 16, generator=g) * 2 - 1
+        td = env.step(td)["next"]
+        obs.append(td["observation"].clone())
+    return torch.stack(obs)
+
+
+def test_same_seed_same_rollout(env4):
+    a, b, c = _rollout(env4, 5), _rollout(env4, 5), _rollout(env4, 6)
+    assert torch.equal(a, b)
+    assert not torch.equal(a, c)
+
+
+def test_command_in_the_local_frame_rotates_with_the_robot(env4):
+    env4.reset()
+    base, sim = env4.base_env, env4.base_env.sim
+    cmd = base.command.clone()
+    local = base.observation_layout["command"]
+    before = base._observe()["observation"][:, local]
+    assert torch.allclose(before, cmd, atol=1e-2)  # facing +x at the start (RSI pose has a tiny yaw)
+    turned = yaw_quat(torch.full((4,), math.pi / 2))
+    sim.reset(torch.ones(4, dtype=torch.bool), root_quat=turned, random_xy=False)
+    after = base._observe()["observation"][:, local]
+    # facing +y, a command along world (cx, cy) reads (cy, -cx) in the robot's frame
+    assert torch.allclose(after, torch.stack([cmd[:, 1], -cmd[:, 0]], -1), atol=1e-5)
+
+
+def test_reward_config_interpolates_and_validates():
+    cfg = compose_config(["reward.w_imitation=0.3"])
+    assert cfg["reward"]["w_command"] == pytest.approx(0.7)
+    cfg = compose_config(["reward.w_imitation=0.3", "reward.w_command=0.5"])  # broken on purpose
+    assert cfg["reward"]["w_command"] == 0.5
+    bad = compose_config(["+reward.imitation.terms.joint_acc={weight: 1, scale: 1}"])["reward"]
+    with pytest.raises(ValueError, match=r"unknown term\(s\) \['joint_acc'\]; known terms"):
+        RewardConfig.from_dict(bad)
+    alive = RewardConfig.from_dict(compose_config(["reward=alive"])["reward"])
+    assert alive.kind == "alive"
+
+
+def test_alive_reward_replaces_the_whole_reward():
+    cfg = compose_config([*FLAT, "reward=alive", "env.command.fixed=[0.8660254,0.5]"])
+    env = env_from_config(cfg, num_envs=2, device="cpu")
+    td = env.rollout(5, break_when_any_done=False)
+    assert torch.equal(td["next", "reward"], (~td["next", "info", "fallen"]).float().unsqueeze(-1))
+    assert set(td["next", "reward_terms"].keys()) == {"alive"}
+    assert torch.allclose(td["next", "info", "command"], torch.tensor([0.8660254, 0.5]).expand(2, 5, 2))
