@@ -18,10 +18,7 @@ import warnings
 
 import torch
 import warp as wp
-from hydra import compose, initialize_config_dir
-from omegaconf import OmegaConf
-
-from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.config import compose_config
 from humanoid_rl.sim import sim_from_config
 
 
@@ -90,8 +87,7 @@ def main() -> None:
     p.add_argument("--out", help="write the rows as JSON here")
     args = p.parse_args()
     wp.config.log_level = wp.LOG_WARNING
-    with initialize_config_dir(config_dir=str(PROJECT_ROOT / "conf"), version_base="1.3"):
-        cfg = OmegaConf.to_container(compose("config", overrides=args.overrides), resolve=True)
+    cfg = compose_config(args.overrides)
     modes = {"both": [True, False], "on": [True], "off": [False]}[args.capture]
     wp.init()
     card = wp.get_device(args.device).name if args.device.startswith("cuda") else platform.processor() or "cpu"

@@ -4,18 +4,9 @@ from __future__ import annotations
 
 import pytest
 import torch
-from hydra import compose, initialize_config_dir
-from omegaconf import OmegaConf
 
-from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.config import compose_config as compose_plain
 from humanoid_rl.sim import sim_from_config
-
-CONF = str(PROJECT_ROOT / "conf")
-
-
-def compose_plain(overrides=()) -> dict:
-    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
-        return OmegaConf.to_container(compose("config", overrides=list(overrides)), resolve=True)
 
 
 def test_default_config_builds_the_rough_randomized_sim():
