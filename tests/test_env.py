@@ -118,3 +118,15 @@ def test_alive_reward_replaces_the_whole_reward():
     assert torch.equal(td["next", "reward"], (~td["next", "info", "fallen"]).float().unsqueeze(-1))
     assert set(td["next", "reward_terms"].keys()) == {"alive"}
     assert torch.allclose(td["next", "info", "command"], torch.tensor([0.8660254, 0.5]).expand(2, 5, 2))
+
+
+def test_reference_path_follows_the_command_direction():
+    cfg = compose_config([*FLAT, "env.command.fixed=[0.8660254,0.5]"])
+    env = env_from_config(cfg, num_envs=2, device="cpu")
+    td = env.reset()
+    base = env.base_env
+    start = td["info", "ref_root_pos"][:, :2].clone()
+    base.t += 1.0  # the reference one second on (the robot stays where it is)
+    moved = base._observe()["info", "ref_root_pos"][:, :2] - start
+    clip_speed = 0.4  # m/s, clips/walk.txt
+    assert torch.allclose(moved, clip_speed * torch.tensor([0.8660254, 0.5]).expand(2, 2), atol=0.01)

@@ -97,7 +97,7 @@ class HumanoidWalkEnv(EnvBase):
         self.since_command = torch.zeros(n, device=dev)
         self.anchor_xy = torch.zeros(n, 2, device=dev)  # where the reference path was laid from
         self.anchor_yaw = torch.zeros(n, device=dev)
-        self.anchor_t = torch.zeros(n, device=dev)  # clip time at the anchor
+        self.anchor_root = torch.zeros(n, 3, device=dev)  # the clip's root at the anchor
         self.invalid_resets = torch.zeros((), dtype=torch.long, device=dev)  # worlds reset for NaN/overflow
         self._offsets = torch.tensor(self.cfg.target_frames, device=dev, dtype=torch.float32) * self.dt
         self._make_specs()
@@ -140,7 +140,8 @@ class HumanoidWalkEnv(EnvBase):
         self.done_spec = Composite(done=flag(), terminated=flag(), truncated=flag(), shape=(n,), device=dev)
 
     # ------------------------------------------------------------------ commands and the reference path
-    def _draw_commands(self, mask: torch.Tensor) -> None:
+    def _draw_commands(self, mask: torch.Tensor, now_root: torch.Tensor) -> None:
+        """New commands where ``mask``; ``now_root`` (N, 3) is the clip's root at the current time."""
         n, c = self.sim.world_count, self.cfg.command
         if c.fixed is not None:
             new = torch.tensor(c.fixed, device=self.device, dtype=torch.float32).expand(n, 2)
@@ -149,22 +150,22 @@ class HumanoidWalkEnv(EnvBase):
             speed, angle = r(c.speed_range), r(c.direction_range)
             new = torch.stack([speed * torch.cos(angle), speed * torch.sin(angle)], -1)
         # re-lay the reference path from where it is now, along the new direction
-        ref_xy = self._ref_root_xy(self.ref_t0 + self.t)
         m = mask.view(n, 1)
-        self.anchor_xy = torch.where(m, ref_xy, self.anchor_xy)
-        self.anchor_t = torch.where(mask, self.ref_t0 + self.t, self.anchor_t)
+        self.anchor_xy = torch.where(m, self._ref_root_xy(now_root), self.anchor_xy)
+        self.anchor_root = torch.where(m, now_root, self.anchor_root)
         self.anchor_yaw = torch.where(mask, torch.atan2(new[:, 1], new[:, 0]), self.anchor_yaw)
         self.command = torch.where(m, new, self.command)
         self.since_command = torch.where(mask, torch.zeros_like(self.since_command), self.since_command)
 
-    def _ref_root_xy(self, tau: torch.Tensor) -> torch.Tensor:
-        """World x, y of the reference root at clip time ``tau`` along the current path."""
-        delta = self.ref.evaluate(tau).root_pos - self.ref.evaluate(self.anchor_t).root_pos
-        delta[:, 2] = 0.0
+    def _ref_root_xy(self, now_root: torch.Tensor) -> torch.Tensor:
+        """World x, y of the reference root along the current path, given the clip's root now."""
+        delta = now_root - self.anchor_root
+        delta = torch.cat([delta[:, :2], torch.zeros_like(delta[:, 2:])], -1)
         return self.anchor_xy + quat_rotate(yaw_quat(self.anchor_yaw), delta)[:, :2]
 
     # ------------------------------------------------------------------ observation
-    def _observe(self) -> TensorDict:
+    def _observe(self, now=None) -> TensorDict:
+        """Observation and info from the simulator and the reference ``now`` (evaluated if None)."""
         sim, n = self.sim, self.sim.world_count
         root_pos, root_quat = sim.root_pos, sim.root_quat
         heading = heading_quat(root_quat)
@@ -174,14 +175,14 @@ class HumanoidWalkEnv(EnvBase):
         body_lin = quat_rotate_inv(h_b, sim.body_lin_vel)
         body_ang = quat_rotate_inv(h_b, sim.body_ang_vel)
         tau = self.ref_t0 + self.t
-        now = self.ref.evaluate(tau)
+        now = self.ref.evaluate(tau) if now is None else now
         ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1))
         k = self._offsets.numel()
         ref_q = ahead.joint_pos.view(n, k, -1)
         # reference root ahead, in the robot's heading frame relative to its base
         d = ahead.root_pos.view(n, k, 3) - now.root_pos[:, None]
         d[..., 2] = 0.0
-        ref_xy = self._ref_root_xy(tau)
+        ref_xy = self._ref_root_xy(now.root_pos)
         ref_root_now = torch.cat([ref_xy, (now.root_pos[:, 2] + sim.ground_height(root_pos[:, :2]))[:, None]], -1)
         ref_root_ahead = ref_root_now[:, None] + quat_rotate(yaw_quat(self.anchor_yaw)[:, None].expand(-1, k, 4), d)
         ref_root_local = to_heading_frame(ref_root_ahead, root_pos, root_quat)
@@ -245,10 +246,11 @@ class HumanoidWalkEnv(EnvBase):
         self.t = torch.where(mask, torch.zeros_like(self.t), self.t)
         self.ref_t0 = torch.where(mask, t0, self.ref_t0)
         # the reference path starts under the robot's new base
+        now = self.ref.evaluate(self.ref_t0 + self.t)
         self.anchor_xy = torch.where(mask[:, None], sim.root_pos[:, :2], self.anchor_xy)
-        self.anchor_t = torch.where(mask, t0, self.anchor_t)
-        self._draw_commands(mask)  # lays the path from the anchor along the new command
-        out = self._observe()
+        self.anchor_root = torch.where(mask[:, None], now.root_pos, self.anchor_root)
+        self._draw_commands(mask, now.root_pos)  # lays the path from the anchor along the new command
+        out = self._observe(now)
         flag = torch.zeros(n, 1, dtype=torch.bool, device=dev)
         out.update({"done": flag, "terminated": flag.clone(), "truncated": flag.clone()})
         return out
@@ -261,10 +263,11 @@ class HumanoidWalkEnv(EnvBase):
         sim.step()
         self.t = self.t + self.dt
         self.since_command = self.since_command + self.dt
+        now = self.ref.evaluate(self.ref_t0 + self.t)
         c = self.cfg.command
         if c.fixed is None and c.resample_s > 0:
-            self._draw_commands(self.since_command >= c.resample_s)
-        out = self._observe()
+            self._draw_commands(self.since_command >= c.resample_s, now.root_pos)
+        out = self._observe(now)
         terminated = (sim.fallen | sim.invalid).view(n, 1)
         truncated = (self.t >= self.cfg.episode_s).view(n, 1) & ~terminated
         out.update(
