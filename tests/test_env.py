@@ -97,6 +97,10 @@ def test_command_in_the_local_frame_rotates_with_the_robot(env4):
     after = base._observe()["observation"][:, local]
     # facing +y, a command along world (cx, cy) reads (cy, -cx) in the robot's frame
     assert torch.allclose(after, torch.stack([cmd[:, 1], -cmd[:, 0]], -1), atol=1e-5)
+    info = base._observe()["info"]
+    expected = torch.remainder(math.pi / 2 - torch.atan2(cmd[:, 1], cmd[:, 0]) + math.pi, 2 * math.pi) - math.pi
+    assert torch.allclose(info["heading_error"], expected, atol=1e-5)
+    assert torch.allclose(info["velocity_error"], cmd.norm(dim=-1), atol=1e-4)  # standing still
 
 
 def test_reward_config_interpolates_and_validates():

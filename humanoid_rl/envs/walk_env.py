@@ -13,6 +13,11 @@ Frames of the compared quantities (written under ``info``):
   the command changes), its height above the ground under the robot.
 - ``root_lin_vel`` / ``ref_root_lin_vel``: base velocity in each one's heading frame.
 - ``base_vel_xy`` / ``command``: planar base velocity and the command, world frame [m/s].
+
+Diagnostics for evaluation and plots, also under ``info``: ``fallen``, ``invalid``, ``heading`` and
+``command_heading`` [rad, world], ``velocity_error`` (|command - planar base velocity| [m/s]),
+``heading_error`` (facing minus commanded direction, wrapped to [-pi, pi)), ``joint_torque`` [N m]
+and the clip ``phase``.
 """
 
 from __future__ import annotations
@@ -128,7 +133,7 @@ class HumanoidWalkEnv(EnvBase):
             joint_pos=u(j), ref_joint_pos=u(j), joint_vel=u(j), ref_joint_vel=u(j),
             ee_pos=u(e, 3), ref_ee_pos=u(e, 3), root_pos=u(3), ref_root_pos=u(3),
             root_lin_vel=u(3), ref_root_lin_vel=u(3), base_vel_xy=u(2), command=u(2),
-            heading=u(), command_heading=u(), joint_torque=u(j), phase=u(),
+            heading=u(), command_heading=u(), velocity_error=u(), heading_error=u(), joint_torque=u(j), phase=u(),
             fallen=Categorical(2, shape=(n,), dtype=torch.bool, device=dev),
             invalid=Categorical(2, shape=(n,), dtype=torch.bool, device=dev),
             shape=(n,), device=dev,
@@ -204,6 +209,7 @@ class HumanoidWalkEnv(EnvBase):
         ee = body_pos[:, self.ee_ids]
         ref_links = to_heading_frame(now.link_pos, now.root_pos, now.root_quat)
         yaw = lambda q: 2 * torch.atan2(q[:, 2], q[:, 3])  # noqa: E731
+        cmd_heading = torch.atan2(self.command[:, 1], self.command[:, 0])
         info = TensorDict(
             {
                 "joint_pos": sim.joint_pos.clone(), "ref_joint_pos": now.joint_pos,
@@ -212,7 +218,9 @@ class HumanoidWalkEnv(EnvBase):
                 "root_pos": root_pos.clone(), "ref_root_pos": ref_root_now,
                 "root_lin_vel": quat_rotate_inv(heading, sim.root_lin_vel), "ref_root_lin_vel": ref_lin_local,
                 "base_vel_xy": sim.root_lin_vel[:, :2].clone(), "command": self.command.clone(),
-                "heading": yaw(heading), "command_heading": torch.atan2(self.command[:, 1], self.command[:, 0]),
+                "heading": yaw(heading), "command_heading": cmd_heading,
+                "velocity_error": (self.command - sim.root_lin_vel[:, :2]).norm(dim=-1),
+                "heading_error": torch.remainder(yaw(heading) - cmd_heading + math.pi, 2 * math.pi) - math.pi,
                 "joint_torque": sim.joint_torque.clone(), "phase": now.phase,
                 "fallen": sim.fallen.clone(), "invalid": invalid.clone(),
             },
