@@ -134,3 +134,15 @@ def test_reference_path_follows_the_command_direction():
     moved = base._observe()["info", "ref_root_pos"][:, :2] - start
     clip_speed = 0.4  # m/s, clips/walk.txt
     assert torch.allclose(moved, clip_speed * torch.tensor([0.8660254, 0.5]).expand(2, 2), atol=0.01)
+
+
+def test_the_papers_zero_start():
+    cfg = compose_config([*FLAT, "env.reset_mode=zero"])
+    env = env_from_config(cfg, num_envs=2, device="cpu")
+    td = env.reset()
+    assert torch.equal(td["info", "joint_pos"], torch.zeros(2, 16))
+    assert (td["info", "root_pos"][:, :2].abs() <= 5.0).all() and not torch.allclose(td["info", "root_pos"][0], td["info", "root_pos"][1])
+    hold = lambda t: t.set("action", torch.zeros(2, 16))  # noqa: E731  (PD towards the default pose)
+    env.rollout(12, policy=hold, break_when_any_done=False, auto_reset=False, tensordict=td)
+    sim = env.base_env.sim
+    assert sim.foot_contact.all() and not sim.fallen.any()  # dropped from 5 mm, standing on its soles

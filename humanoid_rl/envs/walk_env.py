@@ -94,7 +94,9 @@ class HumanoidWalkEnv(EnvBase):
         kin = Kinematics(sim.robot.urdf, sim.joint_names)
         zero = np.zeros((1, sim.num_joints))
         lowest = sole_corners_world(kin, sim.robot.feet, np.zeros((1, 3)), np.array([[0, 0, 0, 1.0]]), zero)[..., 2].min()
-        self._zero_pose_height = float(-lowest) + 0.005
+        self._zero_pose_root = torch.tensor([0.0, 0.0, float(-lowest) + 0.005], device=dev).expand(n, 3)
+        fixed = self.cfg.command.fixed
+        self._fixed_command = None if fixed is None else torch.tensor(fixed, device=dev, dtype=torch.float32).expand(n, 2)
         # per-world episode state
         self.t = torch.zeros(n, device=dev)  # s since reset
         self.ref_t0 = torch.zeros(n, device=dev)  # clip time at reset
@@ -149,7 +151,7 @@ class HumanoidWalkEnv(EnvBase):
         """New commands where ``mask``; ``now_root`` (N, 3) is the clip's root at the current time."""
         n, c = self.sim.world_count, self.cfg.command
         if c.fixed is not None:
-            new = torch.tensor(c.fixed, device=self.device, dtype=torch.float32).expand(n, 2)
+            new = self._fixed_command
         else:
             r = lambda lo_hi: lo_hi[0] + (lo_hi[1] - lo_hi[0]) * torch.rand(n, generator=self.generator, device=self.device)  # noqa: E731
             speed, angle = r(c.speed_range), r(c.direction_range)
@@ -249,8 +251,7 @@ class HumanoidWalkEnv(EnvBase):
         else:
             t0 = torch.zeros(n, device=dev)
             zeros = torch.zeros(n, sim.num_joints, device=dev)
-            height = torch.tensor([0.0, 0.0, self._zero_pose_height], device=dev).expand(n, 3)
-            sim.reset(mask, joint_pos=zeros, root_pos=height)
+            sim.reset(mask, joint_pos=zeros, root_pos=self._zero_pose_root)
         self.t = torch.where(mask, torch.zeros_like(self.t), self.t)
         self.ref_t0 = torch.where(mask, t0, self.ref_t0)
         # the reference path starts under the robot's new base
