@@ -142,7 +142,8 @@ def test_the_papers_zero_start():
     td = env.reset()
     assert torch.equal(td["info", "joint_pos"], torch.zeros(2, 16))
     assert (td["info", "root_pos"][:, :2].abs() <= 5.0).all() and not torch.allclose(td["info", "root_pos"][0], td["info", "root_pos"][1])
-    hold = lambda t: t.set("action", torch.zeros(2, 16))  # noqa: E731  (PD towards the default pose)
-    env.rollout(12, policy=hold, break_when_any_done=False, auto_reset=False, tensordict=td)
+    for _ in range(12):  # zero actions: PD towards the default pose
+        td["action"] = torch.zeros(2, 16)
+        td = env.step(td)["next"]
     sim = env.base_env.sim
     assert sim.foot_contact.all() and not sim.fallen.any()  # dropped from 5 mm, standing on its soles
