@@ -209,14 +209,14 @@ class HumanoidWalkEnv(EnvBase):
         invalid = sim.invalid
         obs = torch.where(invalid[:, None], torch.zeros_like(obs), obs)  # a broken world shows no NaN
         ee = body_pos[:, self.ee_ids]
-        ref_links = to_heading_frame(now.link_pos, now.root_pos, now.root_quat)
+        ref_ee = to_heading_frame(now.link_pos[:, self.ee_ids], now.root_pos, now.root_quat)
         yaw = lambda q: 2 * torch.atan2(q[:, 2], q[:, 3])  # noqa: E731
         cmd_heading = torch.atan2(self.command[:, 1], self.command[:, 0])
         info = TensorDict(
             {
                 "joint_pos": sim.joint_pos.clone(), "ref_joint_pos": now.joint_pos,
                 "joint_vel": sim.joint_vel.clone(), "ref_joint_vel": now.joint_vel,
-                "ee_pos": ee, "ref_ee_pos": ref_links[:, self.ee_ids],
+                "ee_pos": ee, "ref_ee_pos": ref_ee,
                 "root_pos": root_pos.clone(), "ref_root_pos": ref_root_now,
                 "root_lin_vel": quat_rotate_inv(heading, sim.root_lin_vel), "ref_root_lin_vel": ref_lin_local,
                 "base_vel_xy": sim.root_lin_vel[:, :2].clone(), "command": self.command.clone(),
