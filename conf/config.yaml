@@ -1,5 +1,6 @@
-# humanoid_rl's primary config. Groups: robot, sim, terrain, randomization, clip, env, reward.
-# Experiments (conf/experiment/*.yaml) are added with +experiment=NAME and are not listed here.
+# humanoid_rl's primary config. Groups: robot, sim, terrain, randomization, clip, env, reward,
+# algo, agent, train, logger. Experiments (conf/experiment/*.yaml) are added with
+# +experiment=NAME and are not listed here.
 defaults:
   - robot: humanoid16
   - sim: default
@@ -8,7 +9,24 @@ defaults:
   - clip: walk
   - env: default
   - reward: paper
+  - algo: ppo
+  - agent: default
+  - train: default
+  - logger: default
   - _self_
 
 device: auto    # auto | cpu | cuda | cuda:N
 seed: 0
+experiment_name: default
+
+hydra:
+  run:
+    dir: runs/${experiment_name}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: runs/sweeps/${experiment_name}/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  job:
+    chdir: false
+    config:
+      override_dirname:
+        exclude_keys: [experiment, device, train.max_iterations, env.num_envs, hydra.launcher.n_jobs]

@@ -21,8 +21,14 @@ def register_resolvers() -> None:
         OmegaConf.register_new_resolver("hrl.one_minus", lambda x: 1.0 - float(x))
 
 
-def compose_config(overrides: Sequence[str] = (), *, config_name: str = "config") -> dict:
-    """The resolved config as plain containers, as ``python -m humanoid_rl.train`` would see it."""
+def compose_config(overrides: Sequence[str] = (), *, config_name: str = "config", return_hydra_config: bool = False) -> dict:
+    """The resolved config as plain containers, as ``python -m humanoid_rl.train`` would see it
+    (with ``return_hydra_config``, Hydra's own section too, unresolved)."""
     register_resolvers()
     with initialize_config_dir(config_dir=str(CONFIG_DIR), version_base="1.3"):
-        return OmegaConf.to_container(compose(config_name, overrides=list(overrides)), resolve=True)
+        cfg = compose(config_name, overrides=list(overrides), return_hydra_config=return_hydra_config)
+        if return_hydra_config:
+            hydra_cfg = OmegaConf.to_container(cfg.hydra, resolve=False)
+            rest = {k: cfg[k] for k in cfg if k != "hydra"}
+            return {**OmegaConf.to_container(OmegaConf.create(rest), resolve=True), "hydra": hydra_cfg}
+        return OmegaConf.to_container(cfg, resolve=True)

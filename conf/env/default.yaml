@@ -1,4 +1,5 @@
 # HumanoidWalkEnv. Commands are planar velocities in the world frame (paper §2, §4.3).
+num_envs: auto                 # worlds: auto = 4096 on a GPU, 64 on a CPU
 episode_s: 20.0
 reset_mode: reference          # reference: DeepMimic's reference-state initialization; zero: the paper's start
 target_frames: [0, 6]          # reference poses in the observation: now and 0.1 s ahead

@@ -10,25 +10,41 @@ from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.motion import load_clip
 from humanoid_rl.motion.reference import ReferenceMotion
 from humanoid_rl.rewards import RewardConfig, WalkReward
-from humanoid_rl.sim import sim_from_config
+from humanoid_rl.sim import resolve_device, sim_from_config
 from humanoid_rl.sim.config import dataclass_from_dict
 
 from .walk_env import CommandConfig, EnvConfig, HumanoidWalkEnv
 
-__all__ = ["CommandConfig", "EnvConfig", "HumanoidWalkEnv", "env_from_config", "make_env"]
+__all__ = ["CommandConfig", "EnvConfig", "HumanoidWalkEnv", "env_from_config", "make_env", "resolve_num_envs"]
+
+AUTO_NUM_ENVS = {"cuda": 4096, "cpu": 64}  # what ``env.num_envs: auto`` means where it runs
 
 
-def env_from_config(cfg: dict, *, num_envs: int, device: str | None = None) -> TransformedEnv:
-    """The fully transformed env from a plain config mapping (see ``conf/config.yaml``)."""
+def resolve_num_envs(num_envs: int | str, device: str) -> int:
+    """``auto``: thousands of worlds on a GPU, a handful on a CPU; else an int >= 1."""
+    if num_envs == "auto":
+        return AUTO_NUM_ENVS["cuda" if str(device).startswith("cuda") else "cpu"]
+    if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
+        raise ValueError(f"env.num_envs must be 'auto' or an int >= 1, got {num_envs!r}")
+    return num_envs
+
+
+def env_from_config(cfg: dict, *, num_envs: int | None = None, device: str | None = None) -> TransformedEnv:
+    """The fully transformed env from a plain config mapping (see ``conf/config.yaml``);
+    ``num_envs`` defaults to the config's ``env.num_envs``."""
+    env_cfg = dict(cfg.get("env") or {})
+    cfg_num_envs = env_cfg.pop("num_envs", "auto")
+    device = resolve_device(device or cfg.get("device", "auto"))
+    num_envs = resolve_num_envs(cfg_num_envs if num_envs is None else num_envs, device)
     sim = sim_from_config(cfg, world_count=num_envs, device=device)
     path = cfg["clip"]["path"]
     clip = load_clip(path if str(path).startswith("/") else PROJECT_ROOT / path)
     ref = ReferenceMotion(clip, device=sim.device, joint_names=sim.joint_names, link_names=sim.body_names)
-    env = HumanoidWalkEnv(sim, ref, dataclass_from_dict(EnvConfig, cfg.get("env"), where="env"), seed=int(cfg.get("seed", 0)))
+    env = HumanoidWalkEnv(sim, ref, dataclass_from_dict(EnvConfig, env_cfg, where="env"), seed=int(cfg.get("seed", 0)))
     return TransformedEnv(env, WalkReward(RewardConfig.from_dict(cfg["reward"])))
 
 
-def make_env(*, num_envs: int, device: str | None = None, overrides: Sequence[str] = ()) -> TransformedEnv:
+def make_env(*, num_envs: int | None = None, device: str | None = None, overrides: Sequence[str] = ()) -> TransformedEnv:
     """Compose the Hydra config with ``overrides`` and build the env: what training, evaluation,
     notebooks and tests use."""
     from humanoid_rl.config import compose_config

@@ -1,0 +1,17 @@
+# The training loop. An iteration collects env.num_envs x steps_per_env frames, then updates.
+max_iterations: auto     # auto: 30000 on a GPU (§3.1's cap, the early stop ends it sooner), 60 on a CPU
+steps_per_env: 24        # env steps of every world per iteration
+lr: 1.0e-3               # Adam (§4.2)
+lr_schedule: constant    # constant | linear (to 0 at max_iterations)
+max_grad_norm: 1.0
+checkpoint_every: 100    # iterations; best.pt (best mean reward, §4.2) and last.pt are kept besides
+log_every: 10            # iterations between lines in train.log
+progress: true           # progress bar on stderr
+resume: null             # a run directory (or checkpoint file) to continue from
+early_stop:
+  patience: 500          # iterations without improvement of the smoothed mean reward; <= 0: never
+  min_delta: 0.002
+  smoothing: 0.9
+obs_norm:
+  enabled: true          # TorchRL VecNorm on the observation
+  decay: 0.9999

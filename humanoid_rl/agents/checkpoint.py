@@ -1,0 +1,85 @@
+"""Training checkpoints: written atomically, read without running code.
+
+A checkpoint is a plain dict of tensors, numbers, strings, lists and dicts saved with
+``torch.save`` and read with ``torch.load(weights_only=True)``, which refuses anything that would
+need unpickling arbitrary objects. It is written to a temporary file in the same folder, flushed
+to disk, then renamed over the target: a crash mid-write never leaves a half-written checkpoint
+behind.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import torch
+
+__all__ = ["FORMAT", "CheckpointError", "check_compatible", "load_checkpoint", "save_checkpoint"]
+
+FORMAT = "humanoid_rl.checkpoint/1"
+REQUIRED = ("format", "iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "critic")
+
+
+class CheckpointError(ValueError):
+    """A checkpoint that cannot be used: unreadable, not ours, or made for another setup."""
+
+
+def save_checkpoint(path: str | os.PathLike, payload: Mapping[str, Any]) -> Path:
+    """Write ``payload`` (plus the format tag) to ``path`` atomically."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            torch.save({"format": FORMAT, **payload}, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load_checkpoint(path: str | os.PathLike, *, map_location: str | torch.device = "cpu") -> dict[str, Any]:
+    """Read a checkpoint, refusing code; errors name the file and what is wrong with it."""
+    path = Path(path)
+    if path.is_dir():
+        path = path / "checkpoints" / "last.pt" if (path / "checkpoints").is_dir() else path / "last.pt"
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path}: no such file")
+    try:
+        ckpt = torch.load(path, map_location=map_location, weights_only=True)
+    except Exception as e:  # truncated zip, random bytes, a pickle of objects, ...
+        raise CheckpointError(
+            f"checkpoint {path} cannot be read as a humanoid_rl checkpoint (corrupt, truncated, or not made by "
+            f"humanoid_rl): {type(e).__name__}: {str(e).splitlines()[0] if str(e) else ''}"
+        ) from None
+    if not isinstance(ckpt, dict) or ckpt.get("format") != FORMAT:
+        found = ckpt.get("format") if isinstance(ckpt, dict) else type(ckpt).__name__
+        raise CheckpointError(f"checkpoint {path}: expected format {FORMAT!r}, found {found!r}")
+    missing = [k for k in REQUIRED if k not in ckpt]
+    if missing:
+        raise CheckpointError(f"checkpoint {path}: missing fields {missing}")
+    ckpt["path"] = str(path)
+    return ckpt
+
+
+def check_compatible(ckpt: Mapping[str, Any], *, robot: Mapping[str, Any], obs_dim: int, action_dim: int, algo: str) -> None:
+    """Raise :class:`CheckpointError` unless ``ckpt`` was made for this robot, observation and algorithm."""
+    where = f"checkpoint {ckpt.get('path', '?')}"
+    if list(ckpt["robot"]["joint_names"]) != list(robot["joint_names"]):
+        raise CheckpointError(
+            f"{where} was made for robot {ckpt['robot']['name']!r} with joints {list(ckpt['robot']['joint_names'])}; "
+            f"this run's robot {robot['name']!r} has joints {list(robot['joint_names'])}"
+        )
+    if (ckpt["obs_dim"], ckpt["action_dim"]) != (obs_dim, action_dim):
+        raise CheckpointError(
+            f"{where} has observation/action sizes {ckpt['obs_dim']}/{ckpt['action_dim']}; this run's env has "
+            f"{obs_dim}/{action_dim} (a different env.target_frames or robot?)"
+        )
+    if ckpt["algo"] != algo:
+        raise CheckpointError(f"{where} was trained with algo {ckpt['algo']!r}; this run uses {algo!r}")

@@ -1,0 +1,81 @@
+"""PPO and VPG from TorchRL's loss modules, and the advantages they are trained on.
+
+- PPO (paper §2.1.2): ``ClipPPOLoss`` (clip epsilon 0.2, eq. 6-10) on GAE advantages with
+  gamma 0.998 (§4.2). The advantage of eq. 7 is GAE with lambda = 1; lambda is configurable.
+- VPG (§2.1.1): ``ReinforceLoss`` on the discounted reward-to-go (eq. 3-5), with no baseline by
+  default as in the paper (``baseline: true`` subtracts the critic's value). TorchRL's
+  ReinforceLoss always trains a critic; without a baseline it only serves the logged explained
+  variance and the bootstrap of rollouts cut by the iteration's horizon (a truncated reward-to-go
+  would otherwise favour the first steps of each rollout).
+
+Both losses write ``loss_*`` entries; :data:`CRITIC_LOSS_KEYS` names the critic's, so one update
+function serves both (the critic-first update steps those before the others).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+from tensordict import TensorDictBase
+from torchrl.modules import ProbabilisticActor, ValueOperator
+from torchrl.objectives import ClipPPOLoss, LossModule, ReinforceLoss
+from torchrl.objectives.value import GAE
+
+__all__ = ["ALGOS", "CRITIC_LOSS_KEYS", "AlgoConfig", "compute_advantage", "make_loss"]
+
+ALGOS = ("ppo", "vpg")
+CRITIC_LOSS_KEYS = ("loss_critic", "loss_value")  # ClipPPOLoss, ReinforceLoss
+
+
+@dataclass(frozen=True)
+class AlgoConfig:
+    name: str = "ppo"  # ppo | vpg
+    gamma: float = 0.998  # §4.2
+    lmbda: float = 0.95  # GAE lambda (PPO); VPG's reward-to-go is lambda = 1
+    clip_epsilon: float = 0.2  # eq. 6 (PPO)
+    entropy_coeff: float = 0.0  # the fixed covariance of eq. 14 has a constant entropy
+    critic_coeff: float = 1.0
+    normalize_advantage: bool = True
+    baseline: bool = False  # VPG: subtract the critic's value from the reward-to-go
+    update: str = "critic_first"  # critic_first (§3.1) | joint
+    epochs: int = 5  # passes over each iteration's batch
+    minibatches: int = 4  # per epoch
+
+    def __post_init__(self) -> None:
+        if self.name not in ALGOS:
+            raise ValueError(f"algo.name must be one of {list(ALGOS)}, got {self.name!r}")
+        if self.update not in ("critic_first", "joint"):
+            raise ValueError(f"algo.update must be 'critic_first' or 'joint', got {self.update!r}")
+        if not 0 < self.gamma <= 1 or not 0 <= self.lmbda <= 1:
+            raise ValueError(f"algo.gamma must be in (0, 1] and algo.lmbda in [0, 1], got {self.gamma}, {self.lmbda}")
+        if self.epochs < 1 or self.minibatches < 1:
+            raise ValueError(f"algo.epochs and algo.minibatches must be >= 1, got {self.epochs}, {self.minibatches}")
+
+
+def make_loss(cfg: AlgoConfig, actor: ProbabilisticActor, critic: ValueOperator) -> tuple[LossModule, GAE]:
+    """The loss module and the advantage estimator that feeds it."""
+    if cfg.name == "ppo":
+        loss = ClipPPOLoss(
+            actor, critic, clip_epsilon=cfg.clip_epsilon, entropy_bonus=True, entropy_coeff=cfg.entropy_coeff,
+            critic_coeff=cfg.critic_coeff, loss_critic_type="l2", normalize_advantage=cfg.normalize_advantage,
+            log_explained_variance=True,
+        )  # fmt: skip
+        advantage = GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, average_gae=False)
+    else:
+        loss = ReinforceLoss(actor, critic, loss_critic_type="l2")
+        advantage = GAE(gamma=cfg.gamma, lmbda=1.0, value_network=critic, average_gae=False)
+    return loss, advantage
+
+
+@torch.no_grad()
+def compute_advantage(cfg: AlgoConfig, estimator: GAE, batch: TensorDictBase) -> TensorDictBase:
+    """Writes ``advantage`` and ``value_target`` (and ``state_value``) into ``batch`` [N, T]."""
+    estimator(batch)
+    if cfg.name == "vpg":
+        if not cfg.baseline:  # eq. 4: the reward-to-go itself
+            batch.set("advantage", batch.get("value_target").clone())
+        if cfg.normalize_advantage:
+            adv = batch.get("advantage")
+            batch.set("advantage", (adv - adv.mean()) / adv.std().clamp_min(1e-8))
+    return batch

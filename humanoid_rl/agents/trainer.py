@@ -1,0 +1,472 @@
+"""The training loop of the paper's Fig. 1, from TorchRL parts.
+
+1. Rollout generator: a ``torchrl.collectors.Collector`` steps the env (observation normalized by
+   ``VecNorm``, episode return and length by ``RewardSum`` and ``StepCounter``) with the
+   stochastic actor for ``steps_per_env`` steps of every world.
+2. Rollout sampler: the batch goes into a ``TensorDictReplayBuffer`` (``LazyTensorStorage`` on the
+   training device, ``SamplerWithoutReplacement``), which hands out the minibatches of each epoch.
+3. Policy trainer: GAE (or VPG's reward-to-go) then the loss module. By default the critic is
+   trained first and the advantages recomputed with it before the actor's epochs (§3.1:
+   "the critic is first trained because the training of policy π^A requires the latest version
+   of π^C"); ``algo.update=joint`` is the usual joint PPO update.
+
+Only rank 0 logs and writes checkpoints. Everything the loop reads comes in as plain values.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import torch
+import yaml
+from tensordict import TensorDictBase
+from torchrl.collectors import Collector
+from torchrl.data import LazyTensorStorage, SamplerWithoutReplacement, TensorDictReplayBuffer
+from torchrl.envs import RewardSum, StepCounter, TransformedEnv, VecNorm
+from torchrl.record.loggers import Logger
+from tqdm import tqdm
+
+from humanoid_rl.envs import env_from_config, resolve_num_envs
+from humanoid_rl.sim import resolve_device
+from humanoid_rl.sim.config import dataclass_from_dict, register_dataclass
+
+from .checkpoint import CheckpointError, check_compatible, load_checkpoint, save_checkpoint
+from .distributed import DistInfo, all_reduce_grads, broadcast_params, init_distributed, mean_over_ranks
+from .losses import CRITIC_LOSS_KEYS, AlgoConfig, compute_advantage, make_loss
+from .networks import NetworkConfig, make_actor, make_critic
+
+__all__ = ["EarlyStopConfig", "LoggerConfig", "TrainConfig", "Trainer", "build_train_env", "make_loggers"]
+
+log = logging.getLogger("humanoid_rl.train")
+
+RETURN_WINDOW = 10  # iterations over which ended episodes' returns are averaged for progress
+
+
+@register_dataclass
+@dataclass(frozen=True)
+class EarlyStopConfig:
+    """Stop when the smoothed mean reward has not improved by ``min_delta`` for ``patience`` iterations."""
+
+    patience: int = 500  # iterations; <= 0: never stop early
+    min_delta: float = 0.002
+    smoothing: float = 0.9  # exponential moving average of the iteration's mean reward
+
+
+@register_dataclass
+@dataclass(frozen=True)
+class ObsNormConfig:
+    enabled: bool = True
+    decay: float = 0.9999  # VecNorm's running-statistics decay, per collected step
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    max_iterations: int | str = "auto"  # auto: 30000 on a GPU (§3.1's cap), 60 on a CPU
+    steps_per_env: int = 24  # env steps of every world per iteration
+    lr: float = 1e-3  # Adam (§4.2)
+    lr_schedule: str = "constant"  # constant | linear (to 0 at max_iterations)
+    max_grad_norm: float = 1.0
+    checkpoint_every: int = 100  # iterations; the best by mean reward is kept besides
+    log_every: int = 10  # iterations between lines in the text log
+    progress: bool = True  # the progress bar
+    resume: str | None = None  # a run directory (or a checkpoint file) to continue
+    early_stop: EarlyStopConfig = field(default_factory=EarlyStopConfig)
+    obs_norm: ObsNormConfig = field(default_factory=ObsNormConfig)
+
+    def __post_init__(self) -> None:
+        if self.lr_schedule not in ("constant", "linear"):
+            raise ValueError(f"train.lr_schedule must be 'constant' or 'linear', got {self.lr_schedule!r}")
+        if not (self.max_iterations == "auto" or (isinstance(self.max_iterations, int) and self.max_iterations >= 1)):
+            raise ValueError(f"train.max_iterations must be 'auto' or an int >= 1, got {self.max_iterations!r}")
+        if self.steps_per_env < 1:
+            raise ValueError(f"train.steps_per_env must be >= 1, got {self.steps_per_env}")
+
+
+@dataclass(frozen=True)
+class LoggerConfig:
+    backends: tuple[str, ...] = ("tensorboard", "csv")  # and/or wandb
+    project: str = "humanoid_rl"  # wandb project
+    wandb_mode: str = "online"
+
+    def __post_init__(self) -> None:
+        bad = sorted(set(self.backends) - {"tensorboard", "csv", "wandb"})
+        if bad:
+            raise ValueError(f"logger.backends: unknown {bad}; known: ['csv', 'tensorboard', 'wandb']")
+
+
+def build_train_env(cfg: dict, *, num_envs: int, device: str, obs_norm: ObsNormConfig, seed: int) -> TransformedEnv:
+    """The env of :func:`humanoid_rl.envs.env_from_config` plus what training adds: observation
+    normalization, the episode return and the step counter."""
+    env = env_from_config({**cfg, "seed": seed}, num_envs=num_envs, device=device)
+    if obs_norm.enabled:
+        # The first VecNorm (sums over the batch): VecNormV2 synchronizes the host with the GPU on
+        # every step, which would stall the simulation pipeline.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", FutureWarning)
+            env.append_transform(VecNorm(in_keys=["observation"], decay=obs_norm.decay, new_api=False))
+    env.append_transform(RewardSum())
+    env.append_transform(StepCounter())
+    return env
+
+
+def make_loggers(cfg: LoggerConfig, run_dir: Path, *, exp_name: str, config: dict) -> list[Logger]:
+    out: list[Logger] = []
+    for backend in cfg.backends:
+        if backend == "tensorboard":
+            from torchrl.record.loggers import TensorboardLogger
+
+            out.append(TensorboardLogger(exp_name="tensorboard", log_dir=str(run_dir)))
+        elif backend == "csv":
+            from torchrl.record.loggers import CSVLogger
+
+            out.append(CSVLogger(exp_name="csv", log_dir=str(run_dir)))
+        else:
+            try:
+                from torchrl.record.loggers import WandbLogger
+
+                out.append(WandbLogger(exp_name=exp_name, project=cfg.project, mode=cfg.wandb_mode, config=config))
+            except ImportError as e:
+                raise ImportError("logger.backends includes wandb, but wandb is not installed: pip install wandb") from e
+    return out
+
+
+class Trainer:
+    """Builds everything from the resolved config (plain dict) and runs :meth:`train`."""
+
+    def __init__(self, cfg: dict[str, Any], run_dir: str | Path) -> None:
+        self.cfg, self.run_dir = cfg, Path(run_dir)
+        device = resolve_device(str(cfg.get("device", "auto")))
+        if device == "cuda":
+            device = "cuda:0"
+        self.dist: DistInfo = init_distributed(device)
+        if self.dist.enabled and device.startswith("cuda"):
+            device = f"cuda:{self.dist.local_rank}"
+        self.device = torch.device(device)
+        self.algo = dataclass_from_dict(AlgoConfig, cfg["algo"], where="algo")
+        self.tcfg = dataclass_from_dict(TrainConfig, cfg["train"], where="train")
+        self.net_cfg = dataclass_from_dict(NetworkConfig, cfg["agent"], where="agent")
+        self.log_cfg = dataclass_from_dict(LoggerConfig, cfg.get("logger"), where="logger")
+        on_gpu = self.device.type == "cuda"
+        self.num_envs = resolve_num_envs(cfg["env"].get("num_envs", "auto"), device)
+        mi = self.tcfg.max_iterations
+        self.max_iterations = (30000 if on_gpu else 60) if mi == "auto" else int(mi)
+        self.seed = int(cfg.get("seed", 0)) + self.dist.rank
+        torch.manual_seed(self.seed)
+
+        self.env = build_train_env(cfg, num_envs=self.num_envs, device=device, obs_norm=self.tcfg.obs_norm, seed=self.seed)
+        self.base_env = self.env.base_env
+        obs_dim = self.env.observation_spec["observation"].shape[-1]
+        self.actor = make_actor(obs_dim, self.env.action_spec, self.net_cfg, device=device)
+        self.critic = make_critic(obs_dim, self.net_cfg, device=device)
+        broadcast_params([self.actor, self.critic], self.dist)
+        self.loss_module, self.estimator = make_loss(self.algo, self.actor, self.critic)
+        self.actor_params = list(self.actor.parameters())
+        self.critic_params = list(self.critic.parameters())
+        self.actor_optim = torch.optim.Adam(self.actor_params, lr=self.tcfg.lr)
+        self.critic_optim = torch.optim.Adam(self.critic_params, lr=self.tcfg.lr)
+        linear = self.tcfg.lr_schedule == "linear"
+        lam = (lambda it: max(0.0, 1.0 - it / self.max_iterations)) if linear else (lambda it: 1.0)
+        self.schedulers = [torch.optim.lr_scheduler.LambdaLR(o, lam) for o in (self.actor_optim, self.critic_optim)]
+        self.frames_per_batch = self.num_envs * self.tcfg.steps_per_env
+        self.minibatch = max(1, self.frames_per_batch // self.algo.minibatches)
+        self.buffer = TensorDictReplayBuffer(
+            storage=LazyTensorStorage(self.frames_per_batch, device=self.device),
+            sampler=SamplerWithoutReplacement(),
+            batch_size=self.minibatch,
+        )
+        self.robot_id = {"name": cfg["robot"].get("name", "?"), "joint_names": list(self.base_env.sim.joint_names)}
+        self.obs_dim, self.action_dim = obs_dim, self.env.action_spec.shape[-1]
+
+        # progress state (what a checkpoint carries besides the weights)
+        self.iteration = 0  # completed iterations
+        self.frames = 0
+        self.best_reward = -math.inf
+        self.best_iteration = 0
+        self.ema: float | None = None
+        self.ema_best = -math.inf
+        self.since_improved = 0
+        self.skipped_updates = 0
+        self.recent_episodes: list[tuple[float, float]] = []  # (sum of returns, count) per recent iteration
+        self.resumed_from: str | None = None
+        if self.tcfg.resume:
+            self._resume(self.tcfg.resume)
+
+        self.loggers: list[Logger] = []
+        if self.dist.is_main:
+            self.run_dir.mkdir(parents=True, exist_ok=True)
+            (self.run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+            self.loggers = make_loggers(self.log_cfg, self.run_dir, exp_name=self.run_dir.name, config=cfg)
+
+    # ------------------------------------------------------------------ checkpoints
+    def state(self) -> dict[str, Any]:
+        obs_norm = self._obs_norm()
+        rng = {"torch": torch.get_rng_state(), "env": self.base_env.generator.get_state(), "sim": self.base_env.sim.generator.get_state()}
+        if self.device.type == "cuda":
+            rng["cuda"] = torch.cuda.get_rng_state(self.device)
+        return {
+            "iteration": self.iteration, "frames": self.frames, "robot": self.robot_id,
+            "obs_dim": self.obs_dim, "action_dim": self.action_dim, "algo": self.algo.name,
+            "actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
+            "obs_norm": obs_norm.state_dict() if obs_norm is not None else None,
+            "actor_optim": self.actor_optim.state_dict(), "critic_optim": self.critic_optim.state_dict(),
+            "schedulers": [s.state_dict() for s in self.schedulers],
+            "progress": {
+                "best_reward": self.best_reward, "best_iteration": self.best_iteration, "ema": self.ema,
+                "recent_episodes": [list(x) for x in self.recent_episodes],
+                "ema_best": self.ema_best, "since_improved": self.since_improved, "skipped_updates": self.skipped_updates,
+            },
+            "rng": rng, "config": self.cfg,
+        }  # fmt: skip
+
+    def save(self, name: str) -> Path | None:
+        if not self.dist.is_main:
+            return None
+        return save_checkpoint(self.run_dir / "checkpoints" / name, self.state())
+
+    def _resume(self, where: str) -> None:
+        ckpt = load_checkpoint(where, map_location=self.device)
+        check_compatible(ckpt, robot=self.robot_id, obs_dim=self.obs_dim, action_dim=self.action_dim, algo=self.algo.name)
+        try:
+            self.actor.load_state_dict(ckpt["actor"])
+            self.critic.load_state_dict(ckpt["critic"])
+            self.actor_optim.load_state_dict(ckpt["actor_optim"])
+            self.critic_optim.load_state_dict(ckpt["critic_optim"])
+            for s, sd in zip(self.schedulers, ckpt["schedulers"], strict=True):
+                s.load_state_dict(sd)
+            obs_norm = self._obs_norm()
+            if obs_norm is not None and ckpt.get("obs_norm") is not None:
+                obs_norm.load_state_dict(ckpt["obs_norm"])
+        except (RuntimeError, KeyError, ValueError) as e:
+            raise CheckpointError(f"checkpoint {ckpt['path']} does not fit this run's networks ({self.net_cfg}): {e}") from None
+        p = ckpt["progress"]
+        self.iteration, self.frames = int(ckpt["iteration"]), int(ckpt["frames"])
+        self.best_reward, self.best_iteration = float(p["best_reward"]), int(p["best_iteration"])
+        self.ema, self.ema_best = p["ema"], float(p["ema_best"])
+        self.since_improved, self.skipped_updates = int(p["since_improved"]), int(p["skipped_updates"])
+        self.recent_episodes = [tuple(x) for x in p["recent_episodes"]]
+        if self.dist.is_main:  # other ranks keep their own (seed + rank) streams
+            rng = ckpt["rng"]
+            torch.set_rng_state(rng["torch"].cpu())
+            self.base_env.generator.set_state(rng["env"].cpu())  # generator states are CPU byte tensors
+            self.base_env.sim.generator.set_state(rng["sim"].cpu())
+            if "cuda" in rng and self.device.type == "cuda":
+                torch.cuda.set_rng_state(rng["cuda"].cpu(), self.device)
+        if self.tcfg.resume and Path(self.tcfg.resume).is_dir():
+            self.run_dir = Path(self.tcfg.resume)  # keep writing into the run that is continued
+        self.resumed_from = ckpt["path"]
+
+    def _obs_norm(self) -> VecNorm | None:
+        for t in self.env.transform:
+            if isinstance(t, VecNorm):
+                return t
+        return None
+
+    # ------------------------------------------------------------------ the loop
+    def train(self) -> dict[str, float]:
+        """Run until ``max_iterations`` or the early stop; returns the last iteration's metrics."""
+        if self.resumed_from:
+            log.info("resumed from %s at iteration %d (%d frames)", self.resumed_from, self.iteration, self.frames)
+        log.info(
+            "training %s on %s: %d worlds x %d steps = %d frames per iteration, up to %d iterations; run dir %s",
+            self.algo.name, self.device, self.num_envs, self.tcfg.steps_per_env, self.frames_per_batch,
+            self.max_iterations, self.run_dir,
+        )  # fmt: skip
+        if self.iteration >= self.max_iterations:
+            log.info("nothing to do: the checkpoint is at iteration %d >= train.max_iterations", self.iteration)
+            return {}
+        collector = Collector(
+            self.env, self.actor, frames_per_batch=self.frames_per_batch, total_frames=-1,
+            device=self.device, storing_device=self.device, auto_register_policy_transforms=False,
+        )  # fmt: skip
+        bar = tqdm(
+            total=self.max_iterations, initial=self.iteration, disable=not (self.dist.is_main and self.tcfg.progress),
+            desc=self.algo.name, unit="it", dynamic_ncols=True,
+        )  # fmt: skip
+        metrics: dict[str, float] = {}
+        t_collect0 = time.perf_counter()
+        try:
+            for batch in collector:
+                t_update0 = time.perf_counter()
+                metrics = self._batch_metrics(batch)
+                metrics.update(self._update(batch))
+                for s in self.schedulers:
+                    s.step()
+                if self.device.type == "cuda":
+                    torch.cuda.synchronize(self.device)
+                t_end = time.perf_counter()
+                self.iteration += 1
+                self.frames += self.frames_per_batch * self.dist.world_size
+                metrics.update(
+                    {
+                        "perf/collect_s": t_update0 - t_collect0, "perf/update_s": t_end - t_update0,
+                        "perf/env_steps_per_s": self.frames_per_batch * self.dist.world_size / (t_end - t_collect0),
+                        "train/lr": self.schedulers[0].get_last_lr()[0], "train/frames": float(self.frames),
+                        "health/invalid_resets": float(self.base_env.invalid_resets), "health/skipped_updates": float(self.skipped_updates),
+                    }
+                )  # fmt: skip
+                stop = self._bookkeeping(metrics)
+                bar.update(1)
+                bar.set_postfix(ret=f"{metrics['episode/return_mean']:.2f}", sps=f"{metrics['perf/env_steps_per_s']:,.0f}")
+                if stop or self.iteration >= self.max_iterations:
+                    break
+                t_collect0 = time.perf_counter()
+        finally:
+            bar.close()
+            collector.shutdown()
+        self.save("last.pt")
+        return metrics
+
+    def _bookkeeping(self, m: dict[str, float]) -> bool:
+        """Log, checkpoint, and decide on the early stop (the same decision on every rank).
+
+        Progress is judged by the mean return of the episodes that ended in the last
+        ``RETURN_WINDOW`` iterations, not the per-step reward: with reference-state resets a
+        world that falls is put back on the clip, where the per-step reward is high, so the
+        per-step mean can rise when the policy falls more.
+        """
+        self.recent_episodes = (self.recent_episodes + [(m.pop("_return_sum"), m["episode/count"])])[-RETURN_WINDOW:]
+        total, count = (sum(x) for x in zip(*self.recent_episodes, strict=True))
+        if count == 0:
+            m["episode/return_mean"] = self.ema if self.ema is not None else 0.0
+        else:
+            m["episode/return_mean"] = total / count
+        reward = m["episode/return_mean"]
+        if reward > self.best_reward:
+            self.best_reward, self.best_iteration = reward, self.iteration
+            self.save("best.pt")
+        es = self.tcfg.early_stop
+        self.ema = reward if self.ema is None else es.smoothing * self.ema + (1 - es.smoothing) * reward
+        if self.ema > self.ema_best + es.min_delta:
+            self.ema_best, self.since_improved = self.ema, 0
+        else:
+            self.since_improved += 1
+        m["episode/return_smoothed"], m["episode/return_best"] = self.ema, self.best_reward
+        for lg in self.loggers:
+            for k, v in m.items():
+                lg.log_scalar(k, v, step=self.iteration)
+        if self.iteration % self.tcfg.checkpoint_every == 0:
+            self.save(f"iter_{self.iteration:06d}.pt")
+            self.save("last.pt")
+        if self.dist.is_main and (self.iteration % self.tcfg.log_every == 0 or self.iteration == 1):
+            log.info(
+                "iter %d/%d | episode return %.2f (best %.2f @ %d), length %.2f s, %.1f falls/min | step reward %.3f | "
+                "actor %.4g critic %.4g | %s env-steps/s (collect %.2f s, update %.2f s)",
+                self.iteration, self.max_iterations, reward, self.best_reward, self.best_iteration,
+                m["episode/length_s"], m["episode/falls_per_min"], m["reward/mean"], m["loss/actor"], m["loss/critic"],
+                f"{m['perf/env_steps_per_s']:,.0f}", m["perf/collect_s"], m["perf/update_s"],
+            )  # fmt: skip
+        if es.patience > 0 and self.since_improved >= es.patience:
+            log.info("early stop at iteration %d: the smoothed mean reward has not improved for %d iterations", self.iteration, es.patience)
+            return True
+        return False
+
+    @torch.no_grad()
+    def _batch_metrics(self, batch: TensorDictBase) -> dict[str, float]:
+        nxt = batch["next"]
+        done = nxt["done"].squeeze(-1)
+        n_done = done.sum()
+        ended = n_done.clamp_min(1)
+        vals = {
+            "reward/mean": nxt["reward"].mean(),
+            "episode/count": n_done.float(),
+            "episode/return": (nxt["episode_reward"].squeeze(-1) * done).sum() / ended,
+            "_return_sum": (nxt["episode_reward"].squeeze(-1) * done).sum(),
+            "episode/falls_per_min": (nxt["terminated"].squeeze(-1) & done).sum() / (done.numel() * self.base_env.dt / 60),
+            "episode/length_s": (nxt["step_count"].squeeze(-1) * done).sum() / ended * self.base_env.dt,
+            "episode/fall_rate": (nxt["terminated"].squeeze(-1) & done).sum() / ended,
+            "info/velocity_error": nxt["info", "velocity_error"].mean(),
+            "info/heading_error_abs": nxt["info", "heading_error"].abs().mean(),
+        }
+        for name in nxt["reward_terms"].keys():
+            vals[f"reward/{name}"] = nxt["reward_terms", name].mean()
+        keys = list(vals)
+        stacked = mean_over_ranks(torch.stack([v.float() for v in vals.values()]), self.dist).tolist()
+        return dict(zip(keys, stacked, strict=True))
+
+    # ------------------------------------------------------------------ the update
+    def _update(self, batch: TensorDictBase) -> dict[str, float]:
+        algo = self.algo
+        compute_advantage(algo, self.estimator, batch)
+        value, target = batch["state_value"], batch["value_target"]
+        explained = 1 - (target - value).var() / target.var().clamp_min(1e-8)
+        old_log_prob = batch["action_log_prob"].clone()
+        sums: dict[str, torch.Tensor] = {}
+        if algo.update == "critic_first":
+            self._epochs(batch, sums, phase="critic")
+            compute_advantage(algo, self.estimator, batch)  # with the critic just trained
+            self._epochs(batch, sums, phase="actor")
+        else:
+            for epoch in range(algo.epochs):
+                if epoch:
+                    compute_advantage(algo, self.estimator, batch)
+                self._epochs(batch, sums, phase="both", epochs=1)
+        with torch.no_grad():
+            flat = batch.reshape(-1)
+            dist = self.actor.get_dist(flat.select("observation"))
+            new_log_prob = dist.log_prob(flat["action"])
+            kl = (old_log_prob.reshape(-1) - new_log_prob).mean()
+            entropy = dist.entropy().mean()
+            std = self.actor.module[0](flat.select("observation"))["scale"].mean()
+        out = {k: v for k, v in sums.items()}
+        out.update({"critic/explained_variance": explained, "policy/kl": kl, "policy/entropy": entropy, "policy/std": std})
+        keys = list(out)
+        return dict(zip(keys, torch.stack([torch.as_tensor(v, dtype=torch.float32).reshape(()) for v in out.values()]).tolist(), strict=True))
+
+    def _epochs(self, batch: TensorDictBase, sums: dict, *, phase: str, epochs: int | None = None) -> None:
+        self.buffer.empty()
+        self.buffer.extend(batch.reshape(-1))
+        n_steps, acc = 0, {}
+        for _ in range(self.algo.epochs if epochs is None else epochs):
+            for _ in range(self.algo.minibatches):
+                mb = self.buffer.sample()
+                losses = self.loss_module(mb)
+                self._step(losses, phase)
+                for k, v in _loggable(losses, phase).items():
+                    acc[k] = acc.get(k, 0.0) + v.detach()
+                n_steps += 1
+        for k, v in acc.items():
+            sums[k] = v / n_steps
+
+    def _step(self, losses: TensorDictBase, phase: str) -> None:
+        """One gradient step on the ``loss_*`` entries of ``phase``; skipped (and counted) if the
+        gradient is not finite, on every rank alike (the norm is taken after the all-reduce)."""
+        critic_keys = [k for k in losses.keys() if k in CRITIC_LOSS_KEYS]
+        actor_keys = [k for k in losses.keys() if k.startswith("loss_") and k not in CRITIC_LOSS_KEYS]
+        keys, optims, params = {
+            "critic": (critic_keys, [self.critic_optim], self.critic_params),
+            "actor": (actor_keys, [self.actor_optim], self.actor_params),
+            "both": (critic_keys + actor_keys, [self.actor_optim, self.critic_optim], self.actor_params + self.critic_params),
+        }[phase]
+        total = sum(losses[k] for k in keys)
+        for o in optims:
+            o.zero_grad(set_to_none=True)
+        total.backward()
+        all_reduce_grads(params, self.dist)
+        norm = torch.nn.utils.clip_grad_norm_(params, self.tcfg.max_grad_norm)
+        if not torch.isfinite(norm):
+            self.skipped_updates += 1
+            for o in optims:
+                o.zero_grad(set_to_none=True)
+            return
+        for o in optims:
+            o.step()
+
+
+def _loggable(losses: TensorDictBase, phase: str) -> dict[str, torch.Tensor]:
+    """Loss-module outputs under stable names, whatever the algorithm calls them."""
+    names = {
+        "loss_objective": "loss/actor", "loss_actor": "loss/actor", "loss_critic": "loss/critic", "loss_value": "loss/critic",
+        "clip_fraction": "policy/clip_fraction",
+    }  # fmt: skip
+    wanted = {"critic": ("loss/critic",), "actor": ("loss/actor", "policy/clip_fraction")}.get(phase)
+    out = {}
+    for k, name in names.items():
+        if k in losses.keys() and (wanted is None or name in wanted):
+            out[name] = losses[k]
+    return out

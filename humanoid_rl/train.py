@@ -1,0 +1,36 @@
+"""The main job: ``python -m humanoid_rl.train +experiment=ppo`` (or vpg, ppo_alive, vpg_alive).
+
+Hydra composes ``conf/``; this file only turns the composed config into plain values and hands
+them to :class:`humanoid_rl.agents.Trainer`. Sweeps: ``--multirun reward.w_imitation=0.1,0.5``
+or ``+experiment=ppo_line_search``. Data-parallel: ``torchrun --nproc_per_node=K -m
+humanoid_rl.train ...``.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from humanoid_rl.config import CONFIG_DIR, register_resolvers
+
+register_resolvers()
+
+
+@hydra.main(config_path=str(CONFIG_DIR), config_name="config", version_base="1.3")
+def main(cfg: DictConfig) -> float:
+    import warp as wp
+
+    from humanoid_rl.agents import Trainer
+
+    wp.config.log_level = wp.LOG_WARNING
+    logging.getLogger("humanoid_rl").setLevel(logging.INFO)
+    plain = OmegaConf.to_container(cfg, resolve=True)
+    metrics = Trainer(plain, HydraConfig.get().runtime.output_dir).train()
+    return float(metrics.get("episode/return_best", float("nan")))  # what a sweeper would optimize
+
+
+if __name__ == "__main__":
+    main()

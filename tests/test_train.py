@@ -1,0 +1,204 @@
+"""Training on the CPU Warp device: experiments, tiny PPO/VPG runs, checkpoints, resume, sweeps,
+and data-parallel training with two gloo processes."""
+
+from __future__ import annotations
+
+import logging
+import os
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import torch
+import torch.multiprocessing as mp
+import yaml
+
+from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.agents import CheckpointError, Trainer, load_checkpoint
+from humanoid_rl.agents.checkpoint import check_compatible, save_checkpoint
+from humanoid_rl.config import compose_config
+
+EXPERIMENTS = {"ppo": ("ppo", "paper"), "vpg": ("vpg", "paper"), "ppo_alive": ("ppo", "alive"), "vpg_alive": ("vpg", "alive")}
+
+# a few worlds, short iterations, small networks: seconds per iteration on two cores
+TINY = [
+    "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false",
+    "agent.actor_hidden=[32,32]", "agent.critic_hidden=[32,32]", "algo.minibatches=2", "algo.epochs=2",
+]  # fmt: skip
+
+
+class RunsCode:
+    """Unpickling this calls a function: what weights_only loading must refuse."""
+
+    def __reduce__(self):
+        return (print, ("this ran while loading a checkpoint",))
+
+
+def tiny_cfg(*overrides: str) -> dict:
+    return compose_config([*TINY, *overrides])
+
+
+@pytest.mark.parametrize("name", sorted(EXPERIMENTS))
+def test_every_experiment_composes(name):
+    algo, reward = EXPERIMENTS[name]
+    cfg = compose_config([f"+experiment={name}"] + (["reward.w_imitation=0.3"] if reward == "paper" else []))
+    assert (cfg["algo"]["name"], cfg["reward"]["kind"], cfg["experiment_name"]) == (algo, reward, name)
+    if reward == "paper":  # w_C follows w_I; the alive reward r' has no weights
+        assert cfg["reward"]["w_command"] == pytest.approx(0.7)
+    for key in ("device", "seed"):
+        assert key in cfg
+    assert {"num_envs"} <= set(cfg["env"]) and {"max_iterations", "resume"} <= set(cfg["train"])
+
+
+def test_line_search_experiment_is_a_multirun_over_w_imitation():
+    cfg = compose_config(["+experiment=ppo_line_search"], return_hydra_config=True)
+    assert str(cfg["hydra"]["mode"]).endswith("MULTIRUN")
+    assert cfg["hydra"]["sweeper"]["params"]["reward.w_imitation"] == "0.1,0.3,0.5,0.7,0.9"
+    assert "joblib" in cfg["hydra"]["launcher"]["_target_"].lower()
+
+
+def test_unknown_train_key_is_named():
+    with pytest.raises(ValueError, match=r"unknown key\(s\) \['epochz'\] in config section 'train'"):
+        Trainer(tiny_cfg("+train.epochz=3"), "/tmp/unused")
+
+
+@pytest.fixture(scope="module")
+def ppo_run(tmp_path_factory):
+    run = tmp_path_factory.mktemp("ppo")
+    trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=2", "train.checkpoint_every=1"), run)
+    metrics = trainer.train()
+    return run, trainer, metrics
+
+
+def test_ppo_run_completes_with_finite_losses_and_writes_logs_and_checkpoints(ppo_run):
+    run, trainer, m = ppo_run
+    assert trainer.iteration == 2 and trainer.frames == 2 * 4 * 8
+    for k in ("loss/actor", "loss/critic", "policy/kl", "policy/entropy", "policy/clip_fraction", "critic/explained_variance"):
+        assert torch.isfinite(torch.tensor(m[k])), k
+    assert m["perf/env_steps_per_s"] > 0 and m["perf/collect_s"] > 0 and m["perf/update_s"] > 0
+    assert {"reward/mean", "reward/joint_pos", "reward/command", "episode/length_s", "episode/fall_rate"} <= set(m)
+    for name in ("last.pt", "best.pt", "iter_000001.pt", "iter_000002.pt"):
+        assert (run / "checkpoints" / name).is_file(), name
+    assert list((run / "tensorboard").glob("events.out.tfevents.*"))
+    rows = (run / "csv" / "scalars" / "loss" / "critic.csv").read_text().split()
+    assert [r.split(",")[0] for r in rows] == ["1", "2"]
+    assert yaml.safe_load((run / "config.yaml").read_text())["algo"]["name"] == "ppo"
+    assert not list((run / "checkpoints").glob("*.tmp"))  # atomic writes leave no temporaries
+
+
+def test_vpg_run_completes_with_finite_losses(tmp_path):
+    trainer = Trainer(tiny_cfg("+experiment=vpg_alive", "train.max_iterations=2"), tmp_path)
+    m = trainer.train()
+    assert trainer.loss_module.__class__.__name__ == "ReinforceLoss"
+    assert torch.isfinite(torch.tensor([m["loss/actor"], m["loss/critic"]])).all()
+    assert m["reward/mean"] <= 1.0 and set(k for k in m if k.startswith("reward/")) == {"reward/mean", "reward/alive"}
+    ckpt = load_checkpoint(tmp_path)
+    assert ckpt["algo"] == "vpg" and ckpt["iteration"] == 2
+
+
+def test_resume_continues_from_the_saved_iteration(ppo_run, caplog):
+    run, first, _ = ppo_run
+    saved = load_checkpoint(run / "checkpoints" / "last.pt")
+    with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
+        trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.resume={run}"), "/tmp/unused-run-dir")
+        assert trainer.iteration == 2 and trainer.run_dir == run
+        for k, v in saved["actor"].items():  # weights, optimizer, normalizer and RNG came back
+            torch.testing.assert_close(trainer.actor.state_dict()[k], v)
+        assert trainer.actor_optim.state_dict()["state"][0]["step"] == saved["actor_optim"]["state"][0]["step"]
+        assert torch.equal(trainer.base_env.generator.get_state(), saved["rng"]["env"])
+        trainer.train()
+    assert trainer.iteration == 3
+    assert any("resumed from" in r.message and "at iteration 2" in r.message for r in caplog.records)
+    rows = (run / "csv" / "scalars" / "loss" / "critic.csv").read_text().split()
+    assert [r.split(",")[0] for r in rows] == ["1", "2", "3"]
+    assert load_checkpoint(run)["iteration"] == 3
+
+
+def test_corrupt_foreign_and_mismatched_checkpoints_give_clear_errors(ppo_run, tmp_path):
+    run, trainer, _ = ppo_run
+    good = run / "checkpoints" / "best.pt"
+    garbage = tmp_path / "garbage.pt"
+    garbage.write_bytes(b"not a checkpoint at all")
+    with pytest.raises(CheckpointError, match=r"garbage\.pt cannot be read .*corrupt"):
+        load_checkpoint(garbage)
+    truncated = tmp_path / "truncated.pt"
+    truncated.write_bytes(good.read_bytes()[:2000])
+    with pytest.raises(CheckpointError, match="truncated.pt cannot be read"):
+        load_checkpoint(truncated)
+    pickled = tmp_path / "code.pt"  # an object whose unpickling would run code is refused
+    torch.save({"format": "humanoid_rl.checkpoint/1", "x": RunsCode()}, pickled)
+    with pytest.raises(CheckpointError, match="code.pt cannot be read"):
+        load_checkpoint(pickled)
+    with pytest.raises(CheckpointError, match="no such file"):
+        load_checkpoint(tmp_path / "missing.pt")
+    ckpt = load_checkpoint(good)
+    other = {**ckpt["robot"], "name": "other", "joint_names": list(reversed(ckpt["robot"]["joint_names"]))}
+    with pytest.raises(CheckpointError, match=r"made for robot 'humanoid16' .* this run's robot 'other'"):
+        check_compatible(ckpt, robot=other, obs_dim=ckpt["obs_dim"], action_dim=ckpt["action_dim"], algo="ppo")
+    with pytest.raises(CheckpointError, match="observation/action sizes 377/16"):
+        check_compatible(ckpt, robot=ckpt["robot"], obs_dim=400, action_dim=16, algo="ppo")
+    with pytest.raises(CheckpointError, match="trained with algo 'ppo'; this run uses 'vpg'"):
+        Trainer(tiny_cfg("+experiment=vpg", f"train.resume={good}"), tmp_path / "r")
+    foreign = {k: v for k, v in ckpt.items() if k not in ("format", "path")}
+    foreign["robot"] = other
+    save_checkpoint(tmp_path / "foreign.pt", foreign)
+    with pytest.raises(CheckpointError, match="made for robot"):
+        Trainer(tiny_cfg("+experiment=ppo", f"train.resume={tmp_path / 'foreign.pt'}"), tmp_path / "r2")
+
+
+def test_a_non_finite_gradient_skips_the_step_and_is_counted(ppo_run):
+    _, trainer, _ = ppo_run
+    before = [p.detach().clone() for p in trainer.actor_params]
+    skipped = trainer.skipped_updates
+    from tensordict import TensorDict
+
+    bad = trainer.actor_params[0].sum() * float("nan")
+    trainer._step(TensorDict({"loss_objective": bad}, []), "actor")
+    assert trainer.skipped_updates == skipped + 1
+    assert all(torch.equal(a, b) for a, b in zip(before, trainer.actor_params, strict=True))
+
+
+def test_multirun_sweep_runs_one_job_per_value(tmp_path):
+    cmd = [
+        sys.executable, "-m", "humanoid_rl.train", "--multirun", "+experiment=ppo", "reward.w_imitation=0.2,0.8",
+        *TINY, "train.max_iterations=1", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path}",
+    ]  # fmt: skip
+    res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-3000:]
+    runs = sorted(p for p in tmp_path.iterdir() if p.is_dir() and (p / "config.yaml").exists())
+    assert len(runs) == 2
+    weights = sorted((c["reward"]["w_imitation"], c["reward"]["w_command"]) for c in (yaml.safe_load((r / "config.yaml").read_text()) for r in runs))
+    assert weights == [(0.2, pytest.approx(0.8)), (0.8, pytest.approx(0.2))]
+    assert all((r / "checkpoints" / "last.pt").is_file() for r in runs)
+
+
+def _ddp_worker(rank: int, world_size: int, port: int, out: str) -> None:
+    os.environ.update({"RANK": str(rank), "WORLD_SIZE": str(world_size), "LOCAL_RANK": str(rank)})
+    os.environ.update({"MASTER_ADDR": "127.0.0.1", "MASTER_PORT": str(port)})
+    import warp as wp
+
+    wp.config.log_level = wp.LOG_WARNING
+    trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=2"), Path(out) / "run")
+    torch.save({k: v.clone() for k, v in trainer.actor.state_dict().items()}, Path(out) / f"init_rank{rank}.pt")
+    trainer.train()
+    torch.save({k: v.cpu() for k, v in trainer.actor.state_dict().items()}, Path(out) / f"actor_rank{rank}.pt")
+    torch.distributed.destroy_process_group()
+
+
+def test_two_gloo_ranks_end_with_identical_parameters(tmp_path):
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    mp.spawn(_ddp_worker, args=(2, port, str(tmp_path)), nprocs=2, join=True)
+    a = torch.load(tmp_path / "actor_rank0.pt", weights_only=True)
+    b = torch.load(tmp_path / "actor_rank1.pt", weights_only=True)
+    for k in a:
+        torch.testing.assert_close(a[k], b[k], rtol=0, atol=0)
+    ckpt = load_checkpoint(tmp_path / "run")  # rank 0 wrote it; it saw both ranks' frames
+    assert ckpt["frames"] == 2 * 2 * 4 * 8
+    init0 = torch.load(tmp_path / "init_rank0.pt", weights_only=True)
+    init1 = torch.load(tmp_path / "init_rank1.pt", weights_only=True)
+    assert all(torch.equal(init0[k], init1[k]) for k in a)  # both started from rank 0's weights
+    assert any(not torch.equal(init0[k], a[k]) for k in a)  # and trained
