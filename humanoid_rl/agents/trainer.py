@@ -148,6 +148,8 @@ class Trainer:
         if self.dist.enabled and device.startswith("cuda"):
             device = f"cuda:{self.dist.local_rank}"
         self.device = torch.device(device)
+        if not self.dist.is_main:
+            log.setLevel(logging.WARNING)  # one voice: rank 0 reports
         self.algo = dataclass_from_dict(AlgoConfig, cfg["algo"], where="algo")
         self.tcfg = dataclass_from_dict(TrainConfig, cfg["train"], where="train")
         self.net_cfg = dataclass_from_dict(NetworkConfig, cfg["agent"], where="agent")

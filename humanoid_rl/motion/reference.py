@@ -109,12 +109,12 @@ class ReferenceMotion:
         self,
         clip: Clip,
         *,
-        device: str | torch.device = "cpu",
+        device: str | torch.device | None = None,
         joint_names: tuple[str, ...] | list[str] | None = None,
         link_names: tuple[str, ...] | list[str] | None = None,
     ) -> None:
         self.clip = clip
-        self.device = torch.device(device)
+        self.device = torch.device(device) if device is not None else torch.get_default_device()
         kin = Kinematics(clip.urdf_path, clip.joint_names)
         self.joint_names = tuple(joint_names or clip.joint_names)
         missing = [n for n in self.joint_names if n not in clip.joint_names]
