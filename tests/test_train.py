@@ -114,6 +114,9 @@ def test_resume_continues_from_the_saved_iteration(ppo_run, caplog):
     rows = (run / "csv" / "scalars" / "loss" / "critic.csv").read_text().split()
     assert [r.split(",")[0] for r in rows] == ["1", "2", "3"]
     assert load_checkpoint(run)["iteration"] == 3
+    assert yaml.safe_load((run / "config.yaml").read_text())["train"]["max_iterations"] == 2  # kept
+    assert yaml.safe_load((run / "config_resumed_at_2.yaml").read_text())["train"]["max_iterations"] == 3
+    assert "resumed from" in (run / "train.log").read_text()
 
 
 def test_corrupt_foreign_and_mismatched_checkpoints_give_clear_errors(ppo_run, tmp_path):

@@ -202,7 +202,14 @@ class Trainer:
         self.loggers: list[Logger] = []
         if self.dist.is_main:
             self.run_dir.mkdir(parents=True, exist_ok=True)
-            (self.run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+            # a resumed run keeps the config it started with and records the one it resumed with
+            name = f"config_resumed_at_{self.iteration}.yaml" if self.resumed_from else "config.yaml"
+            (self.run_dir / name).write_text(yaml.safe_dump(cfg, sort_keys=False))
+            if self.resumed_from:  # the continued run's lines also go to that run's own log
+                handler = logging.FileHandler(self.run_dir / "train.log")
+                handler.setFormatter(logging.Formatter("[%(asctime)s][%(name)s][%(levelname)s] - %(message)s"))
+                log.addHandler(handler)
+                self._log_handler = handler
             self.loggers = make_loggers(self.log_cfg, self.run_dir, exp_name=self.run_dir.name, config=cfg)
 
     # ------------------------------------------------------------------ checkpoints
@@ -322,6 +329,10 @@ class Trainer:
             bar.close()
             collector.shutdown()
         self.save("last.pt")
+        if getattr(self, "_log_handler", None) is not None:
+            log.removeHandler(self._log_handler)
+            self._log_handler.close()
+            self._log_handler = None
         return metrics
 
     def _bookkeeping(self, m: dict[str, float]) -> bool:
