@@ -228,6 +228,12 @@ class HumanoidSim:
         with self._warp_after_torch():
             self.solver.notify_model_changed(newton.ModelFlags.BODY_INERTIAL_PROPERTIES)
 
+    @property
+    def world_mass(self) -> torch.Tensor:
+        """(N,) total robot mass of each world [kg], randomization included."""
+        self._sync()
+        return wp.to_torch(self.model.body_mass).view(self.world_count, self.bodies_per_world).sum(-1)
+
     def _make_views(self) -> None:
         n, b, j = self.world_count, self.bodies_per_world, self.num_joints
         self._q = wp.to_torch(self.state_0.joint_q).view(n, _ROOT_COORDS + j)

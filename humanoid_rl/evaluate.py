@@ -1,0 +1,64 @@
+"""``python -m humanoid_rl.evaluate checkpoint=<path>``: the walking test, written to metrics.json.
+
+Overrides: ``checkpoint``, ``device``, ``eval.episodes``, ``eval.seconds``, ``eval.output``,
+``eval.command=[vx,vy]``, ``eval.reset_mode``, ``eval.criteria.*`` (``conf/eval/default.yaml``).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import hydra
+import numpy as np
+from hydra.core.hydra_config import HydraConfig
+from omegaconf import DictConfig, OmegaConf
+
+from humanoid_rl.config import CONFIG_DIR, register_resolvers
+
+register_resolvers()
+log = logging.getLogger("humanoid_rl.evaluate")
+
+
+def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path) -> dict:
+    from humanoid_rl.evaluation import WalkingCriteria, load_policy, run_walking_test
+    from humanoid_rl.sim.config import dataclass_from_dict
+
+    known = {"episodes", "seconds", "command", "reset_mode", "seed", "output", "criteria"}
+    unknown = sorted(set(eval_cfg) - known)
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in config section 'eval'; known keys: {sorted(known)}")
+    criteria = dataclass_from_dict(WalkingCriteria, eval_cfg.get("criteria"), where="eval.criteria")
+    seconds = float(eval_cfg["seconds"])
+    env_changes = {"command": {"fixed": list(eval_cfg["command"]), "resample_s": 0.0}, "episode_s": seconds + 1.0}
+    if eval_cfg.get("reset_mode"):
+        env_changes["reset_mode"] = eval_cfg["reset_mode"]
+    policy = load_policy(checkpoint, num_envs=int(eval_cfg["episodes"]), device=device, env_changes=env_changes)
+    metrics, trace = run_walking_test(policy.env, policy.actor, seconds=seconds, criteria=criteria, seed=int(eval_cfg["seed"]))
+    metrics = {"checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"], **metrics}
+    output.mkdir(parents=True, exist_ok=True)
+    (output / "metrics.json").write_text(json.dumps(metrics, indent=1))
+    np.savez_compressed(output / "trace.npz", **trace)
+    return metrics
+
+
+@hydra.main(config_path=str(CONFIG_DIR), config_name="evaluate", version_base="1.3")
+def main(cfg: DictConfig) -> None:
+    import warp as wp
+
+    wp.config.log_level = wp.LOG_WARNING
+    plain = OmegaConf.to_container(cfg, resolve=True)
+    out = Path(plain["eval"]["output"] or HydraConfig.get().runtime.output_dir)
+    m = evaluate(str(plain["checkpoint"]), device=str(plain["device"]), eval_cfg=plain["eval"], output=out)
+    f = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
+    log.info(
+        "walking: %s | fall rate %.2f, survival %.1f s, velocity error %s m/s, heading error %s deg, "
+        "joint RMSE %s rad, end-effector error %s m, cost of transport %s -> %s",
+        m["walking"], m["fall_rate"], m["mean_survival_s"], f(m["velocity_error"], ".3f"), f(m["heading_error_deg"], ".1f"),
+        f(m["joint_rmse_rad"], ".3f"), f(m["end_effector_error_m"], ".3f"), f(m["cost_of_transport"], ".2f"), out / "metrics.json",
+    )  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,79 @@
+"""A checkpoint back into an env and a deterministic actor, as it was trained.
+
+The env is rebuilt from the config stored in the checkpoint (robot, clip, sim, terrain,
+randomization, reward), with the changes an evaluation asks for (a fixed command, the episode
+length, the number of worlds), and the observation normalizer carries the training statistics,
+frozen.
+"""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from torchrl.envs import TransformedEnv, VecNorm
+from torchrl.modules import ProbabilisticActor
+
+from humanoid_rl.agents import build_train_env, load_checkpoint, make_actor
+from humanoid_rl.agents.checkpoint import CheckpointError
+from humanoid_rl.agents.networks import NetworkConfig
+from humanoid_rl.agents.trainer import ObsNormConfig
+from humanoid_rl.sim import resolve_device
+from humanoid_rl.sim.config import dataclass_from_dict
+
+__all__ = ["LoadedPolicy", "load_policy"]
+
+
+@dataclass
+class LoadedPolicy:
+    env: TransformedEnv
+    actor: ProbabilisticActor
+    config: dict[str, Any]  # the config the env was built from (training's, with the evaluation's changes)
+    checkpoint: dict[str, Any]
+
+
+def load_policy(
+    checkpoint: str | Path, *, num_envs: int, device: str = "auto", env_changes: dict[str, Any] | None = None,
+    config_changes: dict[str, Any] | None = None,
+) -> LoadedPolicy:  # fmt: skip
+    """Build the env and actor a checkpoint was trained with.
+
+    ``env_changes`` are merged into the ``env`` section (for example ``{"command": {"fixed": [..]}}``),
+    ``config_changes`` into the top level (for example ``{"terrain": {...}}``), each a deep merge.
+    """
+    device = resolve_device(device)
+    device = "cuda:0" if device == "cuda" else device
+    ckpt = load_checkpoint(checkpoint, map_location=device)
+    cfg = copy.deepcopy(ckpt.get("config") or {})
+    if not cfg:
+        raise CheckpointError(f"checkpoint {ckpt['path']} carries no config to rebuild its env from")
+    cfg = _merge(cfg, config_changes or {})
+    cfg["env"] = _merge(cfg.get("env") or {}, env_changes or {})
+    cfg["device"] = device
+    obs_norm = dataclass_from_dict(ObsNormConfig, (cfg.get("train") or {}).get("obs_norm"), where="train.obs_norm")
+    env = build_train_env(cfg, num_envs=num_envs, device=device, obs_norm=obs_norm, seed=int(cfg.get("seed", 0)))
+    if list(env.base_env.sim.joint_names) != list(ckpt["robot"]["joint_names"]):
+        raise CheckpointError(f"checkpoint {ckpt['path']}: its robot's joints do not match the env rebuilt from its config")
+    net = dataclass_from_dict(NetworkConfig, cfg["agent"], where="agent")
+    actor = make_actor(ckpt["obs_dim"], env.action_spec, net, device=device)
+    try:
+        actor.load_state_dict(ckpt["actor"])
+    except RuntimeError as e:
+        raise CheckpointError(f"checkpoint {ckpt['path']}: actor weights do not fit agent config {net}: {e}") from None
+    for t in env.transform:
+        if isinstance(t, VecNorm) and ckpt.get("obs_norm") is not None:
+            env.reset()  # VecNorm allocates its statistics on first use; then they are overwritten
+            t.load_state_dict(ckpt["obs_norm"])
+            t.freeze()
+    actor.eval()
+    return LoadedPolicy(env=env, actor=actor, config=cfg, checkpoint=ckpt)
+
+
+def _merge(base: dict, changes: dict) -> dict:
+    out = dict(base)
+    for k, v in changes.items():
+        out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
+    return out
+

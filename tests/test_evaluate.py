@@ -1,0 +1,54 @@
+"""Evaluation on the CPU Warp device: the walking test on a tiny checkpoint, figures, video."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from humanoid_rl.agents import Trainer
+from humanoid_rl.config import compose_config
+from humanoid_rl.evaluate import evaluate
+
+TINY = [
+    "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false", "terrain=flat",
+    "agent.actor_hidden=[32,32]", "agent.critic_hidden=[32,32]", "algo.minibatches=2", "algo.epochs=1",
+]  # fmt: skip
+
+EVAL = {"episodes": 3, "seconds": 4.0, "command": [0.8660254, 0.5], "reset_mode": None, "seed": 0, "output": None}
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    run = tmp_path_factory.mktemp("run")
+    Trainer(compose_config(["+experiment=ppo", "train.max_iterations=2", *TINY]), run).train()
+    return run
+
+
+def test_evaluate_writes_a_valid_metrics_json(tiny_run, tmp_path):
+    m = evaluate(str(tiny_run), device="cpu", eval_cfg=dict(EVAL), output=tmp_path)
+    on_disk = json.loads((tmp_path / "metrics.json").read_text())
+    assert on_disk == json.loads(json.dumps(m))
+    for key in ("walking", "fall_rate", "mean_survival_s", "velocity_error", "heading_error_deg",
+                "joint_rmse_rad", "end_effector_error_m", "cost_of_transport"):  # fmt: skip
+        assert key in on_disk, key
+    assert isinstance(on_disk["walking"], bool) and on_disk["episodes"] == 3 and on_disk["iteration"] == 2
+    assert 0.0 <= on_disk["fall_rate"] <= 1.0 and 0.0 < on_disk["mean_survival_s"] <= 4.0
+    assert on_disk["command"] == pytest.approx([0.8660254, 0.5])
+    assert on_disk["joint_rmse_rad"] > 0 and math.isfinite(on_disk["end_effector_error_m"])
+    trace = np.load(tmp_path / "trace.npz")
+    steps = int(round(4.0 * 60))
+    assert trace["joint_pos"].shape == (steps, 16) and trace["joint_torque"].shape == (steps, 16)
+    assert trace["t"][-1] == pytest.approx(4.0)
+
+
+def test_an_untrained_policy_is_not_walking(tiny_run, tmp_path):
+    m = evaluate(str(tiny_run), device="cpu", eval_cfg={**EVAL, "seconds": 5.0}, output=tmp_path)
+    assert m["walking"] is False  # two tiny iterations do not make a walker: the test must say so
+
+
+def test_unknown_eval_key_is_named(tiny_run, tmp_path):
+    with pytest.raises(ValueError, match=r"unknown key\(s\) \['episdoes'\] in config section 'eval'"):
+        evaluate(str(tiny_run), device="cpu", eval_cfg={**EVAL, "episdoes": 3}, output=tmp_path)
