@@ -1,4 +1,5 @@
-"""``python -m humanoid_rl.evaluate checkpoint=<path>``: the walking test, written to metrics.json.
+"""``python -m humanoid_rl.evaluate checkpoint=<path>``: the walking test, written to metrics.json
+(with trace.npz, world 0's time series, and its figures joints.png and heading.png).
 
 Overrides: ``checkpoint``, ``device``, ``eval.episodes``, ``eval.seconds``, ``eval.output``,
 ``eval.command=[vx,vy]``, ``eval.reset_mode``, ``eval.criteria.*`` (``conf/eval/default.yaml``).
@@ -23,6 +24,7 @@ log = logging.getLogger("humanoid_rl.evaluate")
 
 def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path) -> dict:
     from humanoid_rl.evaluation import WalkingCriteria, load_policy, run_walking_test
+    from humanoid_rl.evaluation.figures import plot_walk
     from humanoid_rl.sim.config import dataclass_from_dict
 
     known = {"episodes", "seconds", "command", "reset_mode", "seed", "output", "criteria"}
@@ -40,6 +42,7 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path) -> d
     output.mkdir(parents=True, exist_ok=True)
     (output / "metrics.json").write_text(json.dumps(metrics, indent=1))
     np.savez_compressed(output / "trace.npz", **trace)
+    plot_walk(trace, output, joint_names=list(policy.env.base_env.sim.joint_names))  # joints.png, heading.png
     return metrics
 
 

@@ -24,11 +24,15 @@ def main(cfg: DictConfig) -> float:
     import warp as wp
 
     from humanoid_rl.agents import Trainer
+    from humanoid_rl.evaluation.figures import plot_training
 
     wp.config.log_level = wp.LOG_WARNING
     logging.getLogger("humanoid_rl").setLevel(logging.INFO)
     plain = OmegaConf.to_container(cfg, resolve=True)
-    metrics = Trainer(plain, HydraConfig.get().runtime.output_dir).train()
+    trainer = Trainer(plain, HydraConfig.get().runtime.output_dir)
+    metrics = trainer.train()
+    if trainer.dist.is_main:
+        plot_training(trainer.run_dir)  # reward.png, losses.png into <run>/figures
     return float(metrics.get("episode/return_best", float("nan")))  # what a sweeper would optimize
 
 

@@ -42,6 +42,18 @@ def test_evaluate_writes_a_valid_metrics_json(tiny_run, tmp_path):
     steps = int(round(4.0 * 60))
     assert trace["joint_pos"].shape == (steps, 16) and trace["joint_torque"].shape == (steps, 16)
     assert trace["t"][-1] == pytest.approx(4.0)
+    for name in ("joints.png", "heading.png"):  # the walk figures (Fig. 7, turning)
+        assert (tmp_path / name).stat().st_size > 10_000, name
+
+
+def test_training_figures_are_written(tiny_run, tmp_path):
+    from humanoid_rl.evaluation.figures import plot_training, read_scalars
+
+    s = read_scalars(tiny_run)
+    assert list(s["loss/critic"][0]) == [1, 2] and np.isfinite(s["loss/critic"][1]).all()
+    paths = plot_training(tiny_run, tmp_path)
+    assert sorted(p.name for p in paths) == ["losses.png", "reward.png"]
+    assert all(p.stat().st_size > 10_000 for p in paths)
 
 
 def test_an_untrained_policy_is_not_walking(tiny_run, tmp_path):
