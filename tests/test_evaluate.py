@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
+from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 from humanoid_rl.evaluate import evaluate
@@ -64,3 +67,44 @@ def test_an_untrained_policy_is_not_walking(tiny_run, tmp_path):
 def test_unknown_eval_key_is_named(tiny_run, tmp_path):
     with pytest.raises(ValueError, match=r"unknown key\(s\) \['episdoes'\] in config section 'eval'"):
         evaluate(str(tiny_run), device="cpu", eval_cfg={**EVAL, "episdoes": 3}, output=tmp_path)
+
+
+def test_evaluate_cli_takes_the_documented_overrides(tiny_run, tmp_path):
+    cmd = [
+        sys.executable, "-m", "humanoid_rl.evaluate", f"checkpoint={tiny_run}", "device=cpu", "eval.episodes=2",
+        "eval.seconds=1.0", f"eval.output={tmp_path}",
+    ]  # fmt: skip
+    res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-3000:]
+    m = json.loads((tmp_path / "metrics.json").read_text())
+    assert m["episodes"] == 2 and m["seconds"] == 1.0
+
+
+def _gl_available() -> str | None:
+    import mujoco
+
+    try:
+        ctx = mujoco.GLContext(16, 16)
+        ctx.make_current()
+        ctx.free()
+        return None
+    except Exception as e:  # no EGL/OSMesa library on this machine
+        return f"no offscreen OpenGL ({type(e).__name__}: {e}); install Mesa's EGL (libegl-mesa0) or set MUJOCO_GL"
+
+
+def test_play_renders_the_requested_frames(tiny_run, tmp_path):
+    reason = _gl_available()
+    if reason:
+        pytest.skip(reason)
+    import imageio.v2 as imageio
+
+    from humanoid_rl.play import main
+
+    out, frames = tmp_path / "walk.mp4", tmp_path / "frames"
+    main([f"checkpoint={tiny_run}", "seconds=0.5", "width=160", "height=120", "fps=10", f"output={out}", "--frames-dir", str(frames)])
+    pngs = sorted(frames.glob("frame_*.png"))
+    assert len(pngs) == 5
+    img = imageio.imread(pngs[0])
+    assert img.shape == (120, 160, 3) and img.std() > 5  # a picture, not a blank frame
+    video = imageio.mimread(out)
+    assert len(video) == 5 and video[0].shape == (120, 160, 3)
