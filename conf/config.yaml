@@ -1,5 +1,5 @@
 # humanoid_rl's primary config. Groups: robot, sim, terrain, randomization, clip, env, reward,
-# algo, agent, train, logger. Experiments (conf/experiment/*.yaml) are added with
+# algo, agent, train, logger, eval. Experiments (conf/experiment/*.yaml) are added with
 # +experiment=NAME and are not listed here.
 defaults:
   - robot: humanoid16
@@ -13,6 +13,7 @@ defaults:
   - agent: default
   - train: default
   - logger: default
+  - eval: default     # the walking test, run after training when train.evaluate=true
   - _self_
 
 device: auto    # auto | cpu | cuda | cuda:N
@@ -24,9 +25,6 @@ hydra:
     dir: runs/${experiment_name}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:
     dir: runs/sweeps/${experiment_name}/${now:%Y-%m-%d_%H-%M-%S}
-    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+    subdir: ${hydra.job.num}          # the job's parameters are in its config.yaml and in results.md
   job:
     chdir: false
-    config:
-      override_dirname:
-        exclude_keys: [experiment, device, train.max_iterations, env.num_envs, hydra.launcher.n_jobs]

@@ -33,6 +33,14 @@ def main(cfg: DictConfig) -> float:
     metrics = trainer.train()
     if trainer.dist.is_main:
         plot_training(trainer.run_dir)  # reward.png, losses.png into <run>/figures
+        if plain["train"].get("evaluate"):
+            from humanoid_rl.evaluate import evaluate
+
+            best = trainer.run_dir / "checkpoints" / "best.pt"
+            m = evaluate(str(best), device=str(trainer.device), eval_cfg=plain["eval"], output=trainer.run_dir / "eval")
+            logging.getLogger("humanoid_rl.train").info(
+                "walking test of %s: walking %s, fall rate %.2f, survival %.1f s", best, m["walking"], m["fall_rate"], m["mean_survival_s"]
+            )
     return float(metrics.get("episode/return_best", float("nan")))  # what a sweeper would optimize
 
 

@@ -7,6 +7,8 @@ defaults:
   - override /reward: paper
   - override /hydra/launcher: joblib
 experiment_name: ppo_line_search
+train:
+  evaluate: true       # each job's walking test lands in <job>/eval; results.md sums them up
 hydra:
   mode: MULTIRUN
   sweeper:
@@ -14,3 +16,6 @@ hydra:
       reward.w_imitation: 0.1,0.3,0.5,0.7,0.9
   launcher:
     n_jobs: 2
+  callbacks:
+    results:
+      _target_: humanoid_rl.results.WriteResults

@@ -8,6 +8,7 @@ checkpoint_every: 100    # iterations; best.pt (best mean reward, §4.2) and las
 log_every: 10            # iterations between lines in train.log
 progress: true           # progress bar on stderr
 resume: null             # a run directory (or checkpoint file) to continue from
+evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
 early_stop:
   patience: 500          # iterations without improvement of the smoothed mean reward; <= 0: never
   min_delta: 0.002

@@ -76,6 +76,7 @@ class TrainConfig:
     log_every: int = 10  # iterations between lines in the text log
     progress: bool = True  # the progress bar
     resume: str | None = None  # a run directory (or a checkpoint file) to continue
+    evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
     early_stop: EarlyStopConfig = field(default_factory=EarlyStopConfig)
     obs_norm: ObsNormConfig = field(default_factory=ObsNormConfig)
 

@@ -16,11 +16,8 @@ import argparse
 import csv
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
+from matplotlib.figure import Figure  # no pyplot: no global backend, works headless
 
 __all__ = ["plot_training", "plot_walk", "read_scalars", "smooth"]
 
@@ -61,7 +58,8 @@ def plot_training(run_dir: str | Path, out_dir: str | Path | None = None) -> lis
     s = read_scalars(run_dir)
     written = []
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    fig = Figure(figsize=(11, 3.8))
+    axes = fig.subplots(1, 2)
     for ax, key, label in ((axes[0], "episode/return_mean", "mean episode return"), (axes[1], "reward/mean", "mean step reward")):
         if key in s:
             x, y = s[key]
@@ -73,7 +71,8 @@ def plot_training(run_dir: str | Path, out_dir: str | Path | None = None) -> lis
     fig.tight_layout()
     written.append(_save(fig, out_dir / "reward.png"))
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    fig = Figure(figsize=(11, 3.8))
+    axes = fig.subplots(1, 2)
     for ax, key, title, color in ((axes[0], "loss/critic", "critic loss", "tab:red"), (axes[1], "loss/actor", "actor loss", "tab:green")):
         if key in s:
             x, y = s[key]
@@ -98,8 +97,11 @@ def plot_walk(trace: str | Path | dict, out_dir: str | Path, *, joint_names: lis
     names = joint_names or [f"joint {i}" for i in range(q.shape[1])]
     written = []
 
-    fig, axes = plt.subplots(2, 1, figsize=(11, 7), sharex=True)
-    cmap = plt.get_cmap("tab20")
+    fig = Figure(figsize=(11, 7))
+    axes = fig.subplots(2, 1, sharex=True)
+    from matplotlib import colormaps
+
+    cmap = colormaps["tab20"]
     for j in range(q.shape[1]):
         axes[0].plot(t, pct[:, j], color=cmap(j % 20), lw=1, label=names[j])
         axes[1].plot(t, tau[:, j], color=cmap(j % 20), lw=1)
@@ -114,7 +116,8 @@ def plot_walk(trace: str | Path | dict, out_dir: str | Path, *, joint_names: lis
     fig.tight_layout()
     written.append(_save(fig, out_dir / "joints.png"))
 
-    fig, ax = plt.subplots(figsize=(8, 3.8))
+    fig = Figure(figsize=(8, 3.8))
+    ax = fig.subplots()
     ax.plot(t, np.degrees(np.unwrap(tr["heading"])), label="actual heading")
     ax.plot(t, np.degrees(tr["command_heading"]), label="commanded direction", ls="--")
     ax.set(xlabel="time [s]", ylabel="heading [deg, world]", title="Turning to follow the command")
@@ -125,9 +128,8 @@ def plot_walk(trace: str | Path | dict, out_dir: str | Path, *, joint_names: lis
     return written
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig: Figure, path: Path) -> Path:
     fig.savefig(path, dpi=110)
-    plt.close(fig)
     return path
 
 

@@ -1,0 +1,23 @@
+# @package _global_
+# The ablation of Table 2: {PPO, VPG} x {r (eq. 11), r' (eq. 15)}, three seeds each. Every job
+# trains, then runs the walking test on its best checkpoint; when the last job returns,
+# results.md in the sweep directory holds the table (mean ± std over seeds).
+#   python -m humanoid_rl.train +experiment=ablation train.max_iterations=1500    # a GPU
+#   python -m humanoid_rl.train +experiment=ablation hydra.launcher.n_jobs=4      # 4 jobs at a time
+defaults:
+  - override /hydra/launcher: joblib
+experiment_name: ablation
+train:
+  evaluate: true
+hydra:
+  mode: MULTIRUN
+  sweeper:
+    params:
+      algo: ppo,vpg
+      reward: paper,alive
+      seed: 0,1,2
+  launcher:
+    n_jobs: 1
+  callbacks:
+    results:
+      _target_: humanoid_rl.results.WriteResults

@@ -1,0 +1,65 @@
+"""The ablation command, the line search's table, and the results notebook, on tiny CPU runs."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import nbformat
+import pytest
+from nbclient import NotebookClient
+
+from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.results import collect_runs
+
+TINY = [
+    "device=cpu", "env.num_envs=2", "train.steps_per_env=4", "train.progress=false", "terrain=flat",
+    "agent.actor_hidden=[16]", "agent.critic_hidden=[16]", "algo.minibatches=1", "algo.epochs=1",
+    "train.max_iterations=2", "eval.episodes=2", "eval.seconds=3.5",
+]  # fmt: skip
+
+
+def run_train(*args: str) -> None:
+    res = subprocess.run([sys.executable, "-m", "humanoid_rl.train", *args], cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=900)
+    assert res.returncode == 0, res.stderr[-3000:]
+
+
+@pytest.fixture(scope="module")
+def ablation(tmp_path_factory):
+    sweep = tmp_path_factory.mktemp("ablation")
+    run_train("+experiment=ablation", "seed=0", *TINY, f"hydra.sweep.dir={sweep}")  # one seed: 4 jobs
+    return sweep
+
+
+def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
+    rows = collect_runs(ablation)
+    assert sorted((r["algo"], r["reward"]) for r in rows) == [("ppo", "alive"), ("ppo", "paper"), ("vpg", "alive"), ("vpg", "paper")]
+    assert all(r["metrics"] is not None and r["iterations"] == 2 for r in rows)  # each job ran the walking test
+    table = (ablation / "results.md").read_text()
+    assert "## Ablation (paper Table 2)" in table
+    for cell in ("| PPO | r (eq. 11) | 1 |", "| PPO | r' (eq. 15) | 1 |", "| VPG | r (eq. 11) | 1 |", "| VPG | r' (eq. 15) | 1 |"):
+        assert cell in table, cell
+    assert "no (0/1)" in table  # two tiny iterations walk nowhere, and the table says so
+
+
+def test_line_search_table_and_plot(tmp_path):
+    run_train("+experiment=ppo_line_search", "reward.w_imitation=0.2,0.8", *TINY, f"hydra.sweep.dir={tmp_path}")
+    table = (tmp_path / "results.md").read_text()
+    assert "## Line search over w_I" in table and "| 0.2 | 0.8 | 1 |" in table and "| 0.8 | 0.2 | 1 |" in table
+    assert (tmp_path / "w_imitation.png").stat().st_size > 5_000
+
+
+def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
+    import jupytext
+
+    paired = jupytext.read(PROJECT_ROOT / "notebooks" / "results.py")
+    nb = nbformat.read(PROJECT_ROOT / "notebooks" / "results.ipynb", as_version=4)
+    assert [c.source for c in paired.cells] == [c.source for c in nb.cells]  # the pair is in sync
+    monkeypatch.setenv("HRL_RUN_DIR", str(next(ablation.glob("*/csv")).parent))
+    monkeypatch.setenv("HRL_SWEEP_DIR", str(ablation))
+    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(PROJECT_ROOT)}}).execute()
+    text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []))
+    assert "4 runs in" in text
+    assert any(o.get("output_type") == "display_data" and "image/png" in o.get("data", {}) for c in nb.cells for o in c.get("outputs", []))
+    assert os.environ["HRL_SWEEP_DIR"] in text
