@@ -94,7 +94,7 @@ def plot_walk(trace: str | Path | dict, out_dir: str | Path, *, joint_names: lis
     t, q, tau = tr["t"], tr["joint_pos"], tr["joint_torque"]
     lo, hi = tr["joint_lower"], tr["joint_upper"]
     pct = 100 * (q - lo) / np.maximum(hi - lo, 1e-9)
-    names = joint_names or [f"joint {i}" for i in range(q.shape[1])]
+    names = joint_names or [str(x) for x in tr.get("joint_names", [f"joint {i}" for i in range(q.shape[1])])]
     written = []
 
     fig = Figure(figsize=(11, 7))
@@ -120,6 +120,8 @@ def plot_walk(trace: str | Path | dict, out_dir: str | Path, *, joint_names: lis
     ax = fig.subplots()
     ax.plot(t, np.degrees(np.unwrap(tr["heading"])), label="actual heading")
     ax.plot(t, np.degrees(tr["command_heading"]), label="commanded direction", ls="--")
+    if float(tr.get("survival_s", t[-1])) < t[-1]:
+        ax.axvline(float(tr["survival_s"]), color="k", ls="--", lw=1, label="fell")
     ax.set(xlabel="time [s]", ylabel="heading [deg, world]", title="Turning to follow the command")
     ax.grid(alpha=0.3)
     ax.legend()

@@ -117,6 +117,7 @@ def run_walking_test(
     out_trace["t"] = np.arange(1, steps + 1) * dt
     out_trace["joint_lower"], out_trace["joint_upper"] = sim.joint_lower.cpu().numpy(), sim.joint_upper.cpu().numpy()
     out_trace["survival_s"] = np.array(float(survival[trace_world].item() * dt))
+    out_trace["joint_names"] = np.array(sim.joint_names)  # a str array: loads without pickle
     return metrics, out_trace
 
 
