@@ -37,7 +37,8 @@ def test_evaluate_writes_a_valid_metrics_json(tiny_run, tmp_path):
     for key in ("walking", "fall_rate", "mean_survival_s", "velocity_error", "heading_error_deg",
                 "joint_rmse_rad", "end_effector_error_m", "cost_of_transport"):  # fmt: skip
         assert key in on_disk, key
-    assert isinstance(on_disk["walking"], bool) and on_disk["episodes"] == 3 and on_disk["iteration"] == 2
+    assert isinstance(on_disk["walking"], bool) and on_disk["episodes"] == 3
+    assert on_disk["checkpoint"].endswith("best.pt")  # a run directory means its best checkpoint
     assert 0.0 <= on_disk["fall_rate"] <= 1.0 and 0.0 < on_disk["mean_survival_s"] <= 4.0
     assert on_disk["command"] == pytest.approx([0.8660254, 0.5])
     assert on_disk["joint_rmse_rad"] > 0 and math.isfinite(on_disk["end_effector_error_m"])

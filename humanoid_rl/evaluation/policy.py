@@ -45,6 +45,9 @@ def load_policy(
     """
     device = resolve_device(device)
     device = "cuda:0" if device == "cuda" else device
+    best = Path(checkpoint) / "checkpoints" / "best.pt"
+    if Path(checkpoint).is_dir() and best.is_file():
+        checkpoint = best  # a run directory means its best iteration (§4.2), not its last
     ckpt = load_checkpoint(checkpoint, map_location=device)
     cfg = copy.deepcopy(ckpt.get("config") or {})
     if not cfg:
