@@ -1,0 +1,111 @@
+"""The trained actor for deployment: ONNX and TorchScript, with what a controller must know.
+
+The exported graph is self-contained: raw observation (the env's ``observation`` vector, before
+normalization) -> the training normalization (VecNorm's statistics, frozen) -> the actor's mean
+(the deterministic policy) -> ``action`` clamped to [-1, 1] and ``joint_targets`` [rad] =
+default pose + action_scale x action, clamped to the joint limits (what the PD controllers track).
+``policy.json`` (also stored in the ONNX file's metadata under ``humanoid_rl``) holds the joint
+order, PD gains, default pose, action scale, joint limits, policy rate, the observation layout
+(name -> [start, stop) in the vector, with its frames) and the normalization.
+
+    python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --out exported/
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import Any
+
+import torch
+from torch import nn
+from torchrl.envs import VecNorm
+
+__all__ = ["ExportedPolicy", "export_policy"]
+
+
+class ExportedPolicy(nn.Module):
+    def __init__(self, mean_net: nn.Module, loc: torch.Tensor, scale: torch.Tensor, default_pos: torch.Tensor,
+                 action_scale: float, lower: torch.Tensor, upper: torch.Tensor) -> None:  # fmt: skip
+        super().__init__()
+        self.mean_net = mean_net
+        for name, t in (("obs_loc", loc), ("obs_scale", scale), ("default_pos", default_pos), ("lower", lower), ("upper", upper)):
+            self.register_buffer(name, t.detach().clone().float())
+        self.action_scale = float(action_scale)
+
+    def forward(self, observation: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        action = self.mean_net((observation - self.obs_loc) / self.obs_scale).clamp(-1.0, 1.0)
+        targets = torch.maximum(torch.minimum(self.default_pos + self.action_scale * action, self.upper), self.lower)
+        return action, targets
+
+
+def export_policy(checkpoint: str | Path, out_dir: str | Path) -> dict[str, Path]:
+    """Writes ``policy.onnx``, ``policy.pt`` (TorchScript) and ``policy.json`` into ``out_dir``."""
+    import onnx
+
+    from humanoid_rl.evaluation.policy import load_policy
+
+    policy = load_policy(checkpoint, num_envs=1, device="cpu")
+    env, actor = policy.env, policy.actor
+    base, sim = env.base_env, env.base_env.sim
+    obs_dim = env.observation_spec["observation"].shape[-1]
+    norm = next((t for t in env.transform if isinstance(t, VecNorm)), None)
+    if norm is not None:
+        on = norm.to_observation_norm()  # TorchRL's own loc/scale of the running statistics
+        loc, scale = on.loc.reshape(-1), on.scale.reshape(-1)
+    else:
+        loc, scale = torch.zeros(obs_dim), torch.ones(obs_dim)
+    mean_net = actor.module[0].module[0]  # TensorDictModule(Sequential(MLP, scale)) -> the MLP
+    model = ExportedPolicy(mean_net, loc, scale, sim.default_joint_pos, sim.robot.action_scale, sim.joint_lower, sim.joint_upper).eval()
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    meta = _metadata(policy, loc, scale)
+    example = torch.zeros(2, obs_dim)
+    program = torch.onnx.export(
+        model, (example,), dynamo=True, input_names=["observation"], output_names=["action", "joint_targets"],
+        dynamic_shapes=({0: torch.export.Dim("batch")},),
+    )  # fmt: skip
+    program.save(str(out_dir / "policy.onnx"))
+    proto = onnx.load(str(out_dir / "policy.onnx"))
+    proto.metadata_props.add(key="humanoid_rl", value=json.dumps(meta))
+    onnx.save(proto, str(out_dir / "policy.onnx"))
+    torch.jit.save(torch.jit.trace(model, (example,)), str(out_dir / "policy.pt"))
+    (out_dir / "policy.json").write_text(json.dumps(meta, indent=1))
+    return {"onnx": out_dir / "policy.onnx", "torchscript": out_dir / "policy.pt", "metadata": out_dir / "policy.json"}
+
+
+def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
+    base = policy.env.base_env
+    sim, robot = base.sim, base.sim.robot
+    return {
+        "format": "humanoid_rl.policy/1",
+        "checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"],
+        "robot": robot.name, "urdf": str(robot.urdf), "joint_names": list(sim.joint_names),
+        "stiffness": list(robot.stiffness), "damping": list(robot.damping),
+        "default_joint_pos": list(robot.default_joint_pos), "action_scale": robot.action_scale,
+        "joint_lower": sim.joint_lower.tolist(), "joint_upper": sim.joint_upper.tolist(),
+        "policy_hz": 1.0 / base.dt,
+        "observation_layout": {k: [v.start, v.stop] for k, v in base.observation_layout.items()},
+        "observation_frames": "heading frame of the base (x along its facing direction, z up); see humanoid_rl/envs/walk_env.py",
+        "target_frames": list(base.cfg.target_frames), "clip": policy.config["clip"]["path"],
+        "obs_loc": loc.tolist(), "obs_scale": scale.tolist(),
+        "outputs": {"action": "[-1, 1] per joint", "joint_targets": "rad: default_joint_pos + action_scale * action, within limits"},
+    }  # fmt: skip
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("checkpoint", help="a run directory (its best.pt) or a .pt checkpoint")
+    p.add_argument("--out", default="exported", help="output folder")
+    args = p.parse_args()
+    import warp as wp
+
+    wp.config.log_level = wp.LOG_WARNING
+    for kind, path in export_policy(args.checkpoint, args.out).items():
+        print(f"{kind}: {path}")
+
+
+if __name__ == "__main__":
+    main()

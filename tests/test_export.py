@@ -1,0 +1,66 @@
+"""Exporting the actor: ONNX and TorchScript give the torch policy's actions."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import onnx
+import onnxruntime as ort
+import pytest
+import torch
+from tensordict import TensorDict
+from torchrl.envs import VecNorm
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+from humanoid_rl.agents import Trainer
+from humanoid_rl.config import compose_config
+from humanoid_rl.evaluation.export import export_policy
+from humanoid_rl.evaluation.policy import load_policy
+
+TINY = [
+    "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false", "terrain=flat",
+    "agent.actor_hidden=[32,32]", "agent.critic_hidden=[32,32]", "algo.minibatches=2", "algo.epochs=1",
+]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    run = tmp_path_factory.mktemp("run")
+    Trainer(compose_config(["+experiment=ppo", "train.max_iterations=3", *TINY]), run).train()
+    return run, export_policy(run, run / "exported")
+
+
+def test_onnx_and_torchscript_match_the_torch_policy(exported):
+    run, paths = exported
+    policy = load_policy(run, num_envs=4, device="cpu")
+    norm = next(t for t in policy.env.transform if isinstance(t, VecNorm))
+    raw = policy.env.base_env.reset()["observation"]  # real observations, before normalization
+    raw = torch.cat([raw, raw + 0.1 * torch.randn_like(raw)])
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        td = norm(TensorDict({"observation": raw.clone()}, batch_size=[raw.shape[0]]))
+        expected = policy.actor(td)["action"].clamp(-1, 1)
+    sim = policy.env.base_env.sim
+    targets = (sim.default_joint_pos + sim.robot.action_scale * expected).clamp(sim.joint_lower, sim.joint_upper)
+
+    session = ort.InferenceSession(str(paths["onnx"]))
+    action, joint_targets = session.run(None, {"observation": raw.numpy()})
+    np.testing.assert_allclose(action, expected.numpy(), atol=1e-5)
+    np.testing.assert_allclose(joint_targets, targets.numpy(), atol=1e-5)
+    scripted = torch.jit.load(str(paths["torchscript"]))
+    a2, t2 = scripted(raw)
+    torch.testing.assert_close(a2, expected, atol=1e-5, rtol=0)
+    torch.testing.assert_close(t2, targets, atol=1e-5, rtol=0)
+    assert expected.abs().max() > 0  # a real policy output, not zeros
+
+
+def test_metadata_says_what_a_controller_needs(exported):
+    run, paths = exported
+    meta = json.loads(paths["metadata"].read_text())
+    embedded = json.loads({p.key: p.value for p in onnx.load(str(paths["onnx"])).metadata_props}["humanoid_rl"])
+    assert meta == embedded
+    assert len(meta["joint_names"]) == len(meta["stiffness"]) == len(meta["default_joint_pos"]) == 16
+    assert meta["policy_hz"] == pytest.approx(60.0) and meta["action_scale"] == 0.5
+    layout = meta["observation_layout"]
+    assert layout["body_pos"][0] == 0 and layout["phase"][1] == len(meta["obs_loc"]) == 377
+    assert min(meta["obs_scale"]) > 0
