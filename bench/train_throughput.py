@@ -1,0 +1,84 @@
+"""Training throughput against world count: samples/s of whole PPO iterations, the split between
+collecting and updating, and the raw simulation core's env-steps/s measured in the same process.
+
+A sample is one env step of one world (a frame). Each row builds a Trainer (no logging to disk
+beyond a temporary run directory), runs a few warm-up iterations, then times ``--iterations``
+iterations.
+
+    python bench/train_throughput.py --device cpu --worlds 16 64 --iterations 3
+    python bench/train_throughput.py --device cuda:0 --worlds 1024 4096 8192 --out train_bench.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import tempfile
+import time
+
+import torch
+import warp as wp
+from humanoid_rl.agents import Trainer
+from humanoid_rl.config import compose_config
+from humanoid_rl.evaluation.figures import read_scalars
+from sim_throughput import measure as measure_sim
+
+
+def measure_train(overrides: list[str], worlds: int, device: str, iterations: int, warmup: int) -> dict:
+    cfg = compose_config(
+        [*overrides, f"device={device}", f"env.num_envs={worlds}", f"train.max_iterations={warmup + iterations}",
+         "train.progress=false", "train.checkpoint_every=1000000", "logger.backends=[csv]", "train.early_stop.patience=0"]
+    )  # fmt: skip
+    with tempfile.TemporaryDirectory() as run_dir:
+        trainer = Trainer(cfg, run_dir)
+        t0 = time.perf_counter()
+        trainer.train()
+        wall = time.perf_counter() - t0
+        s = read_scalars(run_dir)  # every iteration's own timing, as the training loop logged it
+        rows = list(zip(s["perf/collect_s"][1], s["perf/update_s"][1], strict=True))
+    timed = rows[warmup:]
+    collect = sum(r[0] for r in timed) / len(timed)
+    update = sum(r[1] for r in timed) / len(timed)
+    frames = trainer.frames_per_batch
+    return {
+        "worlds": worlds, "frames_per_iteration": frames, "collect_s": collect, "update_s": update,
+        "samples_per_s": frames / (collect + update), "collect_samples_per_s": frames / collect,
+        "update_share": update / (collect + update), "wall_s": wall,
+    }  # fmt: skip
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--device", default="cpu")
+    p.add_argument("--worlds", type=int, nargs="+", default=[16, 64])
+    p.add_argument("--iterations", type=int, default=5)
+    p.add_argument("--warmup", type=int, default=2)
+    p.add_argument("--seconds", type=float, default=3.0, help="timed stepping of the raw simulation core per row")
+    p.add_argument("--overrides", nargs="*", default=["+experiment=ppo"])
+    p.add_argument("--out")
+    args = p.parse_args()
+    wp.config.log_level = wp.LOG_WARNING
+    wp.init()
+    card = wp.get_device(args.device).name if args.device.startswith("cuda") else platform.processor() or "cpu"
+    print(f"device {args.device} ({card}), overrides {args.overrides}")
+    print(f"{'worlds':>7} {'samples/s':>11} {'collect/s':>11} {'sim core/s':>11} {'collect s':>10} {'update s':>9} {'update %':>9}")
+    rows = []
+    for worlds in args.worlds:
+        row = measure_train(args.overrides, worlds, args.device, args.iterations, args.warmup)
+        row["sim_env_steps_per_s"] = measure_sim(compose_config(args.overrides), worlds, args.device, True, args.seconds)["env_steps_per_s"]
+        rows.append(row)
+        print(
+            f"{worlds:7d} {row['samples_per_s']:11,.0f} {row['collect_samples_per_s']:11,.0f} {row['sim_env_steps_per_s']:11,.0f}"
+            f" {row['collect_s']:10.3f} {row['update_s']:9.3f} {100 * row['update_share']:8.0f}%",
+            flush=True,
+        )
+        if args.device.startswith("cuda"):
+            torch.cuda.empty_cache()
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump({"device": args.device, "card": card, "overrides": args.overrides, "rows": rows}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
