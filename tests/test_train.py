@@ -88,6 +88,14 @@ def test_ppo_run_completes_with_finite_losses_and_writes_logs_and_checkpoints(pp
     assert not list((run / "checkpoints").glob("*.tmp"))  # atomic writes leave no temporaries
 
 
+def test_a_new_run_refuses_a_directory_with_checkpoints(ppo_run):
+    run, _, _ = ppo_run
+    before = (run / "checkpoints" / "best.pt").read_bytes()
+    with pytest.raises(FileExistsError, match=r"already holds checkpoints: pass train.resume="):
+        Trainer(tiny_cfg("+experiment=ppo"), run)
+    assert (run / "checkpoints" / "best.pt").read_bytes() == before
+
+
 def test_vpg_run_completes_with_finite_losses(tmp_path):
     trainer = Trainer(tiny_cfg("+experiment=vpg_alive", "train.max_iterations=2"), tmp_path)
     m = trainer.train()

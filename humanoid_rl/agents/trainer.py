@@ -199,6 +199,11 @@ class Trainer:
         self.resumed_from: str | None = None
         if self.tcfg.resume:
             self._resume(self.tcfg.resume)
+        elif list((self.run_dir / "checkpoints").glob("*.pt")):
+            raise FileExistsError(  # never overwrite a user's checkpoints by starting afresh over them
+                f"run directory {self.run_dir} already holds checkpoints: pass train.resume={self.run_dir} to continue "
+                "that run, or choose another hydra.run.dir"
+            )
 
         self.loggers: list[Logger] = []
         if self.dist.is_main:
