@@ -33,7 +33,10 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path) -> d
         raise ValueError(f"unknown key(s) {unknown} in config section 'eval'; known keys: {sorted(known)}")
     criteria = dataclass_from_dict(WalkingCriteria, eval_cfg.get("criteria"), where="eval.criteria")
     seconds = float(eval_cfg["seconds"])
-    env_changes = {"command": {"fixed": list(eval_cfg["command"]), "resample_s": 0.0}, "episode_s": seconds + 1.0}
+    env_changes = {
+        "command": {"fixed": list(eval_cfg["command"]), "resample_s": 0.0}, "episode_s": seconds + 1.0,
+        "autoreset": False,  # a robot that falls stays down: its episode ends at its first fall
+    }  # fmt: skip
     if eval_cfg.get("reset_mode"):
         env_changes["reset_mode"] = eval_cfg["reset_mode"]
     policy = load_policy(checkpoint, num_envs=int(eval_cfg["episodes"]), device=device, env_changes=env_changes)

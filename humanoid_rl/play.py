@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> None:
 
     wp.config.log_level = wp.LOG_WARNING
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    changes = {"command": {"fixed": list(cfg["command"]), "resample_s": 0.0}, "episode_s": float(cfg["seconds"]) + 1.0}
+    changes = {"command": {"fixed": list(cfg["command"]), "resample_s": 0.0}, "episode_s": float(cfg["seconds"]) + 1.0, "autoreset": False}
     policy = load_policy(cfg["checkpoint"], num_envs=1, device=cfg["device"], env_changes=changes)
     frames = render_walk(
         policy.env, policy.actor, seconds=float(cfg["seconds"]), fps=int(cfg["fps"]), width=int(cfg["width"]),

@@ -147,3 +147,37 @@ def test_the_papers_zero_start():
         td = env.step(td)["next"]
     sim = env.base_env.sim
     assert sim.foot_contact.all() and not sim.fallen.any()  # dropped from 5 mm, standing on its soles
+
+
+def test_autoreset_resets_done_worlds_inside_the_step_without_torchrl_resets():
+    env = make_env(num_envs=4, device="cpu", overrides=["env.autoreset=true", "env.episode_s=0.5"])
+    check_env_specs(env, seed=0)
+    base = env.base_env
+    calls = []
+    original = base._reset
+    base._reset = lambda td=None, **kw: calls.append(td) or original(td, **kw)
+    env.set_seed(0)
+    td = env.reset()
+    calls.clear()
+    out = env.rollout(70, break_when_any_done=False, tensordict=td, auto_reset=False)
+    assert calls == []  # no reset went through TorchRL: the env reset its done worlds itself
+    done = out["next", "done"].squeeze(-1)
+    assert done[:, 29].all() and done[:, 59].all() and done.sum() == 8  # every world truncates every 0.5 s (30 steps)
+    # the done step's "next" observation is marked invalid; the next root observation is a fresh start
+    assert torch.isnan(out["next", "observation"][:, 29]).all()
+    assert torch.isfinite(out["observation"][:, 30]).all()
+    assert (out["next", "reward"][:, 29] > 0).all()  # the transition's reward is the pre-reset one
+    assert torch.allclose(base.t, torch.full_like(base.t, 10 / 60), atol=1e-4)  # clocks restarted at each reset
+
+
+def test_training_with_autoreset_has_finite_losses_and_episode_stats(tmp_path):
+    from humanoid_rl.agents import Trainer
+
+    cfg = compose_config([
+        "+experiment=ppo", "device=cpu", "env.num_envs=4", "env.autoreset=true", "env.episode_s=0.25",
+        "train.steps_per_env=20", "train.max_iterations=2", "train.progress=false", "agent.actor_hidden=[32]",
+        "agent.critic_hidden=[32]", "algo.minibatches=2", "algo.epochs=1",
+    ])  # fmt: skip
+    m = Trainer(cfg, tmp_path).train()
+    assert all(math.isfinite(m[k]) for k in ("loss/actor", "loss/critic", "critic/explained_variance", "info/velocity_error"))
+    assert m["episode/count"] >= 4 and 0 < m["episode/length_s"] <= 0.25 + 1e-6 and m["episode/return"] > 0

@@ -53,18 +53,22 @@ class AlgoConfig:
             raise ValueError(f"algo.epochs and algo.minibatches must be >= 1, got {self.epochs}, {self.minibatches}")
 
 
-def make_loss(cfg: AlgoConfig, actor: ProbabilisticActor, critic: ValueOperator) -> tuple[LossModule, GAE]:
-    """The loss module and the advantage estimator that feeds it."""
+def make_loss(
+    cfg: AlgoConfig, actor: ProbabilisticActor, critic: ValueOperator, *, auto_reset_env: bool = False
+) -> tuple[LossModule, GAE]:
+    """The loss module and the advantage estimator that feeds it. ``auto_reset_env``: the env resets
+    done worlds itself, so their "next" observation is invalid and a truncated episode is
+    bootstrapped from the value of its last state (TorchRL's GAE option of that name)."""
     if cfg.name == "ppo":
         loss = ClipPPOLoss(
             actor, critic, clip_epsilon=cfg.clip_epsilon, entropy_bonus=True, entropy_coeff=cfg.entropy_coeff,
             critic_coeff=cfg.critic_coeff, loss_critic_type="l2", normalize_advantage=cfg.normalize_advantage,
             log_explained_variance=True,
         )  # fmt: skip
-        advantage = GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, average_gae=False)
+        advantage = GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, average_gae=False, auto_reset_env=auto_reset_env)
     else:
         loss = ReinforceLoss(actor, critic, loss_critic_type="l2")
-        advantage = GAE(gamma=cfg.gamma, lmbda=1.0, value_network=critic, average_gae=False)
+        advantage = GAE(gamma=cfg.gamma, lmbda=1.0, value_network=critic, average_gae=False, auto_reset_env=auto_reset_env)
     return loss, advantage
 
 

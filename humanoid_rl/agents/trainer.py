@@ -1,8 +1,7 @@
 """The training loop of the paper's Fig. 1, from TorchRL parts.
 
 1. Rollout generator: a ``torchrl.collectors.Collector`` steps the env (observation normalized by
-   ``VecNorm``, episode return and length by ``RewardSum`` and ``StepCounter``) with the
-   stochastic actor for ``steps_per_env`` steps of every world.
+   ``VecNorm``) with the stochastic actor for ``steps_per_env`` steps of every world.
 2. Rollout sampler: the batch goes into a ``TensorDictReplayBuffer`` (``LazyTensorStorage`` on the
    training device, ``SamplerWithoutReplacement``), which hands out the minibatches of each epoch.
 3. Policy trainer: GAE (or VPG's reward-to-go) then the loss module. By default the critic is
@@ -28,7 +27,7 @@ import yaml
 from tensordict import TensorDictBase
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, SamplerWithoutReplacement, TensorDictReplayBuffer
-from torchrl.envs import RewardSum, StepCounter, TransformedEnv, VecNorm
+from torchrl.envs import TransformedEnv, VecNorm
 from torchrl.record.loggers import Logger
 from tqdm import tqdm
 
@@ -103,7 +102,8 @@ class LoggerConfig:
 
 def build_train_env(cfg: dict, *, num_envs: int, device: str, obs_norm: ObsNormConfig, seed: int) -> TransformedEnv:
     """The env of :func:`humanoid_rl.envs.env_from_config` plus what training adds: observation
-    normalization, the episode return and the step counter."""
+    normalization. (Episode returns and lengths are summed by the trainer from the collected
+    rewards, which works the same with and without the env's auto-reset.)"""
     env = env_from_config({**cfg, "seed": seed}, num_envs=num_envs, device=device)
     if obs_norm.enabled:
         # The first VecNorm (sums over the batch): VecNormV2 synchronizes the host with the GPU on
@@ -111,8 +111,6 @@ def build_train_env(cfg: dict, *, num_envs: int, device: str, obs_norm: ObsNormC
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FutureWarning)
             env.append_transform(VecNorm(in_keys=["observation"], decay=obs_norm.decay, new_api=False))
-    env.append_transform(RewardSum())
-    env.append_transform(StepCounter())
     return env
 
 
@@ -168,7 +166,8 @@ class Trainer:
         self.actor = make_actor(obs_dim, self.env.action_spec, self.net_cfg, device=device)
         self.critic = make_critic(obs_dim, self.net_cfg, device=device)
         broadcast_params([self.actor, self.critic], self.dist)
-        self.loss_module, self.estimator = make_loss(self.algo, self.actor, self.critic)
+        self.autoreset = bool(self.base_env.cfg.autoreset)
+        self.loss_module, self.estimator = make_loss(self.algo, self.actor, self.critic, auto_reset_env=self.autoreset)
         self.actor_params = list(self.actor.parameters())
         self.critic_params = list(self.critic.parameters())
         self.actor_optim = torch.optim.Adam(self.actor_params, lr=self.tcfg.lr)
@@ -196,6 +195,8 @@ class Trainer:
         self.since_improved = 0
         self.skipped_updates = 0
         self.recent_episodes: list[tuple[float, float]] = []  # (sum of returns, count) per recent iteration
+        self.episode_return = torch.zeros(self.num_envs, device=self.device)  # of each world's current episode
+        self.episode_steps = torch.zeros(self.num_envs, device=self.device)
         self.resumed_from: str | None = None
         if self.tcfg.resume:
             self._resume(self.tcfg.resume)
@@ -298,6 +299,7 @@ class Trainer:
         collector = Collector(
             self.env, self.actor, frames_per_batch=self.frames_per_batch, total_frames=-1,
             device=self.device, storing_device=self.device, auto_register_policy_transforms=False,
+            track_traj_ids=False,  # its bookkeeping asks done.any() every step (a host sync); unused here
         )  # fmt: skip
         bar = tqdm(
             total=self.max_iterations, initial=self.iteration, disable=not (self.dist.is_main and self.tcfg.progress),
@@ -388,19 +390,30 @@ class Trainer:
     @torch.no_grad()
     def _batch_metrics(self, batch: TensorDictBase) -> dict[str, float]:
         nxt = batch["next"]
-        done = nxt["done"].squeeze(-1)
+        done = nxt["done"].squeeze(-1)  # (N, T)
+        reward = nxt["reward"].squeeze(-1)
+        ended_return, ended_steps = torch.zeros((), device=self.device), torch.zeros((), device=self.device)
+        for t in range(done.shape[1]):  # episodes run across iterations: carry each world's sums
+            self.episode_return += reward[:, t]
+            self.episode_steps += 1
+            d = done[:, t]
+            ended_return += (self.episode_return * d).sum()
+            ended_steps += (self.episode_steps * d).sum()
+            self.episode_return = torch.where(d, torch.zeros_like(self.episode_return), self.episode_return)
+            self.episode_steps = torch.where(d, torch.zeros_like(self.episode_steps), self.episode_steps)
         n_done = done.sum()
         ended = n_done.clamp_min(1)
+        info = nxt["info"]  # NaN at done steps under the env's auto-reset: nanmean
         vals = {
-            "reward/mean": nxt["reward"].mean(),
+            "reward/mean": reward.mean(),
             "episode/count": n_done.float(),
-            "episode/return": (nxt["episode_reward"].squeeze(-1) * done).sum() / ended,
-            "_return_sum": (nxt["episode_reward"].squeeze(-1) * done).sum(),
+            "episode/return": ended_return / ended,
+            "_return_sum": ended_return,
             "episode/falls_per_min": (nxt["terminated"].squeeze(-1) & done).sum() / (done.numel() * self.base_env.dt / 60),
-            "episode/length_s": (nxt["step_count"].squeeze(-1) * done).sum() / ended * self.base_env.dt,
+            "episode/length_s": ended_steps / ended * self.base_env.dt,
             "episode/fall_rate": (nxt["terminated"].squeeze(-1) & done).sum() / ended,
-            "info/velocity_error": nxt["info", "velocity_error"].mean(),
-            "info/heading_error_abs": nxt["info", "heading_error"].abs().mean(),
+            "info/velocity_error": info["velocity_error"].nanmean(),
+            "info/heading_error_abs": info["heading_error"].abs().nanmean(),
         }
         for name in nxt["reward_terms"].keys():
             vals[f"reward/{name}"] = nxt["reward_terms", name].mean()
@@ -411,6 +424,8 @@ class Trainer:
     # ------------------------------------------------------------------ the update
     def _update(self, batch: TensorDictBase) -> dict[str, float]:
         algo = self.algo
+        if self.autoreset:  # done steps' next observations are NaN: GAE multiplies their value by 0
+            batch.set(("next", "observation"), torch.nan_to_num(batch.get(("next", "observation"))))
         compute_advantage(algo, self.estimator, batch)
         value, target = batch["state_value"], batch["value_target"]
         explained = 1 - (target - value).var() / target.var().clamp_min(1e-8)

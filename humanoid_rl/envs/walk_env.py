@@ -70,6 +70,9 @@ class EnvConfig:
     episode_s: float = 20.0  # truncation
     reset_mode: str = "reference"  # "reference": DeepMimic's RSI at a random phase; "zero": the paper's start
     target_frames: tuple[int, ...] = (0, 6)  # reference poses shown to the policy, in frames ahead (60 Hz)
+    # reset done worlds inside the step (TorchRL's native auto-reset): no host sync to ask whether
+    # any world is done; the "next" observation of a done step is then invalid (NaN) in rollouts
+    autoreset: bool = False
     command: CommandConfig = field(default_factory=CommandConfig)
 
     def __post_init__(self) -> None:
@@ -108,6 +111,8 @@ class HumanoidWalkEnv(EnvBase):
         self.invalid_resets = torch.zeros((), dtype=torch.long, device=dev)  # worlds reset for NaN/overflow
         self._offsets = torch.tensor(self.cfg.target_frames, device=dev, dtype=torch.float32) * self.dt
         self._make_specs()
+        if self.cfg.autoreset:  # read by EnvBase.step_and_maybe_reset (and passed on by TransformedEnv)
+            self._torchrl_native_autoreset = True
 
     # ------------------------------------------------------------------ specs
     def _obs_layout(self) -> list[tuple[str, int]]:
@@ -234,11 +239,20 @@ class HumanoidWalkEnv(EnvBase):
 
     # ------------------------------------------------------------------ EnvBase
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
-        n, dev, sim = self.sim.world_count, self.device, self.sim
+        n, dev = self.sim.world_count, self.device
         if tensordict is not None and "_reset" in tensordict.keys():
             mask = tensordict["_reset"].view(n).to(dev)
         else:
             mask = torch.ones(n, dtype=torch.bool, device=dev)
+        now = self._reset_worlds(mask)
+        out = self._observe(now)
+        flag = torch.zeros(n, 1, dtype=torch.bool, device=dev)
+        out.update({"done": flag, "terminated": flag.clone(), "truncated": flag.clone()})
+        return out
+
+    def _reset_worlds(self, mask: torch.Tensor):
+        """Reset the worlds in ``mask`` (N,) and their episode state; returns the reference now."""
+        n, dev, sim = self.sim.world_count, self.device, self.sim
         self.invalid_resets += (mask & sim.invalid).sum()
         if self.cfg.reset_mode == "reference":
             t0 = torch.rand(n, generator=self.generator, device=dev) * self.ref.period
@@ -259,10 +273,7 @@ class HumanoidWalkEnv(EnvBase):
         self.anchor_xy = torch.where(mask[:, None], sim.root_pos[:, :2], self.anchor_xy)
         self.anchor_root = torch.where(mask[:, None], now.root_pos, self.anchor_root)
         self._draw_commands(mask, now.root_pos)  # lays the path from the anchor along the new command
-        out = self._observe(now)
-        flag = torch.zeros(n, 1, dtype=torch.bool, device=dev)
-        out.update({"done": flag, "terminated": flag.clone(), "truncated": flag.clone()})
-        return out
+        return now
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         sim, n = self.sim, self.sim.world_count
@@ -279,6 +290,12 @@ class HumanoidWalkEnv(EnvBase):
         out = self._observe(now)
         terminated = (sim.fallen | sim.invalid).view(n, 1)
         truncated = (self.t >= self.cfg.episode_s).view(n, 1) & ~terminated
+        if self.cfg.autoreset:
+            # the transition's info (and so its reward) stays the pre-reset one; the observation of
+            # a done world is already its next episode's first
+            done = (terminated | truncated).view(n)
+            first = self._observe(self._reset_worlds(done))["observation"]
+            out.set("observation", torch.where(done[:, None], first, out["observation"]))
         out.update(
             {
                 "reward": torch.zeros(n, 1, device=self.device),
