@@ -22,6 +22,12 @@ from humanoid_rl.config import compose_config
 from humanoid_rl.sim import sim_from_config
 
 
+def card_name(device: str) -> str:
+    """The GPU's name for cuda devices, the processor's otherwise (benchmarks record it)."""
+    wp.init()
+    return wp.get_device(device).name if device.startswith("cuda") else platform.processor() or "cpu"
+
+
 def measure(cfg: dict, worlds: int, device: str, capture: bool, seconds: float) -> dict:
     cfg = {**cfg, "sim": {**cfg["sim"], "graph_capture": capture}}
     if device.startswith("cuda"):
@@ -89,8 +95,7 @@ def main() -> None:
     wp.config.log_level = wp.LOG_WARNING
     cfg = compose_config(args.overrides)
     modes = {"both": [True, False], "on": [True], "off": [False]}[args.capture]
-    wp.init()
-    card = wp.get_device(args.device).name if args.device.startswith("cuda") else platform.processor() or "cpu"
+    card = card_name(args.device)
     print(f"device {args.device} ({card}), overrides {args.overrides}, torch threads {torch.get_num_threads()}")
     print(f"{'worlds':>7} {'capture':>7} {'env-steps/s':>12} {'physics-steps/s':>16} {'build s':>8} {'GPU MB':>8} {'syncs':>6}")
     rows = []

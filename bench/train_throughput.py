@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import platform
 import tempfile
 import time
 
@@ -22,6 +21,7 @@ import warp as wp
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 from humanoid_rl.evaluation.figures import read_scalars
+from sim_throughput import card_name
 from sim_throughput import measure as measure_sim
 
 
@@ -59,8 +59,7 @@ def main() -> None:
     p.add_argument("--out")
     args = p.parse_args()
     wp.config.log_level = wp.LOG_WARNING
-    wp.init()
-    card = wp.get_device(args.device).name if args.device.startswith("cuda") else platform.processor() or "cpu"
+    card = card_name(args.device)
     print(f"device {args.device} ({card}), overrides {args.overrides}")
     print(f"{'worlds':>7} {'samples/s':>11} {'collect/s':>11} {'sim core/s':>11} {'collect s':>10} {'update s':>9} {'update %':>9}")
     rows = []
