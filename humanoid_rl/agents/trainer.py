@@ -446,7 +446,7 @@ class Trainer:
             new_log_prob = dist.log_prob(flat["action"])
             kl = (old_log_prob.reshape(-1) - new_log_prob).mean()
             entropy = dist.entropy().mean()
-            std = self.actor.module[0](flat.select("observation"))["scale"].mean()
+            std = dist.base_dist.scale.mean()  # IndependentNormal over the action dimensions
         out = {k: v for k, v in sums.items()}
         out.update({"critic/explained_variance": explained, "policy/kl": kl, "policy/entropy": entropy, "policy/std": std})
         keys = list(out)
