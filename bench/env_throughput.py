@@ -17,6 +17,7 @@ import warp as wp
 
 from humanoid_rl.config import compose_config
 from humanoid_rl.envs import env_from_config
+from sim_throughput import card_name
 from sim_throughput import measure as measure_sim
 
 
@@ -73,7 +74,8 @@ def main() -> None:
     args = p.parse_args()
     wp.config.log_level = wp.LOG_WARNING
     cfg = compose_config(args.overrides)
-    print(f"device {args.device}, overrides {args.overrides}")
+    card = card_name(args.device)
+    print(f"device {args.device} ({card}), overrides {args.overrides}")
     print(f"{'worlds':>7} {'sim env-steps/s':>16} {'env env-steps/s':>16} {'env / sim':>9} {'env syncs/5':>11}")
     rows, profile = [], None
     for worlds in args.worlds:
@@ -88,7 +90,7 @@ def main() -> None:
         print(f"\nprofile of {args.profile} env steps at {max(args.worlds)} worlds:\n{profile}")
     if args.out:
         with open(args.out, "w") as f:
-            json.dump({"device": args.device, "overrides": args.overrides, "rows": rows}, f, indent=1)
+            json.dump({"device": args.device, "card": card, "overrides": args.overrides, "rows": rows}, f, indent=1)
 
 
 if __name__ == "__main__":
