@@ -6,7 +6,7 @@ defaults:
   - sim: default
   - terrain: rough
   - randomization: default
-  - clip: walk
+  - clip: walk_fast
   - env: default
   - reward: paper
   - algo: ppo

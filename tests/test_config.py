@@ -38,6 +38,10 @@ def test_unknown_keys_fail_with_their_section():
     cfg = compose_plain(["+sim.dtt=0.01"])
     with pytest.raises(ValueError, match=r"'dtt'.*section 'sim'"):
         sim_from_config(cfg, world_count=1, device="cpu")
+    from humanoid_rl.envs import env_from_config
+
+    with pytest.raises(ValueError, match=r"'pth'.*section 'clip'"):
+        env_from_config(compose_plain(["+clip.pth=clips/walk.txt"]), num_envs=1, device="cpu")
     cfg = compose_plain(["+robot.stifness=3"])
     with pytest.raises(ValueError, match="stifness"):
         sim_from_config(cfg, world_count=1, device="cpu")

@@ -132,17 +132,37 @@ def test_reference_path_follows_the_command_direction():
     start = td["info", "ref_root_pos"][:, :2].clone()
     base.t += 1.0  # the reference one second on (the robot stays where it is)
     moved = base._observe()["info", "ref_root_pos"][:, :2] - start
-    clip_speed = 0.4  # m/s, clips/walk.txt
+    clip_speed = float(base.ref.stride[0] / base.ref.period)  # m/s, the default clip's
+    assert clip_speed > 0.3
     assert torch.allclose(moved, clip_speed * torch.tensor([0.8660254, 0.5]).expand(2, 2), atol=0.01)
 
 
+@pytest.mark.parametrize("offset", ["reference", "default"])
+def test_the_action_adds_to_the_clips_pose_or_the_default_pose(offset):
+    env = make_env(num_envs=3, device="cpu", overrides=[*FLAT, f"env.action_offset={offset}"])
+    base, sim = env.base_env, env.base_env.sim
+    sent = []
+    real = sim.set_joint_targets
+    sim.set_joint_targets = lambda q: (sent.append(q.clone()), real(q))  # records, then the real call
+    td = env.reset()
+    action = torch.rand(3, 16) * 2 - 1
+    ref_now = td["info", "ref_joint_pos"].clone()  # the clip's pose the policy sees with this observation
+    td["action"] = action
+    env.step(td)
+    offset_pose = ref_now if offset == "reference" else sim.default_joint_pos.expand(3, -1)
+    expected = (offset_pose + sim.robot.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
+    torch.testing.assert_close(sent[0], expected)
+    with pytest.raises(ValueError, match="frame 0 in env.target_frames"):
+        make_env(num_envs=1, device="cpu", overrides=[*FLAT, "env.target_frames=[6]"])
+
+
 def test_the_papers_zero_start():
-    cfg = compose_config([*FLAT, "env.reset_mode=zero"])
+    cfg = compose_config([*FLAT, "env.reset_mode=zero", "env.action_offset=default"])
     env = env_from_config(cfg, num_envs=2, device="cpu")
     td = env.reset()
     assert torch.equal(td["info", "joint_pos"], torch.zeros(2, 16))
     assert (td["info", "root_pos"][:, :2].abs() <= 5.0).all() and not torch.allclose(td["info", "root_pos"][0], td["info", "root_pos"][1])
-    for _ in range(12):  # zero actions: PD towards the default pose
+    for _ in range(12):  # zero actions with the default-pose offset: PD towards the default pose
         td["action"] = torch.zeros(2, 16)
         td = env.step(td)["next"]
     sim = env.base_env.sim

@@ -40,8 +40,13 @@ def test_onnx_and_torchscript_match_the_torch_policy(exported):
     with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
         td = norm(TensorDict({"observation": raw.clone()}, batch_size=[raw.shape[0]]))
         expected = policy.actor(td)["action"].clamp(-1, 1)
-    sim = policy.env.base_env.sim
-    targets = (sim.default_joint_pos + sim.robot.action_scale * expected).clamp(sim.joint_lower, sim.joint_upper)
+    base = policy.env.base_env
+    sim = base.sim
+    assert base.cfg.action_offset == "reference"  # the default: the action adds to the clip's pose now
+    ref_now = raw[:, base.observation_layout["ref_joint_pos"]][:, :16]  # frame 0: the clip's pose now
+    torch.testing.assert_close(ref_now[:4], base._action_offset)  # what the env's step adds the action to
+    offset = ref_now
+    targets = (offset + sim.robot.action_scale * expected).clamp(sim.joint_lower, sim.joint_upper)
 
     session = ort.InferenceSession(str(paths["onnx"]))
     action, joint_targets = session.run(None, {"observation": raw.numpy()})
@@ -64,3 +69,5 @@ def test_metadata_says_what_a_controller_needs(exported):
     layout = meta["observation_layout"]
     assert layout["body_pos"][0] == 0 and layout["phase"][1] == len(meta["obs_loc"]) == 377
     assert min(meta["obs_scale"]) > 0
+    start, stop = meta["action_offset_observation"]
+    assert meta["action_offset"] == "reference" and (start, stop) == (layout["ref_joint_pos"][0], layout["ref_joint_pos"][0] + 16)

@@ -24,6 +24,8 @@ from humanoid_rl.motion.reference import ReferenceMotion, heading_quat, to_headi
 from conftest import make_sim
 
 WALK = PROJECT_ROOT / "clips" / "walk.txt"
+WALK_FAST = PROJECT_ROOT / "clips" / "walk_fast.txt"
+FAST_PARAMS = dict(speed=1.0, period=0.7, pelvis_height=0.70, duty=0.55, clearance=0.05)  # its header's
 STAND = PROJECT_ROOT / "clips" / "stand.txt"
 
 
@@ -52,6 +54,17 @@ def test_committed_clips_are_the_generators_output(spec, walk):
     assert np.allclose(walk.root_pos, fresh.root_pos, atol=2e-6)
     stand = load_clip(STAND)
     assert np.allclose(stand.joint_pos, generate_stand(spec).joint_pos, atol=2e-6)
+    from humanoid_rl.motion import GaitParams
+
+    fast, fresh = load_clip(WALK_FAST), generate_walk(spec, GaitParams(**FAST_PARAMS))
+    assert np.allclose(fast.joint_pos, fresh.joint_pos, atol=2e-6) and np.allclose(fast.root_pos, fresh.root_pos, atol=2e-6)
+
+
+def test_fast_walk_is_plausible_at_the_test_speed(spec):
+    r = clip_report(load_clip(WALK_FAST), spec)
+    assert plausibility_problems(r) == []
+    assert r["speed_m_s"] == pytest.approx(1.0, abs=0.01) and r["period_s"] == pytest.approx(0.7)
+    assert r["swing_clearance_m"] >= 0.045 and r["min_joint_margin_rad"] > 0
 
 
 def test_walk_is_plausible_for_this_robot(walk, spec):

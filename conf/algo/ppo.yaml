@@ -1,6 +1,6 @@
 # PPO (paper §2.1.2, §4.2): ClipPPOLoss on GAE advantages.
 name: ppo
-gamma: 0.998            # §4.2
+gamma: 0.99             # §4.2 has 0.998 (see docs/training-notes.md for the change)
 lmbda: 0.95             # GAE lambda; 1.0 is eq. 7's Monte-Carlo advantage
 clip_epsilon: 0.2       # eq. 6, §4.2
 entropy_coeff: 0.0      # the fixed covariance (eq. 14) has a constant entropy

@@ -1,7 +1,7 @@
 # VPG (paper §2.1.1, §4.4): ReinforceLoss on the discounted reward-to-go (eq. 3-5), same actor
 # network and tuning as PPO. On-policy: one pass over each batch.
 name: vpg
-gamma: 0.998
+gamma: 0.99             # as PPO, so the ablation compares the algorithms alone
 lmbda: 1.0              # the reward-to-go
 clip_epsilon: 0.2       # (PPO only)
 entropy_coeff: 0.0

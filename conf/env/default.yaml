@@ -3,9 +3,10 @@ num_envs: auto                 # worlds: auto = 4096 on a GPU, 64 on a CPU
 episode_s: 20.0
 reset_mode: reference          # reference: DeepMimic's reference-state initialization; zero: the paper's start
 autoreset: false               # true: done worlds reset inside the step (no host sync per step; TorchRL native auto-reset)
+action_offset: reference       # PD target = this + robot.action_scale * action: reference (the clip's pose now) | default (pose)
 target_frames: [0, 6]          # reference poses in the observation: now and 0.1 s ahead
 command:
-  speed_range: [0.3, 0.5]      # m/s
+  speed_range: ${clip.command_speed}   # m/s, [low, high]; by default the speeds the clip is made for
   direction_range: [-1.0472, 1.0472]   # rad from world +x (+-60 degrees)
   resample_s: 5.0              # training: re-drawn this often (<= 0: never)
   fixed: null                  # evaluation: [0.8660254, 0.5], the paper's c = [sqrt(3)/2, 1/2]

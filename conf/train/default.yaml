@@ -1,5 +1,6 @@
 # The training loop. An iteration collects env.num_envs x steps_per_env frames, then updates.
 max_iterations: auto     # auto: 30000 on a GPU (§3.1's cap, the early stop ends it sooner), 60 on a CPU
+max_minutes: null        # wall-clock budget of this invocation (stops after the iteration that passes it); null: none
 steps_per_env: 24        # env steps of every world per iteration
 lr: 1.0e-3               # Adam (§4.2)
 lr_schedule: constant    # constant | linear (to 0 at max_iterations)

@@ -1,7 +1,7 @@
 """PPO and VPG from TorchRL's loss modules, and the advantages they are trained on.
 
 - PPO (paper §2.1.2): ``ClipPPOLoss`` (clip epsilon 0.2, eq. 6-10) on GAE advantages with
-  gamma 0.998 (§4.2). The advantage of eq. 7 is GAE with lambda = 1; lambda is configurable.
+  gamma 0.99 (§4.2 has 0.998). The advantage of eq. 7 is GAE with lambda = 1; lambda is configurable.
 - VPG (§2.1.1): ``ReinforceLoss`` on the discounted reward-to-go (eq. 3-5), with no baseline by
   default as in the paper (``baseline: true`` subtracts the critic's value). TorchRL's
   ReinforceLoss always trains a critic; without a baseline it only serves the logged explained
@@ -31,7 +31,7 @@ CRITIC_LOSS_KEYS = ("loss_critic", "loss_value")  # ClipPPOLoss, ReinforceLoss
 @dataclass(frozen=True)
 class AlgoConfig:
     name: str = "ppo"  # ppo | vpg
-    gamma: float = 0.998  # §4.2
+    gamma: float = 0.99  # §4.2 has 0.998
     lmbda: float = 0.95  # GAE lambda (PPO); VPG's reward-to-go is lambda = 1
     clip_epsilon: float = 0.2  # eq. 6 (PPO)
     entropy_coeff: float = 0.0  # the fixed covariance of eq. 14 has a constant entropy

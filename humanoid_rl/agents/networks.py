@@ -86,6 +86,24 @@ def make_actor(obs_dim: int, action_spec: TensorSpec, cfg: NetworkConfig, *, dev
     )
 
 
-def make_critic(obs_dim: int, cfg: NetworkConfig, *, device=None) -> ValueOperator:
-    """``observation`` -> ``state_value``."""
-    return ValueOperator(_mlp(obs_dim, 1, cfg.critic_hidden, cfg.activation, device), in_keys=["observation"])
+class OutputScale(nn.Module):
+    """x -> scale * x: a fixed unit for a network's output."""
+
+    def __init__(self, scale: float) -> None:
+        super().__init__()
+        self.scale = float(scale)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.scale * x
+
+    def extra_repr(self) -> str:
+        return f"scale={self.scale}"
+
+
+def make_critic(obs_dim: int, cfg: NetworkConfig, *, value_scale: float = 1.0, device=None) -> ValueOperator:
+    """``observation`` -> ``state_value``. The MLP predicts the value in units of ``value_scale``
+    (the trainer passes 1 / (1 - gamma), the return of a reward of 1 per step), so a freshly
+    initialized critic starts at the right order of magnitude instead of climbing to values of
+    hundreds by Adam steps of ~lr."""
+    net = nn.Sequential(_mlp(obs_dim, 1, cfg.critic_hidden, cfg.activation, device), OutputScale(value_scale))
+    return ValueOperator(net, in_keys=["observation"])

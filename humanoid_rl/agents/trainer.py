@@ -67,6 +67,7 @@ class ObsNormConfig:
 @dataclass(frozen=True)
 class TrainConfig:
     max_iterations: int | str = "auto"  # auto: 30000 on a GPU (§3.1's cap), 60 on a CPU
+    max_minutes: float | None = None  # stop (saving last.pt) once this invocation has trained this long
     steps_per_env: int = 24  # env steps of every world per iteration
     lr: float = 1e-3  # Adam (§4.2)
     lr_schedule: str = "constant"  # constant | linear (to 0 at max_iterations)
@@ -84,6 +85,8 @@ class TrainConfig:
             raise ValueError(f"train.lr_schedule must be 'constant' or 'linear', got {self.lr_schedule!r}")
         if not (self.max_iterations == "auto" or (isinstance(self.max_iterations, int) and self.max_iterations >= 1)):
             raise ValueError(f"train.max_iterations must be 'auto' or an int >= 1, got {self.max_iterations!r}")
+        if self.max_minutes is not None and not self.max_minutes > 0:
+            raise ValueError(f"train.max_minutes must be > 0 or null, got {self.max_minutes!r}")
         if self.steps_per_env < 1:
             raise ValueError(f"train.steps_per_env must be >= 1, got {self.steps_per_env}")
 
@@ -164,7 +167,7 @@ class Trainer:
         self.base_env = self.env.base_env
         obs_dim = self.env.observation_spec["observation"].shape[-1]
         self.actor = make_actor(obs_dim, self.env.action_spec, self.net_cfg, device=device)
-        self.critic = make_critic(obs_dim, self.net_cfg, device=device)
+        self.critic = make_critic(obs_dim, self.net_cfg, value_scale=1.0 / max(1.0 - self.algo.gamma, 1e-3), device=device)
         broadcast_params([self.actor, self.critic], self.dist)
         self.autoreset = bool(self.base_env.cfg.autoreset)
         self.loss_module, self.estimator = make_loss(self.algo, self.actor, self.critic, auto_reset_env=self.autoreset)
@@ -194,6 +197,7 @@ class Trainer:
         self.ema_best = -math.inf
         self.since_improved = 0
         self.skipped_updates = 0
+        self.train_seconds = 0.0  # wall-clock of collecting and updating, over all invocations
         self.recent_episodes: list[tuple[float, float]] = []  # (sum of returns, count) per recent iteration
         self.episode_return = torch.zeros(self.num_envs, device=self.device)  # of each world's current episode
         self.episode_steps = torch.zeros(self.num_envs, device=self.device)
@@ -236,6 +240,7 @@ class Trainer:
                 "best_reward": self.best_reward, "best_iteration": self.best_iteration, "ema": self.ema,
                 "recent_episodes": [list(x) for x in self.recent_episodes],
                 "ema_best": self.ema_best, "since_improved": self.since_improved, "skipped_updates": self.skipped_updates,
+                "train_seconds": self.train_seconds,
             },
             "rng": rng, "config": self.cfg,
         }  # fmt: skip
@@ -266,6 +271,7 @@ class Trainer:
         self.ema, self.ema_best = p["ema"], float(p["ema_best"])
         self.since_improved, self.skipped_updates = int(p["since_improved"]), int(p["skipped_updates"])
         self.recent_episodes = [tuple(x) for x in p["recent_episodes"]]
+        self.train_seconds = float(p.get("train_seconds", 0.0))
         if self.dist.is_main:  # other ranks keep their own (seed + rank) streams
             rng = ckpt["rng"]
             torch.set_rng_state(rng["torch"].cpu())
@@ -306,7 +312,7 @@ class Trainer:
             desc=self.algo.name, unit="it", dynamic_ncols=True,
         )  # fmt: skip
         metrics: dict[str, float] = {}
-        t_collect0 = time.perf_counter()
+        t_start = t_collect0 = time.perf_counter()
         try:
             for batch in collector:
                 t_update0 = time.perf_counter()
@@ -319,18 +325,23 @@ class Trainer:
                 t_end = time.perf_counter()
                 self.iteration += 1
                 self.frames += self.frames_per_batch * self.dist.world_size
+                self.train_seconds += t_end - t_collect0
                 metrics.update(
                     {
                         "perf/collect_s": t_update0 - t_collect0, "perf/update_s": t_end - t_update0,
                         "perf/env_steps_per_s": self.frames_per_batch * self.dist.world_size / (t_end - t_collect0),
                         "train/lr": self.schedulers[0].get_last_lr()[0], "train/frames": float(self.frames),
+                        "train/minutes": self.train_seconds / 60,
                         "health/invalid_resets": float(self.base_env.invalid_resets), "health/skipped_updates": float(self.skipped_updates),
                     }
                 )  # fmt: skip
                 stop = self._bookkeeping(metrics)
                 bar.update(1)
                 bar.set_postfix(ret=f"{metrics['episode/return_mean']:.2f}", sps=f"{metrics['perf/env_steps_per_s']:,.0f}")
-                if stop or self.iteration >= self.max_iterations:
+                out_of_time = self.tcfg.max_minutes is not None and self._elapsed_max(t_end - t_start) >= 60 * self.tcfg.max_minutes
+                if out_of_time:
+                    log.info("stopping at iteration %d: train.max_minutes=%g reached", self.iteration, self.tcfg.max_minutes)
+                if stop or out_of_time or self.iteration >= self.max_iterations:
                     break
                 t_collect0 = time.perf_counter()
         finally:
@@ -342,6 +353,14 @@ class Trainer:
             self._log_handler.close()
             self._log_handler = None
         return metrics
+
+    def _elapsed_max(self, seconds: float) -> float:
+        """The longest of the ranks' elapsed times (the same stop decision on every rank)."""
+        if not self.dist.enabled:
+            return seconds
+        t = torch.tensor([seconds], device=self.device)
+        torch.distributed.all_reduce(t, op=torch.distributed.ReduceOp.MAX)
+        return float(t)
 
     def _bookkeeping(self, m: dict[str, float]) -> bool:
         """Log, checkpoint, and decide on the early stop (the same decision on every rank).

@@ -37,7 +37,13 @@ def env_from_config(cfg: dict, *, num_envs: int | None = None, device: str | Non
     device = resolve_device(device or cfg.get("device", "auto"))
     num_envs = resolve_num_envs(cfg_num_envs if num_envs is None else num_envs, device)
     sim = sim_from_config(cfg, world_count=num_envs, device=device)
-    path = cfg["clip"]["path"]
+    clip_cfg = cfg.get("clip") or {}
+    unknown = sorted(set(clip_cfg) - {"path", "command_speed"})
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in config section 'clip'; known keys: ['command_speed', 'path']")
+    if "path" not in clip_cfg:
+        raise ValueError("config section 'clip' needs 'path' (a clip file, see clips/README.md)")
+    path = clip_cfg["path"]
     clip = load_clip(path if str(path).startswith("/") else PROJECT_ROOT / path)
     ref = ReferenceMotion(clip, device=sim.device, joint_names=sim.joint_names, link_names=sim.body_names)
     env = HumanoidWalkEnv(sim, ref, dataclass_from_dict(EnvConfig, env_cfg, where="env"), seed=int(cfg.get("seed", 0)))

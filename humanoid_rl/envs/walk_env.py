@@ -73,15 +73,26 @@ class EnvConfig:
     # reset done worlds inside the step (TorchRL's native auto-reset): no host sync to ask whether
     # any world is done; the "next" observation of a done step is then invalid (NaN) in rollouts
     autoreset: bool = False
+    # what the action is added to: "reference": the clip's joint angles now (a residual on the
+    # clip); "default": the robot's default pose. PD target = offset + action_scale * action.
+    action_offset: str = "reference"
     command: CommandConfig = field(default_factory=CommandConfig)
 
     def __post_init__(self) -> None:
         if self.reset_mode not in ("reference", "zero"):
             raise ValueError(f"env.reset_mode must be 'reference' or 'zero', got {self.reset_mode!r}")
+        if self.action_offset not in ("reference", "default"):
+            raise ValueError(f"env.action_offset must be 'reference' or 'default', got {self.action_offset!r}")
+        if self.action_offset == "reference" and 0 not in self.target_frames:
+            raise ValueError(
+                f"env.action_offset=reference needs frame 0 in env.target_frames (the policy must see the pose "
+                f"its action is added to), got {list(self.target_frames)}"
+            )
 
 
 class HumanoidWalkEnv(EnvBase):
-    """``batch_size=[N]`` worlds; action: 16 PD targets in [-1, 1] around the default pose."""
+    """``batch_size=[N]`` worlds; action: 16 PD targets in [-1, 1] around the clip's pose now
+    (``action_offset: reference``) or the default pose (``default``), x ``robot.action_scale`` rad."""
 
     def __init__(self, sim: HumanoidSim, reference: ReferenceMotion, cfg: EnvConfig | None = None, *, seed: int = 0):
         super().__init__(device=sim.device, batch_size=torch.Size([sim.world_count]))
@@ -110,6 +121,7 @@ class HumanoidWalkEnv(EnvBase):
         self.anchor_root = torch.zeros(n, 3, device=dev)  # the clip's root at the anchor
         self.invalid_resets = torch.zeros((), dtype=torch.long, device=dev)  # worlds reset for NaN/overflow
         self._offsets = torch.tensor(self.cfg.target_frames, device=dev, dtype=torch.float32) * self.dt
+        self._action_offset = sim.default_joint_pos.expand(n, -1).clone()  # refreshed by every observation
         self._make_specs()
         if self.cfg.autoreset:  # read by EnvBase.step_and_maybe_reset (and passed on by TransformedEnv)
             self._torchrl_native_autoreset = True
@@ -235,6 +247,8 @@ class HumanoidWalkEnv(EnvBase):
             device=self.device,
         )  # fmt: skip
         info = info.apply(lambda x: torch.nan_to_num(x) if x.is_floating_point() else x)
+        if self.cfg.action_offset == "reference":  # the next action adds to the pose the policy sees now
+            self._action_offset = now.joint_pos
         return TensorDict({"observation": obs, "info": info}, batch_size=[n], device=self.device)
 
     # ------------------------------------------------------------------ EnvBase
@@ -278,7 +292,7 @@ class HumanoidWalkEnv(EnvBase):
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         sim, n = self.sim, self.sim.world_count
         action = tensordict["action"].clamp(-1.0, 1.0)
-        targets = (sim.default_joint_pos + self.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
+        targets = (self._action_offset + self.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
         sim.set_joint_targets(targets)
         sim.step()
         self.t = self.t + self.dt

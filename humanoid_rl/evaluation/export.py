@@ -3,10 +3,12 @@
 The exported graph is self-contained: raw observation (the env's ``observation`` vector, before
 normalization) -> the training normalization (VecNorm's statistics, frozen) -> the actor's mean
 (the deterministic policy) -> ``action`` clamped to [-1, 1] and ``joint_targets`` [rad] =
-default pose + action_scale x action, clamped to the joint limits (what the PD controllers track).
+offset + action_scale x action, clamped to the joint limits (what the PD controllers track). The
+offset is the clip's pose now, read from the observation's ``ref_joint_pos`` (``action_offset:
+reference``, the default), or the default pose (``default``).
 ``policy.json`` (also stored in the ONNX file's metadata under ``humanoid_rl``) holds the joint
-order, PD gains, default pose, action scale, joint limits, policy rate, the observation layout
-(name -> [start, stop) in the vector, with its frames) and the normalization.
+order, PD gains, default pose, action offset and scale, joint limits, policy rate, the observation
+layout (name -> [start, stop) in the vector, with its frames) and the normalization.
 
     python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --out exported/
 """
@@ -26,17 +28,24 @@ __all__ = ["ExportedPolicy", "export_policy"]
 
 
 class ExportedPolicy(nn.Module):
+    """``offset_slice``: where in the observation the pose the action adds to is (the clip's pose
+    now); None: the action adds to ``default_pos``."""
+
     def __init__(self, mean_net: nn.Module, loc: torch.Tensor, scale: torch.Tensor, default_pos: torch.Tensor,
-                 action_scale: float, lower: torch.Tensor, upper: torch.Tensor) -> None:  # fmt: skip
+                 action_scale: float, lower: torch.Tensor, upper: torch.Tensor,
+                 offset_slice: slice | None = None) -> None:  # fmt: skip
         super().__init__()
         self.mean_net = mean_net
         for name, t in (("obs_loc", loc), ("obs_scale", scale), ("default_pos", default_pos), ("lower", lower), ("upper", upper)):
             self.register_buffer(name, t.detach().clone().float())
         self.action_scale = float(action_scale)
+        self.offset_start = -1 if offset_slice is None else offset_slice.start
+        self.offset_stop = -1 if offset_slice is None else offset_slice.stop
 
     def forward(self, observation: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         action = self.mean_net((observation - self.obs_loc) / self.obs_scale).clamp(-1.0, 1.0)
-        targets = torch.maximum(torch.minimum(self.default_pos + self.action_scale * action, self.upper), self.lower)
+        offset = self.default_pos if self.offset_start < 0 else observation[:, self.offset_start : self.offset_stop]
+        targets = torch.maximum(torch.minimum(offset + self.action_scale * action, self.upper), self.lower)
         return action, targets
 
 
@@ -57,7 +66,10 @@ def export_policy(checkpoint: str | Path, out_dir: str | Path) -> dict[str, Path
     else:
         loc, scale = torch.zeros(obs_dim), torch.ones(obs_dim)
     mean_net = actor.module[0].module[0]  # TensorDictModule(Sequential(MLP, scale)) -> the MLP
-    model = ExportedPolicy(mean_net, loc, scale, sim.default_joint_pos, sim.robot.action_scale, sim.joint_lower, sim.joint_upper).eval()
+    offset = _offset_slice(base)
+    model = ExportedPolicy(
+        mean_net, loc, scale, sim.default_joint_pos, sim.robot.action_scale, sim.joint_lower, sim.joint_upper, offset
+    ).eval()
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -76,22 +88,38 @@ def export_policy(checkpoint: str | Path, out_dir: str | Path) -> dict[str, Path
     return {"onnx": out_dir / "policy.onnx", "torchscript": out_dir / "policy.pt", "metadata": out_dir / "policy.json"}
 
 
+def _offset_slice(base) -> slice | None:
+    """The observation entries holding the clip's joint angles now (frame 0), or None."""
+    if base.cfg.action_offset != "reference":
+        return None
+    j = base.sim.num_joints
+    start = base.observation_layout["ref_joint_pos"].start + j * list(base.cfg.target_frames).index(0)
+    return slice(start, start + j)
+
+
 def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
     base = policy.env.base_env
     sim, robot = base.sim, base.sim.robot
+    offset = _offset_slice(base)
+    if offset is None:
+        targets = "rad: default_joint_pos + action_scale * action, within limits"
+    else:
+        targets = f"rad: observation[{offset.start}:{offset.stop}] (the clip's joint angles now) + action_scale * action, within limits"
     return {
         "format": "humanoid_rl.policy/1",
         "checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"],
         "robot": robot.name, "urdf": str(robot.urdf), "joint_names": list(sim.joint_names),
         "stiffness": list(robot.stiffness), "damping": list(robot.damping),
         "default_joint_pos": list(robot.default_joint_pos), "action_scale": robot.action_scale,
+        "action_offset": base.cfg.action_offset,
+        "action_offset_observation": None if offset is None else [offset.start, offset.stop],
         "joint_lower": sim.joint_lower.tolist(), "joint_upper": sim.joint_upper.tolist(),
         "policy_hz": 1.0 / base.dt,
         "observation_layout": {k: [v.start, v.stop] for k, v in base.observation_layout.items()},
         "observation_frames": "heading frame of the base (x along its facing direction, z up); see humanoid_rl/envs/walk_env.py",
         "target_frames": list(base.cfg.target_frames), "clip": policy.config["clip"]["path"],
         "obs_loc": loc.tolist(), "obs_scale": scale.tolist(),
-        "outputs": {"action": "[-1, 1] per joint", "joint_targets": "rad: default_joint_pos + action_scale * action, within limits"},
+        "outputs": {"action": "[-1, 1] per joint", "joint_targets": targets},
     }  # fmt: skip
 
 

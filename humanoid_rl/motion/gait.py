@@ -234,8 +234,10 @@ def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> 
     if "loop_pose_gap_rad" in report:
         need(report["loop_pose_gap_rad"] < 1e-3, f"the loop does not close ({report['loop_pose_gap_rad']:.4f} rad)")
     if walking:
-        need(0.3 <= report["speed_m_s"] <= 0.6, f"speed {report['speed_m_s']:.2f} m/s (0.3 - 0.6)")
-        need(0.8 <= report["period_s"] <= 1.2, f"period {report['period_s']:.2f} s (0.8 - 1.2)")
+        # a walk of a ~1.2 m robot: 1.2 m/s is a Froude number v^2 / (g leg) of ~0.25 for its 0.6 m
+        # legs, where a human's comfortable walk is; faster gaits become runs
+        need(0.2 <= report["speed_m_s"] <= 1.2, f"speed {report['speed_m_s']:.2f} m/s (0.2 - 1.2)")
+        need(0.5 <= report["period_s"] <= 1.4, f"period {report['period_s']:.2f} s (0.5 - 1.4)")
         need(report["swing_clearance_m"] >= 0.03, f"swing clearance {report['swing_clearance_m'] * 100:.1f} cm (>= 3)")
         need(report["arm_leg_correlation"] < -0.5, "the arms do not swing opposite to the legs")
         if "loop_velocity_jump_rad_s" in report:
