@@ -71,3 +71,21 @@ def test_metadata_says_what_a_controller_needs(exported):
     assert min(meta["obs_scale"]) > 0
     start, stop = meta["action_offset_observation"]
     assert meta["action_offset"] == "reference" and (start, stop) == (layout["ref_joint_pos"][0], layout["ref_joint_pos"][0] + 16)
+
+
+def test_policy_checkpoint_is_small_acts_the_same_and_cannot_resume(exported, tmp_path):
+    from humanoid_rl.agents.checkpoint import CheckpointError, load_checkpoint, save_policy_checkpoint
+
+    run, _ = exported
+    full = run / "checkpoints" / "best.pt"
+    slim = save_policy_checkpoint(full, tmp_path / "policy.pt")
+    ckpt = load_checkpoint(slim)
+    assert ckpt["kind"] == "policy" and "critic" not in ckpt and "actor_optim" not in ckpt and "rng" not in ckpt
+    assert slim.stat().st_size < full.stat().st_size / 2
+    a, b = load_policy(full, num_envs=2, device="cpu"), load_policy(slim, num_envs=2, device="cpu")
+    td_a, td_b = a.env.reset(), b.env.reset()  # same seed, same normalization: the same observations
+    torch.testing.assert_close(td_a["observation"], td_b["observation"])
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        torch.testing.assert_close(a.actor(td_a)["action"], b.actor(td_b)["action"])
+    with pytest.raises(CheckpointError, match="holds a policy alone"):
+        Trainer(compose_config(["+experiment=ppo", *TINY, f"train.resume={slim}"]), tmp_path / "r")

@@ -5,6 +5,10 @@ A checkpoint is a plain dict of tensors, numbers, strings, lists and dicts saved
 need unpickling arbitrary objects. It is written to a temporary file in the same folder, flushed
 to disk, then renamed over the target: a crash mid-write never leaves a half-written checkpoint
 behind.
+
+A *policy* checkpoint (``kind: policy``, written by :func:`save_policy_checkpoint`) keeps only
+what acting needs: the actor, the observation normalization and the config, without the critic,
+optimizers and random states; it is what ``pretrained/`` ships and cannot resume training.
 """
 
 from __future__ import annotations
@@ -17,10 +21,14 @@ from typing import Any
 
 import torch
 
-__all__ = ["FORMAT", "CheckpointError", "check_compatible", "load_checkpoint", "save_checkpoint"]
+__all__ = ["FORMAT", "CheckpointError", "check_compatible", "load_checkpoint", "save_checkpoint", "save_policy_checkpoint"]
 
 FORMAT = "humanoid_rl.checkpoint/1"
-REQUIRED = ("format", "iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "critic")
+REQUIRED = {
+    "training": ("format", "iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "critic"),
+    "policy": ("format", "iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "config"),
+}
+POLICY_FIELDS = ("iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "obs_norm", "config", "progress")
 
 
 class CheckpointError(ValueError):
@@ -61,11 +69,21 @@ def load_checkpoint(path: str | os.PathLike, *, map_location: str | torch.device
     if not isinstance(ckpt, dict) or ckpt.get("format") != FORMAT:
         found = ckpt.get("format") if isinstance(ckpt, dict) else type(ckpt).__name__
         raise CheckpointError(f"checkpoint {path}: expected format {FORMAT!r}, found {found!r}")
-    missing = [k for k in REQUIRED if k not in ckpt]
+    kind = ckpt.get("kind", "training")
+    if kind not in REQUIRED:
+        raise CheckpointError(f"checkpoint {path}: unknown kind {kind!r}; expected one of {sorted(REQUIRED)}")
+    missing = [k for k in REQUIRED[kind] if k not in ckpt]
     if missing:
         raise CheckpointError(f"checkpoint {path}: missing fields {missing}")
     ckpt["path"] = str(path)
     return ckpt
+
+
+def save_policy_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Path:
+    """Write the policy of checkpoint ``src`` alone (see the module's doc) to ``dst``, atomically."""
+    ckpt = load_checkpoint(src)
+    payload = {k: ckpt[k] for k in POLICY_FIELDS if k in ckpt}
+    return save_checkpoint(dst, {"kind": "policy", "source": Path(ckpt["path"]).name, **payload})
 
 
 def check_compatible(ckpt: Mapping[str, Any], *, robot: Mapping[str, Any], obs_dim: int, action_dim: int, algo: str) -> None:

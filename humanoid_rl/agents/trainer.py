@@ -252,6 +252,11 @@ class Trainer:
 
     def _resume(self, where: str) -> None:
         ckpt = load_checkpoint(where, map_location=self.device)
+        if ckpt.get("kind", "training") != "training":
+            raise CheckpointError(
+                f"checkpoint {ckpt['path']} holds a policy alone (no critic, optimizers or progress); "
+                "training resumes only from a run's own checkpoints"
+            )
         check_compatible(ckpt, robot=self.robot_id, obs_dim=self.obs_dim, action_dim=self.action_dim, algo=self.algo.name)
         try:
             self.actor.load_state_dict(ckpt["actor"])

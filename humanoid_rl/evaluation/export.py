@@ -11,6 +11,10 @@ order, PD gains, default pose, action offset and scale, joint limits, policy rat
 layout (name -> [start, stop) in the vector, with its frames) and the normalization.
 
     python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --out exported/
+    python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --policy-checkpoint pretrained/ppo_walk.pt
+
+``--policy-checkpoint`` writes the policy alone as a small checkpoint (actor, normalization,
+config) that ``humanoid_rl.play`` and ``humanoid_rl.evaluate`` read; with it, ``--out`` is optional.
 """
 
 from __future__ import annotations
@@ -126,13 +130,21 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("checkpoint", help="a run directory (its best.pt) or a .pt checkpoint")
-    p.add_argument("--out", default="exported", help="output folder")
+    p.add_argument("--out", default=None, help="output folder for ONNX/TorchScript/JSON (default: exported/)")
+    p.add_argument("--policy-checkpoint", default=None, help="also write the policy alone to this .pt file")
     args = p.parse_args()
     import warp as wp
 
+    from humanoid_rl.agents.checkpoint import save_policy_checkpoint
+
     wp.config.log_level = wp.LOG_WARNING
-    for kind, path in export_policy(args.checkpoint, args.out).items():
-        print(f"{kind}: {path}")
+    if args.policy_checkpoint:
+        src = Path(args.checkpoint)
+        src = src / "checkpoints" / "best.pt" if (src / "checkpoints" / "best.pt").is_file() else src
+        print(f"policy checkpoint: {save_policy_checkpoint(src, args.policy_checkpoint)}")
+    if args.out or not args.policy_checkpoint:
+        for kind, path in export_policy(args.checkpoint, args.out or "exported").items():
+            print(f"{kind}: {path}")
 
 
 if __name__ == "__main__":
