@@ -188,30 +188,44 @@ class HumanoidWalkEnv(EnvBase):
         return self.anchor_xy + quat_rotate(yaw_quat(self.anchor_yaw), delta)[:, :2]
 
     # ------------------------------------------------------------------ observation
-    def _observe(self, now=None) -> TensorDict:
-        """Observation and info from the simulator and the reference ``now`` (evaluated if None)."""
+    def _observe(self, now=None, *, observation: bool = True, info: bool = True) -> TensorDict:
+        """Observation and info from the simulator and the reference ``now`` (evaluated if None).
+
+        ``observation`` / ``info``: which of the two to compute (the auto-reset step needs the info
+        of the state before its resets and the observation of the state after them)."""
         sim, n = self.sim, self.sim.world_count
         root_pos, root_quat = sim.root_pos, sim.root_quat
         heading = heading_quat(root_quat)
-        h_b = heading[:, None].expand(-1, sim.bodies_per_world, 4)
         body_pos = to_heading_frame(sim.body_pos, root_pos, root_quat)
+        now = self.ref.evaluate(self.ref_t0 + self.t) if now is None else now
+        ref_xy = self._ref_root_xy(now.root_pos)
+        ref_root_now = torch.cat([ref_xy, (now.root_pos[:, 2] + sim.ground_height(root_pos[:, :2]))[:, None]], -1)
+        ref_lin_local = quat_rotate_inv(heading_quat(now.root_quat), now.root_lin_vel)
+        out = TensorDict({}, batch_size=[n], device=self.device)
+        if observation:
+            out["observation"] = self._observation(now, heading, body_pos, ref_root_now, ref_lin_local)
+            if self.cfg.action_offset == "reference":  # the next action adds to the pose the policy sees now
+                self._action_offset = now.joint_pos
+        if info:
+            out["info"] = self._info(now, heading, body_pos, ref_root_now, ref_lin_local)
+        return out
+
+    def _observation(self, now, heading, body_pos, ref_root_now, ref_lin_local) -> torch.Tensor:
+        sim, n = self.sim, self.sim.world_count
+        root_pos, root_quat = sim.root_pos, sim.root_quat
+        h_b = heading[:, None].expand(-1, sim.bodies_per_world, 4)
         body_rot = quat_to_rot6d(quat_mul(_conj(h_b), sim.body_quat))
         body_lin = quat_rotate_inv(h_b, sim.body_lin_vel)
         body_ang = quat_rotate_inv(h_b, sim.body_ang_vel)
         tau = self.ref_t0 + self.t
-        now = self.ref.evaluate(tau) if now is None else now
         ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1))
         k = self._offsets.numel()
         ref_q = ahead.joint_pos.view(n, k, -1)
         # reference root ahead, in the robot's heading frame relative to its base
         d = ahead.root_pos.view(n, k, 3) - now.root_pos[:, None]
         d[..., 2] = 0.0
-        ref_xy = self._ref_root_xy(now.root_pos)
-        ref_root_now = torch.cat([ref_xy, (now.root_pos[:, 2] + sim.ground_height(root_pos[:, :2]))[:, None]], -1)
         ref_root_ahead = ref_root_now[:, None] + quat_rotate(yaw_quat(self.anchor_yaw)[:, None].expand(-1, k, 4), d)
         ref_root_local = to_heading_frame(ref_root_ahead, root_pos, root_quat)
-        ref_heading = heading_quat(now.root_quat)
-        ref_lin_local = quat_rotate_inv(ref_heading, now.root_lin_vel)
         cmd3 = torch.cat([self.command, torch.zeros(n, 1, device=self.device)], -1)
         cmd_local = quat_rotate_inv(heading, cmd3)[:, :2]
         phase = now.phase * (2 * math.pi)
@@ -223,8 +237,11 @@ class HumanoidWalkEnv(EnvBase):
             ],
             -1,
         )  # fmt: skip
-        invalid = sim.invalid
-        obs = torch.where(invalid[:, None], torch.zeros_like(obs), obs)  # a broken world shows no NaN
+        return torch.where(sim.invalid[:, None], torch.zeros_like(obs), obs)  # a broken world shows no NaN
+
+    def _info(self, now, heading, body_pos, ref_root_now, ref_lin_local) -> TensorDict:
+        sim, n = self.sim, self.sim.world_count
+        root_pos, invalid = sim.root_pos, sim.invalid
         ee = body_pos[:, self.ee_ids]
         ref_ee = to_heading_frame(now.link_pos[:, self.ee_ids], now.root_pos, now.root_quat)
         yaw = lambda q: 2 * torch.atan2(q[:, 2], q[:, 3])  # noqa: E731
@@ -246,10 +263,7 @@ class HumanoidWalkEnv(EnvBase):
             batch_size=[n],
             device=self.device,
         )  # fmt: skip
-        info = info.apply(lambda x: torch.nan_to_num(x) if x.is_floating_point() else x)
-        if self.cfg.action_offset == "reference":  # the next action adds to the pose the policy sees now
-            self._action_offset = now.joint_pos
-        return TensorDict({"observation": obs, "info": info}, batch_size=[n], device=self.device)
+        return info.apply(lambda x: torch.nan_to_num(x) if x.is_floating_point() else x)
 
     # ------------------------------------------------------------------ EnvBase
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
@@ -301,15 +315,15 @@ class HumanoidWalkEnv(EnvBase):
         c = self.cfg.command
         if c.fixed is None and c.resample_s > 0:
             self._draw_commands(self.since_command >= c.resample_s, now.root_pos)
-        out = self._observe(now)
+        out = self._observe(now, observation=not self.cfg.autoreset)
         terminated = (sim.fallen | sim.invalid).view(n, 1)
         truncated = (self.t >= self.cfg.episode_s).view(n, 1) & ~terminated
         if self.cfg.autoreset:
-            # the transition's info (and so its reward) stays the pre-reset one; the observation of
-            # a done world is already its next episode's first
-            done = (terminated | truncated).view(n)
-            first = self._observe(self._reset_worlds(done))["observation"]
-            out.set("observation", torch.where(done[:, None], first, out["observation"]))
+            # the transition's info (and so its reward) is the pre-reset one; the observation is
+            # taken after the done worlds' resets (which leave the other worlds bit-identical), so
+            # a done world's is already its next episode's first
+            now = self._reset_worlds((terminated | truncated).view(n))
+            out.set("observation", self._observe(now, info=False)["observation"])
         out.update(
             {
                 "reward": torch.zeros(n, 1, device=self.device),
