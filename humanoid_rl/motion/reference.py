@@ -144,15 +144,31 @@ class ReferenceMotion:
         lv = diff(pos[:frames], pos[-1] if loop else None)
         av = _angular_velocity(quat[: frames + (1 if loop else 0)], self.dt, loop)
         links = kin.link_positions(pos, quat, clip.joint_pos, self.link_names)  # (F, L, 3)
+        # One table row per frame: [q, qd, root pos, root quat, root lin vel, root ang vel, link pos];
+        # and each row's successor (the next cycle's first row a stride on, its quaternion on the
+        # same hemisphere), so evaluating is two gathers and one interpolation.
+        j, n_links = q.shape[1], len(self.link_names)
+        table = np.concatenate(
+            [q[:frames], jv, pos[:frames], quat[:frames], lv, av, links[:frames].reshape(frames, -1)], 1
+        )  # fmt: skip
+        widths = {"joint_pos": j, "joint_vel": j, "root_pos": 3, "root_quat": 4, "root_lin_vel": 3,
+                  "root_ang_vel": 3, "link_pos": 3 * n_links}  # fmt: skip
+        self._cols, start = {}, 0
+        for name, width in widths.items():
+            self._cols[name] = slice(start, start + width)
+            start += width
+        stride_row = np.zeros(table.shape[1])  # what one cycle adds to each column
+        stride_row[self._cols["root_pos"]] = self.stride
+        stride_row[self._cols["link_pos"]] = np.tile(self.stride, n_links)
+        nxt = np.arange(1, frames + 1) % frames if loop else np.minimum(np.arange(1, frames + 1), frames - 1)
+        successor = table[nxt] + (nxt < np.arange(frames))[:, None] * stride_row
+        qc = self._cols["root_quat"]
+        flip = (table[:, qc] * successor[:, qc]).sum(-1) < 0
+        successor[flip, qc] *= -1
         t = lambda a: torch.as_tensor(np.ascontiguousarray(a), dtype=torch.float32, device=self.device)  # noqa: E731
-        self._q, self._qd = t(q[:frames]), t(jv)
-        self._pos, self._quat, self._lin, self._ang = t(pos[:frames]), t(quat[:frames]), t(lv), t(av)
-        self._links = t(links[:frames])
+        self._table, self._successor, self._stride_row = t(table), t(successor), t(stride_row)
         self._stride = t(self.stride)
-        # wrap-around neighbours: frame ``frames`` is frame 0 of the next cycle
-        self._next = torch.arange(1, frames + 1, device=self.device) % frames if loop else torch.clamp(
-            torch.arange(1, frames + 1, device=self.device), max=frames - 1
-        )
+        self._link_count = n_links
 
     def phase(self, t: torch.Tensor) -> torch.Tensor:
         """(N,) seconds -> (N,) phase in [0, 1) of the cycle."""
@@ -173,29 +189,19 @@ class ReferenceMotion:
             local = torch.clamp(t, 0.0, self.period)
         x = local / self.dt
         i0 = torch.clamp(torch.floor(x).long(), 0, self.num_frames - 1)
-        i1 = self._next[i0]
         w = (x - i0).clamp(0.0, 1.0).unsqueeze(-1)
-        # crossing from the last row into the next cycle's first: that one is a stride ahead
-        ahead = (i1 < i0).float().unsqueeze(-1) * self._stride
-        offset = cycles.unsqueeze(-1) * self._stride
-
-        def lerp(a):
-            return a[i0] * (1 - w.view(-1, *([1] * (a.dim() - 1)))) + a[i1] * w.view(-1, *([1] * (a.dim() - 1)))
-
-        q0, q1 = self._quat[i0], self._quat[i1]
-        q1 = torch.where((q0 * q1).sum(-1, keepdim=True) < 0, -q1, q1)
-        quat = torch.nn.functional.normalize(q0 * (1 - w) + q1 * w, dim=-1)
-        pos = self._pos[i0] * (1 - w) + (self._pos[i1] + ahead) * w + offset
-        links = self._links[i0] * (1 - w[..., None]) + (self._links[i1] + ahead[:, None]) * w[..., None]
+        a = self._table[i0]
+        row = torch.lerp(a, self._successor[i0], w) + cycles.unsqueeze(-1) * self._stride_row
+        c = self._cols
         return ReferenceFrame(
             phase=self.phase(t),
-            joint_pos=lerp(self._q),
-            joint_vel=lerp(self._qd),
-            root_pos=pos,
-            root_quat=quat,
-            root_lin_vel=lerp(self._lin),
-            root_ang_vel=lerp(self._ang),
-            link_pos=links + offset[:, None],
+            joint_pos=row[:, c["joint_pos"]],
+            joint_vel=row[:, c["joint_vel"]],
+            root_pos=row[:, c["root_pos"]],
+            root_quat=torch.nn.functional.normalize(row[:, c["root_quat"]], dim=-1),
+            root_lin_vel=row[:, c["root_lin_vel"]],
+            root_ang_vel=row[:, c["root_ang_vel"]],
+            link_pos=row[:, c["link_pos"]].view(-1, self._link_count, 3),
         )
 
 
