@@ -1,4 +1,6 @@
-"""``python -m humanoid_rl.play checkpoint=<path>``: a headless video of the policy, ``walk.mp4``.
+"""``python -m humanoid_rl.play [checkpoint=<path>]``: a headless video of the policy, ``walk.mp4``.
+
+Without ``checkpoint`` it plays the shipped policy, ``pretrained/ppo_walk.pt``.
 
     python -m humanoid_rl.play checkpoint=runs/ppo/<date_time> [seconds=10 width=640 height=480
         fps=30 output=walk.mp4 command=[0.866,0.5] device=cpu] [--frames-dir frames/]
@@ -36,7 +38,12 @@ def parse(argv: list[str]) -> tuple[dict, argparse.Namespace]:
             p.error(f"unknown setting {item!r}: expected key=value with key one of {list(DEFAULTS)}")
         cfg[key] = yaml.safe_load(value) if key not in ("checkpoint", "output", "device") else value
     if not cfg["checkpoint"]:
-        p.error("checkpoint=<run dir or .pt> is required")
+        from humanoid_rl import PROJECT_ROOT
+
+        shipped = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
+        if not shipped.is_file():
+            p.error(f"checkpoint=<run dir or .pt> is required (the default, {shipped}, is not in this checkout)")
+        cfg["checkpoint"] = str(shipped)
     return cfg, args
 
 

@@ -96,6 +96,26 @@ def test_a_new_run_refuses_a_directory_with_checkpoints(ppo_run):
     assert (run / "checkpoints" / "best.pt").read_bytes() == before
 
 
+@pytest.mark.parametrize("experiment", ["ppo", "vpg"])
+def test_adaptive_learning_rate_follows_the_kl_and_resumes(experiment, tmp_path):
+    def run(desired_kl, where, *extra):
+        over = [f"+experiment={experiment}", "train.lr_schedule=adaptive", f"train.desired_kl={desired_kl}", *extra]
+        trainer = Trainer(tiny_cfg(*over), where)
+        return trainer, trainer.train()
+
+    # a KL target no step can miss by less than 2x: 8 actor steps (2 iterations x 2 epochs x 2
+    # minibatches) multiply the rate by 1.5 (the first step of an iteration, where the policy is
+    # still the collecting one: KL 0) or divide it by 1.5 (every later step)
+    trainer, m = run(1e-7, tmp_path / "low", "train.max_iterations=2")
+    assert m["train/lr"] == pytest.approx(1e-3 * 1.5**2 / 1.5**6)
+    assert all(g["lr"] == m["train/lr"] for o in (trainer.actor_optim, trainer.critic_optim) for g in o.param_groups)
+    _, high = run(100.0, tmp_path / "high", "train.max_iterations=2")
+    assert high["train/lr"] == pytest.approx(1e-2)  # 1e-3 x 1.5^8, capped at 1e-2
+    resumed = Trainer(tiny_cfg(f"+experiment={experiment}", "train.max_iterations=3", "train.lr_schedule=adaptive",
+                               f"train.resume={tmp_path / 'low'}"), tmp_path / "unused")  # fmt: skip
+    assert resumed.actor_optim.param_groups[0]["lr"] == pytest.approx(m["train/lr"])
+
+
 def test_vpg_run_completes_with_finite_losses(tmp_path):
     trainer = Trainer(tiny_cfg("+experiment=vpg_alive", "train.max_iterations=2"), tmp_path)
     m = trainer.train()

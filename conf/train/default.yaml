@@ -3,7 +3,8 @@ max_iterations: auto     # auto: 30000 on a GPU (§3.1's cap, the early stop end
 max_minutes: null        # wall-clock budget of this invocation (stops after the iteration that passes it); null: none
 steps_per_env: 24        # env steps of every world per iteration
 lr: 1.0e-3               # Adam (§4.2)
-lr_schedule: constant    # constant | linear (to 0 at max_iterations)
+lr_schedule: adaptive    # constant | linear (to 0 at max_iterations) | adaptive (rsl_rl: follows the KL, from lr)
+desired_kl: 0.01         # adaptive: each actor step's KL is steered towards this
 max_grad_norm: 1.0
 checkpoint_every: 100    # iterations; best.pt (best mean reward, §4.2) and last.pt are kept besides
 log_every: 10            # iterations between lines in train.log

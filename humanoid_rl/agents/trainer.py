@@ -70,7 +70,8 @@ class TrainConfig:
     max_minutes: float | None = None  # stop (saving last.pt) once this invocation has trained this long
     steps_per_env: int = 24  # env steps of every world per iteration
     lr: float = 1e-3  # Adam (§4.2)
-    lr_schedule: str = "constant"  # constant | linear (to 0 at max_iterations)
+    lr_schedule: str = "constant"  # constant | linear (to 0 at max_iterations) | adaptive (on the KL)
+    desired_kl: float = 0.01  # adaptive: the learning rate follows the KL of each actor step towards this
     max_grad_norm: float = 1.0
     checkpoint_every: int = 100  # iterations; the best by mean reward is kept besides
     log_every: int = 10  # iterations between lines in the text log
@@ -81,8 +82,10 @@ class TrainConfig:
     obs_norm: ObsNormConfig = field(default_factory=ObsNormConfig)
 
     def __post_init__(self) -> None:
-        if self.lr_schedule not in ("constant", "linear"):
-            raise ValueError(f"train.lr_schedule must be 'constant' or 'linear', got {self.lr_schedule!r}")
+        if self.lr_schedule not in ("constant", "linear", "adaptive"):
+            raise ValueError(f"train.lr_schedule must be 'constant', 'linear' or 'adaptive', got {self.lr_schedule!r}")
+        if not self.desired_kl > 0:
+            raise ValueError(f"train.desired_kl must be > 0, got {self.desired_kl}")
         if not (self.max_iterations == "auto" or (isinstance(self.max_iterations, int) and self.max_iterations >= 1)):
             raise ValueError(f"train.max_iterations must be 'auto' or an int >= 1, got {self.max_iterations!r}")
         if self.max_minutes is not None and not self.max_minutes > 0:
@@ -483,6 +486,8 @@ class Trainer:
         for _ in range(self.algo.epochs if epochs is None else epochs):
             for _ in range(self.algo.minibatches):
                 mb = self.buffer.sample()
+                if phase != "critic" and self.tcfg.lr_schedule == "adaptive":
+                    self._adapt_lr(mb)  # before the loss, which may write the current policy's loc/scale into mb
                 losses = self.loss_module(mb)
                 self._step(losses, phase)
                 for k, v in _loggable(losses, phase).items():
@@ -490,6 +495,27 @@ class Trainer:
                 n_steps += 1
         for k, v in acc.items():
             sums[k] = v / n_steps
+
+    @torch.no_grad()
+    def _adapt_lr(self, mb: TensorDictBase) -> None:
+        """The adaptive schedule of rsl_rl (the legged-robot PPO of legged_gym): the KL between the
+        policy that collected ``mb`` and the current one, Gaussian in closed form; the learning rate
+        of both optimizers is divided by 1.5 when it is over twice ``train.desired_kl``, multiplied
+        by 1.5 when under half of it, within [1e-5, 1e-2]. One host sync per actor step."""
+        new = self.actor.get_dist(mb.select("observation")).base_dist
+        mu0, sd0, mu1, sd1 = mb["loc"], mb["scale"], new.loc, new.scale
+        kl = (torch.log(sd1 / sd0) + (sd0.square() + (mu0 - mu1).square()) / (2 * sd1.square()) - 0.5).sum(-1).mean()
+        kl = float(mean_over_ranks(kl, self.dist))  # every rank takes the same step
+        lr = self.schedulers[0].base_lrs[0]
+        target = self.tcfg.desired_kl
+        if kl > 2 * target:
+            lr = max(lr / 1.5, 1e-5)
+        elif kl < target / 2:
+            lr = min(lr * 1.5, 1e-2)
+        for sched in self.schedulers:
+            sched.base_lrs = [lr] * len(sched.base_lrs)  # what LambdaLR (lambda = 1) restores each iteration
+            for group in sched.optimizer.param_groups:
+                group["lr"] = lr
 
     def _step(self, losses: TensorDictBase, phase: str) -> None:
         """One gradient step on the ``loss_*`` entries of ``phase``; skipped (and counted) if the
