@@ -116,6 +116,17 @@ def test_adaptive_learning_rate_follows_the_kl_and_resumes(experiment, tmp_path)
     assert resumed.actor_optim.param_groups[0]["lr"] == pytest.approx(m["train/lr"])
 
 
+def test_max_minutes_stops_after_the_iteration_that_passes_it(tmp_path, caplog):
+    with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
+        trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=50", "train.max_minutes=0.0001"), tmp_path)
+        m = trainer.train()
+    assert trainer.iteration == 1 and m["train/minutes"] > 0
+    assert any("train.max_minutes=0.0001 reached" in r.message for r in caplog.records)
+    assert load_checkpoint(tmp_path)["progress"]["train_seconds"] == pytest.approx(60 * m["train/minutes"])
+    with pytest.raises(ValueError, match="train.max_minutes must be > 0"):
+        Trainer(tiny_cfg("+experiment=ppo", "train.max_minutes=0"), tmp_path / "r")
+
+
 def test_vpg_run_completes_with_finite_losses(tmp_path):
     trainer = Trainer(tiny_cfg("+experiment=vpg_alive", "train.max_iterations=2"), tmp_path)
     m = trainer.train()
