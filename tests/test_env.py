@@ -200,4 +200,6 @@ def test_training_with_autoreset_has_finite_losses_and_episode_stats(tmp_path):
     ])  # fmt: skip
     m = Trainer(cfg, tmp_path).train()
     assert all(math.isfinite(m[k]) for k in ("loss/actor", "loss/critic", "critic/explained_variance", "info/velocity_error"))
+    terms = [k for k in m if k.startswith("reward/")]
+    assert "reward/joint_pos" in terms and all(math.isfinite(m[k]) for k in terms), {k: m[k] for k in terms}
     assert m["episode/count"] >= 4 and 0 < m["episode/length_s"] <= 0.25 + 1e-6 and m["episode/return"] > 0

@@ -443,7 +443,7 @@ class Trainer:
             "info/heading_error_abs": info["heading_error"].abs().nanmean(),
         }
         for name in nxt["reward_terms"].keys():
-            vals[f"reward/{name}"] = nxt["reward_terms", name].mean()
+            vals[f"reward/{name}"] = nxt["reward_terms", name].nanmean()  # NaN at done steps under auto-reset
         keys = list(vals)
         stacked = mean_over_ranks(torch.stack([v.float() for v in vals.values()]), self.dist).tolist()
         return dict(zip(keys, stacked, strict=True))
