@@ -89,3 +89,15 @@ def test_policy_checkpoint_is_small_acts_the_same_and_cannot_resume(exported, tm
         torch.testing.assert_close(a.actor(td_a)["action"], b.actor(td_b)["action"])
     with pytest.raises(CheckpointError, match="holds a policy alone"):
         Trainer(compose_config(["+experiment=ppo", *TINY, f"train.resume={slim}"]), tmp_path / "r")
+
+
+def test_default_pose_offset_exports_its_own_targets(tmp_path):
+    run = tmp_path / "run"
+    Trainer(compose_config(["+experiment=ppo", "train.max_iterations=1", "env.action_offset=default", *TINY]), run).train()
+    paths = export_policy(run, run / "exported")
+    meta = json.loads(paths["metadata"].read_text())
+    assert meta["action_offset"] == "default" and meta["action_offset_observation"] is None
+    raw = load_policy(run, num_envs=3, device="cpu").env.base_env.reset()["observation"]
+    action, joint_targets = ort.InferenceSession(str(paths["onnx"])).run(None, {"observation": raw.numpy()})
+    expected = np.clip(np.asarray(meta["default_joint_pos"]) + meta["action_scale"] * action, meta["joint_lower"], meta["joint_upper"])
+    np.testing.assert_allclose(joint_targets, expected, atol=1e-5)
