@@ -167,7 +167,6 @@ class ReferenceMotion:
         successor[flip, qc] *= -1
         t = lambda a: torch.as_tensor(np.ascontiguousarray(a), dtype=torch.float32, device=self.device)  # noqa: E731
         self._table, self._successor, self._stride_row = t(table), t(successor), t(stride_row)
-        self._stride = t(self.stride)
         self._link_count = n_links
 
     def phase(self, t: torch.Tensor) -> torch.Tensor:
@@ -190,8 +189,7 @@ class ReferenceMotion:
         x = local / self.dt
         i0 = torch.clamp(torch.floor(x).long(), 0, self.num_frames - 1)
         w = (x - i0).clamp(0.0, 1.0).unsqueeze(-1)
-        a = self._table[i0]
-        row = torch.lerp(a, self._successor[i0], w) + cycles.unsqueeze(-1) * self._stride_row
+        row = torch.lerp(self._table[i0], self._successor[i0], w) + cycles.unsqueeze(-1) * self._stride_row
         c = self._cols
         return ReferenceFrame(
             phase=self.phase(t),
