@@ -14,7 +14,7 @@ from collections.abc import Iterable
 import torch
 import torch.distributed as dist
 
-__all__ = ["DistInfo", "all_reduce_grads", "broadcast_params", "init_distributed", "mean_over_ranks"]
+__all__ = ["DistInfo", "all_reduce_grads", "broadcast_params", "init_distributed", "max_over_ranks", "mean_over_ranks"]
 
 
 class DistInfo:
@@ -76,3 +76,12 @@ def mean_over_ranks(values: torch.Tensor, info: DistInfo) -> torch.Tensor:
     out = values.clone()
     dist.all_reduce(out, op=dist.ReduceOp.SUM)
     return out / info.world_size
+
+
+def max_over_ranks(value: float, info: DistInfo, device: torch.device | str) -> float:
+    """The largest of the ranks' values (a stop decision every rank must take alike)."""
+    if not info.enabled:
+        return value
+    t = torch.tensor([float(value)], device=device)
+    dist.all_reduce(t, op=dist.ReduceOp.MAX)
+    return float(t)

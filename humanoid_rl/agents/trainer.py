@@ -36,7 +36,7 @@ from humanoid_rl.sim import resolve_device
 from humanoid_rl.sim.config import dataclass_from_dict, register_dataclass
 
 from .checkpoint import CheckpointError, check_compatible, load_checkpoint, save_checkpoint
-from .distributed import DistInfo, all_reduce_grads, broadcast_params, init_distributed, mean_over_ranks
+from .distributed import DistInfo, all_reduce_grads, broadcast_params, init_distributed, max_over_ranks, mean_over_ranks
 from .losses import CRITIC_LOSS_KEYS, AlgoConfig, compute_advantage, make_loss
 from .networks import NetworkConfig, make_actor, make_critic
 
@@ -346,7 +346,8 @@ class Trainer:
                 stop = self._bookkeeping(metrics)
                 bar.update(1)
                 bar.set_postfix(ret=f"{metrics['episode/return_mean']:.2f}", sps=f"{metrics['perf/env_steps_per_s']:,.0f}")
-                out_of_time = self.tcfg.max_minutes is not None and self._elapsed_max(t_end - t_start) >= 60 * self.tcfg.max_minutes
+                budget = self.tcfg.max_minutes
+                out_of_time = budget is not None and max_over_ranks(t_end - t_start, self.dist, self.device) >= 60 * budget
                 if out_of_time:
                     log.info("stopping at iteration %d: train.max_minutes=%g reached", self.iteration, self.tcfg.max_minutes)
                 if stop or out_of_time or self.iteration >= self.max_iterations:
@@ -361,14 +362,6 @@ class Trainer:
             self._log_handler.close()
             self._log_handler = None
         return metrics
-
-    def _elapsed_max(self, seconds: float) -> float:
-        """The longest of the ranks' elapsed times (the same stop decision on every rank)."""
-        if not self.dist.enabled:
-            return seconds
-        t = torch.tensor([seconds], device=self.device)
-        torch.distributed.all_reduce(t, op=torch.distributed.ReduceOp.MAX)
-        return float(t)
 
     def _bookkeeping(self, m: dict[str, float]) -> bool:
         """Log, checkpoint, and decide on the early stop (the same decision on every rank).
