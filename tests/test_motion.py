@@ -19,7 +19,19 @@ from humanoid_rl.motion import (
     plausibility_problems,
     save_clip,
 )
-from humanoid_rl.motion.reference import ReferenceMotion, heading_quat, to_heading_frame
+from humanoid_rl.motion.reference import (
+    ReferenceMotion,
+    heading_quat,
+    heading_yaw,
+    quat_mul,
+    quat_rotate,
+    quat_rotate_inv,
+    quat_to_rot6d,
+    rotate,
+    rotate_inv,
+    to_heading_frame,
+    yaw_matrix,
+)
 
 from conftest import make_sim
 
@@ -166,6 +178,25 @@ def test_heading_frame():
     ahead = torch.tensor([[[1.0, 3.0, 0.7], [0.0, 2.0, 0.0]]])  # 1 m ahead; 1 m to the right, on the ground
     local = to_heading_frame(ahead, origin, q)
     assert torch.allclose(local, torch.tensor([[[1.0, 0.0, 0.0], [0.0, 1.0, -0.7]]]), atol=1e-6)
+
+
+def test_heading_matrices_agree_with_the_quaternion_helpers():
+    # the env rotates into heading frames with one matrix per world; the quaternion forms are the definition
+    g = torch.Generator().manual_seed(0)
+    q = torch.nn.functional.normalize(torch.randn(32, 4, generator=g), dim=-1)
+    v = torch.randn(32, 5, 3, generator=g)
+    h = heading_quat(q)
+    r = yaw_matrix(heading_yaw(q))
+    hv = h[:, None].expand(-1, 5, 4)
+    assert torch.allclose(rotate(r, v), quat_rotate(hv, v), atol=1e-5)
+    assert torch.allclose(rotate_inv(r, v), quat_rotate_inv(hv, v), atol=1e-5)
+    assert torch.allclose(rotate_inv(r, rotate(r, v)), v, atol=1e-5)
+    assert torch.allclose(rotate_inv(r, v[:, 0]), quat_rotate_inv(h, v[:, 0]), atol=1e-5)  # (N, 3) too
+    # a body's orientation in the heading frame: its rotation's two columns turned by the frame
+    b = torch.nn.functional.normalize(torch.randn(32, 5, 4, generator=g), dim=-1)
+    conj = torch.cat([-hv[..., :3], hv[..., 3:]], -1)
+    expected = quat_to_rot6d(quat_mul(conj, b))
+    assert torch.allclose(rotate_inv(r, quat_to_rot6d(b).view(32, 10, 3)).view(32, 5, 6), expected, atol=1e-5)
 
 
 def _mul(a, b):

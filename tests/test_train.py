@@ -4,6 +4,7 @@ and data-parallel training with two gloo processes."""
 from __future__ import annotations
 
 import logging
+import math
 import os
 import socket
 import subprocess
@@ -18,6 +19,7 @@ import yaml
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import CheckpointError, Trainer, load_checkpoint
 from humanoid_rl.agents.checkpoint import check_compatible, save_checkpoint
+from humanoid_rl.agents.trainer import TRAIN_INFO_KEYS
 from humanoid_rl.config import compose_config
 
 EXPERIMENTS = {"ppo": ("ppo", "paper"), "vpg": ("vpg", "paper"), "ppo_alive": ("ppo", "alive"), "vpg_alive": ("vpg", "alive")}
@@ -86,6 +88,15 @@ def test_ppo_run_completes_with_finite_losses_and_writes_logs_and_checkpoints(pp
     assert [r.split(",")[0] for r in rows] == ["1", "2"]
     assert yaml.safe_load((run / "config.yaml").read_text())["algo"]["name"] == "ppo"
     assert not list((run / "checkpoints").glob("*.tmp"))  # atomic writes leave no temporaries
+
+
+def test_the_training_batch_keeps_only_the_info_the_trainer_reads(ppo_run):
+    # the reward is computed from the whole info first; the rest is dropped before the collector copies it
+    _, trainer, m = ppo_run
+    td = trainer.env.rollout(3)
+    assert set(td["next", "info"].keys()) == set(TRAIN_INFO_KEYS)
+    assert (td["next", "reward_terms", "joint_pos"] > 0).all() and (td["next", "reward"] > 0).all()
+    assert math.isfinite(m["info/velocity_error"]) and math.isfinite(m["info/heading_error_abs"])
 
 
 def test_a_new_run_refuses_a_directory_with_checkpoints(ppo_run):

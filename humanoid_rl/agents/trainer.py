@@ -18,6 +18,7 @@ import logging
 import math
 import time
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,7 +28,7 @@ import yaml
 from tensordict import TensorDictBase
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, SamplerWithoutReplacement, TensorDictReplayBuffer
-from torchrl.envs import TransformedEnv, VecNorm
+from torchrl.envs import ExcludeTransform, TransformedEnv, VecNorm
 from torchrl.record.loggers import Logger
 from tqdm import tqdm
 
@@ -106,11 +107,29 @@ class LoggerConfig:
             raise ValueError(f"logger.backends: unknown {bad}; known: ['csv', 'tensorboard', 'wandb']")
 
 
-def build_train_env(cfg: dict, *, num_envs: int, device: str, obs_norm: ObsNormConfig, seed: int) -> TransformedEnv:
+# The env's info entries the trainer reads (its logs); the others feed the reward transform only.
+TRAIN_INFO_KEYS = ("velocity_error", "heading_error")
+
+
+def build_train_env(
+    cfg: dict,
+    *,
+    num_envs: int,
+    device: str,
+    obs_norm: ObsNormConfig,
+    seed: int,
+    info_keys: Sequence[str] | None = TRAIN_INFO_KEYS,
+) -> TransformedEnv:
     """The env of :func:`humanoid_rl.envs.env_from_config` plus what training adds: observation
-    normalization. (Episode returns and lengths are summed by the trainer from the collected
-    rewards, which works the same with and without the env's auto-reset.)"""
+    normalization, and dropping the info entries other than ``info_keys`` once the reward has
+    used them (so the collector neither copies them into the batch nor, under auto-reset,
+    rewrites them at done steps); ``info_keys=None`` keeps them all (the walking test reads them).
+    (Episode returns and lengths are summed by the trainer from the collected rewards, which works
+    the same with and without the env's auto-reset.)"""
     env = env_from_config({**cfg, "seed": seed}, num_envs=num_envs, device=device)
+    if info_keys is not None:
+        dropped = [("info", k) for k in env.observation_spec["info"].keys() if k not in info_keys]
+        env.append_transform(ExcludeTransform(*dropped))
     if obs_norm.enabled:
         # The first VecNorm (sums over the batch): VecNormV2 synchronizes the host with the GPU on
         # every step, which would stall the simulation pipeline.

@@ -34,14 +34,13 @@ from torchrl.envs import EnvBase
 from humanoid_rl.motion.gait import sole_corners_world
 from humanoid_rl.motion.kinematics import Kinematics
 from humanoid_rl.motion.reference import (
+    ReferenceFrame,
     ReferenceMotion,
-    heading_quat,
-    quat_mul,
-    quat_rotate,
-    quat_rotate_inv,
+    heading_yaw,
     quat_to_rot6d,
-    to_heading_frame,
-    yaw_quat,
+    rotate,
+    rotate_inv,
+    yaw_matrix,
 )
 from humanoid_rl.sim import HumanoidSim
 from humanoid_rl.sim.config import register_dataclass
@@ -118,6 +117,7 @@ class HumanoidWalkEnv(EnvBase):
         self.since_command = torch.zeros(n, device=dev)
         self.anchor_xy = torch.zeros(n, 2, device=dev)  # where the reference path was laid from
         self.anchor_yaw = torch.zeros(n, device=dev)
+        self.anchor_rot = yaw_matrix(self.anchor_yaw)  # (N, 3, 3) of anchor_yaw, kept with it
         self.anchor_root = torch.zeros(n, 3, device=dev)  # the clip's root at the anchor
         self.invalid_resets = torch.zeros((), dtype=torch.long, device=dev)  # worlds reset for NaN/overflow
         self._offsets = torch.tensor(self.cfg.target_frames, device=dev, dtype=torch.float32) * self.dt
@@ -178,6 +178,7 @@ class HumanoidWalkEnv(EnvBase):
         self.anchor_xy = torch.where(m, self._ref_root_xy(now_root), self.anchor_xy)
         self.anchor_root = torch.where(m, now_root, self.anchor_root)
         self.anchor_yaw = torch.where(mask, torch.atan2(new[:, 1], new[:, 0]), self.anchor_yaw)
+        self.anchor_rot = yaw_matrix(self.anchor_yaw)
         self.command = torch.where(m, new, self.command)
         self.since_command = torch.where(mask, torch.zeros_like(self.since_command), self.since_command)
 
@@ -185,7 +186,7 @@ class HumanoidWalkEnv(EnvBase):
         """World x, y of the reference root along the current path, given the clip's root now."""
         delta = now_root - self.anchor_root
         delta = torch.cat([delta[:, :2], torch.zeros_like(delta[:, 2:])], -1)
-        return self.anchor_xy + quat_rotate(yaw_quat(self.anchor_yaw), delta)[:, :2]
+        return self.anchor_xy + rotate(self.anchor_rot, delta)[:, :2]
 
     # ------------------------------------------------------------------ observation
     def _observe(self, now=None, *, observation: bool = True, info: bool = True) -> TensorDict:
@@ -194,29 +195,36 @@ class HumanoidWalkEnv(EnvBase):
         ``observation`` / ``info``: which of the two to compute (the auto-reset step needs the info
         of the state before its resets and the observation of the state after them)."""
         sim, n = self.sim, self.sim.world_count
-        root_pos, root_quat = sim.root_pos, sim.root_quat
-        heading = heading_quat(root_quat)
-        body_pos = to_heading_frame(sim.body_pos, root_pos, root_quat)
+        root_pos = sim.root_pos
         now = self.ref.evaluate(self.ref_t0 + self.t) if now is None else now
-        ref_xy = self._ref_root_xy(now.root_pos)
-        ref_root_now = torch.cat([ref_xy, (now.root_pos[:, 2] + sim.ground_height(root_pos[:, :2]))[:, None]], -1)
-        ref_lin_local = quat_rotate_inv(heading_quat(now.root_quat), now.root_lin_vel)
+        yaw = heading_yaw(sim.root_quat)
+        rot = yaw_matrix(yaw)
+        ref_z = now.root_pos[:, 2] + sim.ground_height(root_pos[:, :2])
+        f = _Frames(
+            yaw=yaw,
+            rot=rot,
+            ref_rot=yaw_matrix(heading_yaw(now.root_quat)),
+            ref_root_now=torch.cat([self._ref_root_xy(now.root_pos), ref_z[:, None]], -1),
+            body_pos=rotate_inv(rot, sim.body_pos - root_pos[:, None]),
+        )
         out = TensorDict({}, batch_size=[n], device=self.device)
         if observation:
-            out["observation"] = self._observation(now, heading, body_pos, ref_root_now, ref_lin_local)
+            out["observation"] = self._observation(now, f)
             if self.cfg.action_offset == "reference":  # the next action adds to the pose the policy sees now
                 self._action_offset = now.joint_pos
         if info:
-            out["info"] = self._info(now, heading, body_pos, ref_root_now, ref_lin_local)
+            out["info"] = self._info(now, f)
         return out
 
-    def _observation(self, now, heading, body_pos, ref_root_now, ref_lin_local) -> torch.Tensor:
+    def _observation(self, now: ReferenceFrame, f: _Frames) -> torch.Tensor:
         sim, n = self.sim, self.sim.world_count
-        root_pos, root_quat = sim.root_pos, sim.root_quat
-        h_b = heading[:, None].expand(-1, sim.bodies_per_world, 4)
-        body_rot = quat_to_rot6d(quat_mul(_conj(h_b), sim.body_quat))
-        body_lin = quat_rotate_inv(h_b, sim.body_lin_vel)
-        body_ang = quat_rotate_inv(h_b, sim.body_ang_vel)
+        root_pos, body_pos = sim.root_pos, f.body_pos
+        nb = sim.bodies_per_world
+        # each body's rotation matrix's first two columns, turned into the heading frame
+        body_rot = rotate_inv(f.rot, quat_to_rot6d(sim.body_quat).view(n, nb * 2, 3)).view(n, nb, 6)
+        body_lin = rotate_inv(f.rot, sim.body_lin_vel)
+        body_ang = rotate_inv(f.rot, sim.body_ang_vel)
+        ref_lin_local = rotate_inv(f.ref_rot, now.root_lin_vel)
         tau = self.ref_t0 + self.t
         ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1))
         k = self._offsets.numel()
@@ -224,10 +232,10 @@ class HumanoidWalkEnv(EnvBase):
         # reference root ahead, in the robot's heading frame relative to its base
         d = ahead.root_pos.view(n, k, 3) - now.root_pos[:, None]
         d[..., 2] = 0.0
-        ref_root_ahead = ref_root_now[:, None] + quat_rotate(yaw_quat(self.anchor_yaw)[:, None].expand(-1, k, 4), d)
-        ref_root_local = to_heading_frame(ref_root_ahead, root_pos, root_quat)
+        ref_root_ahead = f.ref_root_now[:, None] + rotate(self.anchor_rot, d)
+        ref_root_local = rotate_inv(f.rot, ref_root_ahead - root_pos[:, None])
         cmd3 = torch.cat([self.command, torch.zeros(n, 1, device=self.device)], -1)
-        cmd_local = quat_rotate_inv(heading, cmd3)[:, :2]
+        cmd_local = rotate_inv(f.rot, cmd3)[:, :2]
         phase = now.phase * (2 * math.pi)
         obs = torch.cat(
             [
@@ -239,24 +247,23 @@ class HumanoidWalkEnv(EnvBase):
         )  # fmt: skip
         return torch.where(sim.invalid[:, None], torch.zeros_like(obs), obs)  # a broken world shows no NaN
 
-    def _info(self, now, heading, body_pos, ref_root_now, ref_lin_local) -> TensorDict:
+    def _info(self, now: ReferenceFrame, f: _Frames) -> TensorDict:
         sim, n = self.sim, self.sim.world_count
         root_pos, invalid = sim.root_pos, sim.invalid
-        ee = body_pos[:, self.ee_ids]
-        ref_ee = to_heading_frame(now.link_pos[:, self.ee_ids], now.root_pos, now.root_quat)
-        yaw = lambda q: 2 * torch.atan2(q[:, 2], q[:, 3])  # noqa: E731
+        ee = f.body_pos[:, self.ee_ids]
+        ref_ee = rotate_inv(f.ref_rot, now.link_pos[:, self.ee_ids] - now.root_pos[:, None])
         cmd_heading = torch.atan2(self.command[:, 1], self.command[:, 0])
         info = TensorDict(
             {
                 "joint_pos": sim.joint_pos.clone(), "ref_joint_pos": now.joint_pos,
                 "joint_vel": sim.joint_vel.clone(), "ref_joint_vel": now.joint_vel,
                 "ee_pos": ee, "ref_ee_pos": ref_ee,
-                "root_pos": root_pos.clone(), "ref_root_pos": ref_root_now,
-                "root_lin_vel": quat_rotate_inv(heading, sim.root_lin_vel), "ref_root_lin_vel": ref_lin_local,
+                "root_pos": root_pos.clone(), "ref_root_pos": f.ref_root_now,
+                "root_lin_vel": rotate_inv(f.rot, sim.root_lin_vel), "ref_root_lin_vel": rotate_inv(f.ref_rot, now.root_lin_vel),
                 "base_vel_xy": sim.root_lin_vel[:, :2].clone(), "command": self.command.clone(),
-                "heading": yaw(heading), "command_heading": cmd_heading,
+                "heading": f.yaw, "command_heading": cmd_heading,
                 "velocity_error": (self.command - sim.root_lin_vel[:, :2]).norm(dim=-1),
-                "heading_error": torch.remainder(yaw(heading) - cmd_heading + math.pi, 2 * math.pi) - math.pi,
+                "heading_error": torch.remainder(f.yaw - cmd_heading + math.pi, 2 * math.pi) - math.pi,
                 "joint_torque": sim.joint_torque.clone(), "phase": now.phase,
                 "fallen": sim.fallen.clone(), "invalid": invalid.clone(),
             },
@@ -340,5 +347,14 @@ class HumanoidWalkEnv(EnvBase):
         self.sim.generator.manual_seed(seed + 1)
 
 
-def _conj(q: torch.Tensor) -> torch.Tensor:
-    return torch.cat([-q[..., :3], q[..., 3:]], -1)
+@dataclass
+class _Frames:
+    """What the observation and the info share at one state: the robot's facing angle and heading
+    frame, the reference's heading frame, the reference root on its path, the bodies in the
+    robot's heading frame."""
+
+    yaw: torch.Tensor  # (N,) [rad]
+    rot: torch.Tensor  # (N, 3, 3): heading frame -> world
+    ref_rot: torch.Tensor  # (N, 3, 3): the reference's heading frame -> world
+    ref_root_now: torch.Tensor  # (N, 3) world
+    body_pos: torch.Tensor  # (N, B, 3) heading frame, relative to the base

@@ -56,7 +56,8 @@ def load_policy(
     cfg["env"] = _merge(cfg.get("env") or {}, env_changes or {})
     cfg["device"] = device
     obs_norm = dataclass_from_dict(ObsNormConfig, (cfg.get("train") or {}).get("obs_norm"), where="train.obs_norm")
-    env = build_train_env(cfg, num_envs=num_envs, device=device, obs_norm=obs_norm, seed=int(cfg.get("seed", 0)))
+    seed = int(cfg.get("seed", 0))
+    env = build_train_env(cfg, num_envs=num_envs, device=device, obs_norm=obs_norm, seed=seed, info_keys=None)
     if list(env.base_env.sim.joint_names) != list(ckpt["robot"]["joint_names"]):
         raise CheckpointError(f"checkpoint {ckpt['path']}: its robot's joints do not match the env rebuilt from its config")
     net = dataclass_from_dict(NetworkConfig, cfg["agent"], where="agent")

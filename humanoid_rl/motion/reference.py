@@ -20,11 +20,15 @@ __all__ = [
     "ReferenceFrame",
     "ReferenceMotion",
     "heading_quat",
+    "heading_yaw",
     "quat_mul",
     "quat_rotate",
     "quat_rotate_inv",
     "quat_to_rot6d",
+    "rotate",
+    "rotate_inv",
     "to_heading_frame",
+    "yaw_matrix",
     "yaw_quat",
 ]
 
@@ -72,10 +76,34 @@ def quat_rotate_inv(q: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
     return v + w * t + torch.linalg.cross(xyz, t, dim=-1)
 
 
+def heading_yaw(q: torch.Tensor) -> torch.Tensor:
+    """The facing angle [rad] in (-pi, pi] about world z of orientations ``q`` (..., 4) x, y, z, w."""
+    x, y, z, w = q.unbind(-1)
+    return torch.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
 def heading_quat(q: torch.Tensor) -> torch.Tensor:
     """The yaw-only part of ``q`` (..., 4) x, y, z, w: rotation about world z by the facing angle."""
-    x, y, z, w = q.unbind(-1)
-    return yaw_quat(torch.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+    return yaw_quat(heading_yaw(q))
+
+
+def yaw_matrix(yaw: torch.Tensor) -> torch.Tensor:
+    """(N,) yaw [rad] -> (N, 3, 3) rotation matrices about world z. With :func:`rotate` and
+    :func:`rotate_inv` a frame built once rotates many vectors at one batched matmul each (the
+    env's step rotates a dozen sets of vectors into the heading frame)."""
+    c, s = torch.cos(yaw), torch.sin(yaw)
+    zero, one = torch.zeros_like(yaw), torch.ones_like(yaw)
+    return torch.stack([c, -s, zero, s, c, zero, zero, zero, one], -1).view(*yaw.shape, 3, 3)
+
+
+def rotate(r: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
+    """Vectors ``v`` (N, ..., 3) rotated by ``r`` (N, 3, 3): r @ v for each."""
+    return torch.bmm(v.reshape(v.shape[0], -1, 3), r.transpose(1, 2)).view(v.shape)
+
+
+def rotate_inv(r: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
+    """Vectors ``v`` (N, ..., 3) rotated by the inverse (transpose) of ``r`` (N, 3, 3)."""
+    return torch.bmm(v.reshape(v.shape[0], -1, 3), r).view(v.shape)
 
 
 def to_heading_frame(points: torch.Tensor, origin: torch.Tensor, quat: torch.Tensor) -> torch.Tensor:
