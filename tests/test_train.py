@@ -127,6 +127,19 @@ def test_adaptive_learning_rate_follows_the_kl_and_resumes(experiment, tmp_path)
     assert resumed.actor_optim.param_groups[0]["lr"] == pytest.approx(m["train/lr"])
 
 
+def test_the_collector_can_run_a_compiled_policy(tmp_path):
+    import torch._dynamo
+
+    torch._dynamo.reset()
+    torch._dynamo.utils.counters.clear()
+    trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=1", "train.compile_policy=true"), tmp_path)
+    m = trainer.train()
+    assert torch._dynamo.utils.counters["stats"]["unique_graphs"] > 0  # the actor went through torch.compile
+    assert math.isfinite(m["loss/actor"]) and math.isfinite(m["loss/critic"])
+    with pytest.raises(ValueError, match=r"train.cudagraph_policy=true needs a CUDA device; this run is on cpu"):
+        Trainer(tiny_cfg("+experiment=ppo", "train.cudagraph_policy=true"), tmp_path / "cg")
+
+
 def test_max_minutes_stops_after_the_iteration_that_passes_it(tmp_path, caplog):
     with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
         trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=50", "train.max_minutes=0.0001"), tmp_path)

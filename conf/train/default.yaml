@@ -11,6 +11,8 @@ log_every: 10            # iterations between lines in train.log
 progress: true           # progress bar on stderr
 resume: null             # a run directory (or checkpoint file) to continue from
 evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
+compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
+cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
 early_stop:
   patience: 500          # iterations without improvement of the smoothed mean reward; <= 0: never
   min_delta: 0.002

@@ -79,6 +79,8 @@ class TrainConfig:
     progress: bool = True  # the progress bar
     resume: str | None = None  # a run directory (or a checkpoint file) to continue
     evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
+    compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
+    cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
     early_stop: EarlyStopConfig = field(default_factory=EarlyStopConfig)
     obs_norm: ObsNormConfig = field(default_factory=ObsNormConfig)
 
@@ -179,6 +181,8 @@ class Trainer:
         self.net_cfg = dataclass_from_dict(NetworkConfig, cfg["agent"], where="agent")
         self.log_cfg = dataclass_from_dict(LoggerConfig, cfg.get("logger"), where="logger")
         on_gpu = self.device.type == "cuda"
+        if self.tcfg.cudagraph_policy and not on_gpu:
+            raise ValueError(f"train.cudagraph_policy=true needs a CUDA device; this run is on {self.device}")
         self.num_envs = resolve_num_envs(cfg["env"].get("num_envs", "auto"), device)
         mi = self.tcfg.max_iterations
         self.max_iterations = (30000 if on_gpu else 60) if mi == "auto" else int(mi)
@@ -333,6 +337,7 @@ class Trainer:
             self.env, self.actor, frames_per_batch=self.frames_per_batch, total_frames=-1,
             device=self.device, storing_device=self.device, auto_register_policy_transforms=False,
             track_traj_ids=False,  # its bookkeeping asks done.any() every step (a host sync); unused here
+            compile_policy=self.tcfg.compile_policy or None, cudagraph_policy=self.tcfg.cudagraph_policy or None,
         )  # fmt: skip
         bar = tqdm(
             total=self.max_iterations, initial=self.iteration, disable=not (self.dist.is_main and self.tcfg.progress),
