@@ -198,13 +198,14 @@ class HumanoidWalkEnv(EnvBase):
         root_pos = sim.root_pos
         now = self.ref.evaluate(self.ref_t0 + self.t) if now is None else now
         yaw = heading_yaw(sim.root_quat)
-        rot = yaw_matrix(yaw)
+        rot, ref_rot = yaw_matrix(yaw), yaw_matrix(heading_yaw(now.root_quat))
         ref_z = now.root_pos[:, 2] + sim.ground_height(root_pos[:, :2])
         f = _Frames(
             yaw=yaw,
             rot=rot,
-            ref_rot=yaw_matrix(heading_yaw(now.root_quat)),
             ref_root_now=torch.cat([self._ref_root_xy(now.root_pos), ref_z[:, None]], -1),
+            ref_lin_vel=rotate_inv(ref_rot, now.root_lin_vel),
+            ref_rot=ref_rot,
             body_pos=rotate_inv(rot, sim.body_pos - root_pos[:, None]),
         )
         out = TensorDict({}, batch_size=[n], device=self.device)
@@ -224,7 +225,6 @@ class HumanoidWalkEnv(EnvBase):
         body_rot = rotate_inv(f.rot, quat_to_rot6d(sim.body_quat).view(n, nb * 2, 3)).view(n, nb, 6)
         body_lin = rotate_inv(f.rot, sim.body_lin_vel)
         body_ang = rotate_inv(f.rot, sim.body_ang_vel)
-        ref_lin_local = rotate_inv(f.ref_rot, now.root_lin_vel)
         tau = self.ref_t0 + self.t
         ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1))
         k = self._offsets.numel()
@@ -241,7 +241,7 @@ class HumanoidWalkEnv(EnvBase):
             [
                 body_pos.reshape(n, -1), body_rot.reshape(n, -1), body_lin.reshape(n, -1), body_ang.reshape(n, -1),
                 sim.joint_pos, sim.joint_vel, ref_q.reshape(n, -1), ref_root_local.reshape(n, -1),
-                ref_lin_local, cmd_local, torch.stack([torch.sin(phase), torch.cos(phase)], -1),
+                f.ref_lin_vel, cmd_local, torch.stack([torch.sin(phase), torch.cos(phase)], -1),
             ],
             -1,
         )  # fmt: skip
@@ -259,7 +259,7 @@ class HumanoidWalkEnv(EnvBase):
                 "joint_vel": sim.joint_vel.clone(), "ref_joint_vel": now.joint_vel,
                 "ee_pos": ee, "ref_ee_pos": ref_ee,
                 "root_pos": root_pos.clone(), "ref_root_pos": f.ref_root_now,
-                "root_lin_vel": rotate_inv(f.rot, sim.root_lin_vel), "ref_root_lin_vel": rotate_inv(f.ref_rot, now.root_lin_vel),
+                "root_lin_vel": rotate_inv(f.rot, sim.root_lin_vel), "ref_root_lin_vel": f.ref_lin_vel,
                 "base_vel_xy": sim.root_lin_vel[:, :2].clone(), "command": self.command.clone(),
                 "heading": f.yaw, "command_heading": cmd_heading,
                 "velocity_error": (self.command - sim.root_lin_vel[:, :2]).norm(dim=-1),
@@ -350,11 +350,12 @@ class HumanoidWalkEnv(EnvBase):
 @dataclass
 class _Frames:
     """What the observation and the info share at one state: the robot's facing angle and heading
-    frame, the reference's heading frame, the reference root on its path, the bodies in the
-    robot's heading frame."""
+    frame, the reference's heading frame, the reference root on its path and its velocity, the
+    bodies in the robot's heading frame."""
 
     yaw: torch.Tensor  # (N,) [rad]
     rot: torch.Tensor  # (N, 3, 3): heading frame -> world
     ref_rot: torch.Tensor  # (N, 3, 3): the reference's heading frame -> world
     ref_root_now: torch.Tensor  # (N, 3) world
+    ref_lin_vel: torch.Tensor  # (N, 3) the reference root's velocity in its heading frame
     body_pos: torch.Tensor  # (N, B, 3) heading frame, relative to the base
