@@ -253,24 +253,25 @@ class HumanoidWalkEnv(EnvBase):
         ee = f.body_pos[:, self.ee_ids]
         ref_ee = rotate_inv(f.ref_rot, now.link_pos[:, self.ee_ids] - now.root_pos[:, None])
         cmd_heading = torch.atan2(self.command[:, 1], self.command[:, 0])
-        info = TensorDict(
+        # read from the simulator, so NaN in a broken world: zeroed there (nan_to_num also copies them)
+        robot = {
+            "joint_pos": sim.joint_pos, "joint_vel": sim.joint_vel, "ee_pos": ee, "root_pos": root_pos,
+            "ref_root_pos": f.ref_root_now,  # its height follows the ground under the robot
+            "root_lin_vel": rotate_inv(f.rot, sim.root_lin_vel), "base_vel_xy": sim.root_lin_vel[:, :2],
+            "heading": f.yaw, "velocity_error": (self.command - sim.root_lin_vel[:, :2]).norm(dim=-1),
+            "heading_error": torch.remainder(f.yaw - cmd_heading + math.pi, 2 * math.pi) - math.pi,
+            "joint_torque": sim.joint_torque,
+        }  # fmt: skip
+        return TensorDict(
             {
-                "joint_pos": sim.joint_pos.clone(), "ref_joint_pos": now.joint_pos,
-                "joint_vel": sim.joint_vel.clone(), "ref_joint_vel": now.joint_vel,
-                "ee_pos": ee, "ref_ee_pos": ref_ee,
-                "root_pos": root_pos.clone(), "ref_root_pos": f.ref_root_now,
-                "root_lin_vel": rotate_inv(f.rot, sim.root_lin_vel), "ref_root_lin_vel": f.ref_lin_vel,
-                "base_vel_xy": sim.root_lin_vel[:, :2].clone(), "command": self.command.clone(),
-                "heading": f.yaw, "command_heading": cmd_heading,
-                "velocity_error": (self.command - sim.root_lin_vel[:, :2]).norm(dim=-1),
-                "heading_error": torch.remainder(f.yaw - cmd_heading + math.pi, 2 * math.pi) - math.pi,
-                "joint_torque": sim.joint_torque.clone(), "phase": now.phase,
-                "fallen": sim.fallen.clone(), "invalid": invalid.clone(),
+                **{k: torch.nan_to_num(v) for k, v in robot.items()},
+                "ref_joint_pos": now.joint_pos, "ref_joint_vel": now.joint_vel, "ref_ee_pos": ref_ee,
+                "ref_root_lin_vel": f.ref_lin_vel, "command": self.command.clone(), "command_heading": cmd_heading,
+                "phase": now.phase, "fallen": sim.fallen.clone(), "invalid": invalid.clone(),
             },
             batch_size=[n],
             device=self.device,
         )  # fmt: skip
-        return info.apply(lambda x: torch.nan_to_num(x) if x.is_floating_point() else x)
 
     # ------------------------------------------------------------------ EnvBase
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
