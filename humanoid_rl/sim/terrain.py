@@ -63,6 +63,9 @@ class GroundHeight:
         heights = np.zeros((2, 2)) if self.flat else rough_heights(cfg)
         self.heights = torch.as_tensor(heights, dtype=torch.float32, device=device)
         self.cell = cfg.size / (heights.shape[0] - 1)
+        # each grid cell's four corner heights in one row, so a lookup is one gather
+        h = self.heights
+        self._corners = torch.stack([h[:-1, :-1], h[:-1, 1:], h[1:, :-1], h[1:, 1:]], -1).reshape(-1, 4)
 
     def __call__(self, xy: torch.Tensor) -> torch.Tensor:
         """xy: (..., 2) [m] -> (...,) [m]."""
@@ -72,12 +75,9 @@ class GroundHeight:
         u = (xy + self.half) / self.cell  # (..., 2): column (x), row (y) in cells
         inside = ((u >= 0) & (u <= n - 1)).all(-1)
         u = u.clamp(0, n - 1 - 1e-4)
-        i0 = u.floor().long()
+        i0 = u.floor()
         w = u - i0
-        c0, r0 = i0[..., 0], i0[..., 1]
-        h = self.heights
+        c = self._corners[(i0[..., 1] * (n - 1) + i0[..., 0]).long()]  # (..., 4): [r0 c0, r0 c1, r1 c0, r1 c1]
         wx, wy = w[..., 0], w[..., 1]
-        top = h[r0, c0] * (1 - wx) + h[r0, c0 + 1] * wx
-        bottom = h[r0 + 1, c0] * (1 - wx) + h[r0 + 1, c0 + 1] * wx
-        z = top * (1 - wy) + bottom * wy
+        z = torch.lerp(torch.lerp(c[..., 0], c[..., 1], wx), torch.lerp(c[..., 2], c[..., 3], wx), wy)
         return torch.where(inside, z, torch.full_like(z, self.outside))
