@@ -109,10 +109,8 @@ def rotate_inv(r: torch.Tensor, v: torch.Tensor) -> torch.Tensor:
 def to_heading_frame(points: torch.Tensor, origin: torch.Tensor, quat: torch.Tensor) -> torch.Tensor:
     """World points (N, ..., 3) into the local heading frame of a base at ``origin`` (N, 3) with
     orientation ``quat`` (N, 4): origin at the base, x along its facing direction, z up (§3.2.1)."""
-    h = heading_quat(quat)
-    shape = (h.shape[0],) + (1,) * (points.dim() - 2) + (4,)
     rel = points - origin.view(origin.shape[0], *([1] * (points.dim() - 2)), 3)
-    return quat_rotate_inv(h.view(shape).expand(*points.shape[:-1], 4), rel)
+    return rotate_inv(yaw_matrix(heading_yaw(quat)), rel)
 
 
 @dataclass
