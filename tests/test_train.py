@@ -226,6 +226,31 @@ def test_a_non_finite_gradient_skips_the_step_and_is_counted(ppo_run):
     assert all(torch.equal(a, b) for a, b in zip(before, trainer.actor_params, strict=True))
 
 
+@pytest.mark.parametrize("experiment", ["ppo", "vpg"])
+def test_the_critic_phase_loss_equals_the_loss_modules_critic_entry(experiment, tmp_path):
+    """The critic-first update's critic phase skips the actor pass; value and gradient must not change."""
+    from humanoid_rl.agents.losses import CRITIC_LOSS_KEYS, compute_advantage, critic_loss
+
+    trainer = Trainer(tiny_cfg(f"+experiment={experiment}"), tmp_path / "run")
+    with torch.no_grad():
+        batch = trainer.env.rollout(6, trainer.actor, break_when_any_done=False)
+    compute_advantage(trainer.algo, trainer.estimator, batch)
+    flat = batch.reshape(-1)
+    full = trainer.loss_module(flat.clone())
+    (key,) = [k for k in full.keys() if k in CRITIC_LOSS_KEYS]
+    alone = critic_loss(trainer.loss_module, flat.clone())
+    assert list(alone.keys()) == [key]
+    torch.testing.assert_close(alone[key], full[key], rtol=1e-6, atol=0)
+    grads = []
+    for losses in (full, alone):
+        trainer.critic_optim.zero_grad(set_to_none=True)
+        losses[key].backward()
+        grads.append([p.grad.clone() for p in trainer.critic_params])
+    for a, b in zip(*grads, strict=True):
+        torch.testing.assert_close(a, b, rtol=1e-6, atol=1e-9)
+    assert any(g.abs().sum() > 0 for g in grads[0])
+
+
 def test_multirun_sweep_runs_one_job_per_value(tmp_path):
     cmd = [
         sys.executable, "-m", "humanoid_rl.train", "--multirun", "+experiment=ppo", "reward.w_imitation=0.2,0.8",

@@ -9,7 +9,8 @@
   would otherwise favour the first steps of each rollout).
 
 Both losses write ``loss_*`` entries; :data:`CRITIC_LOSS_KEYS` names the critic's, so one update
-function serves both (the critic-first update steps those before the others).
+function serves both (the critic-first update steps those before the others). :func:`critic_loss`
+gives the critic's entry alone, for the critic phase of that update (no actor pass).
 """
 
 from __future__ import annotations
@@ -17,12 +18,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import torch
-from tensordict import TensorDictBase
+from tensordict import TensorDict, TensorDictBase
 from torchrl.modules import ProbabilisticActor, ValueOperator
 from torchrl.objectives import ClipPPOLoss, LossModule, ReinforceLoss
 from torchrl.objectives.value import GAE
 
-__all__ = ["ALGOS", "CRITIC_LOSS_KEYS", "AlgoConfig", "compute_advantage", "make_loss"]
+__all__ = ["ALGOS", "CRITIC_LOSS_KEYS", "AlgoConfig", "compute_advantage", "critic_loss", "make_loss"]
 
 ALGOS = ("ppo", "vpg")
 CRITIC_LOSS_KEYS = ("loss_critic", "loss_value")  # ClipPPOLoss, ReinforceLoss
@@ -83,3 +84,11 @@ def compute_advantage(cfg: AlgoConfig, estimator: GAE, batch: TensorDictBase) ->
             adv = batch.get("advantage")
             batch.set("advantage", (adv - adv.mean()) / adv.std().clamp_min(1e-8))
     return batch
+
+
+def critic_loss(loss: LossModule, batch: TensorDictBase) -> TensorDict:
+    """The critic's ``loss_*`` entry of ``loss(batch)``, the same value, without the actor's forward
+    pass (TorchRL's ``loss_critic``, mean-reduced as the loss module's forward reduces it)."""
+    key = "loss_critic" if isinstance(loss, ClipPPOLoss) else "loss_value"
+    value = loss.loss_critic(batch)[0]
+    return TensorDict({key: value.mean()}, batch_size=[])

@@ -38,7 +38,7 @@ from humanoid_rl.sim.config import dataclass_from_dict, register_dataclass
 
 from .checkpoint import CheckpointError, check_compatible, load_checkpoint, save_checkpoint
 from .distributed import DistInfo, all_reduce_grads, broadcast_params, init_distributed, max_over_ranks, mean_over_ranks
-from .losses import CRITIC_LOSS_KEYS, AlgoConfig, compute_advantage, make_loss
+from .losses import CRITIC_LOSS_KEYS, AlgoConfig, compute_advantage, critic_loss, make_loss
 from .networks import NetworkConfig, make_actor, make_critic
 
 __all__ = ["EarlyStopConfig", "LoggerConfig", "TrainConfig", "Trainer", "build_train_env", "make_loggers"]
@@ -505,7 +505,7 @@ class Trainer:
                 mb = self.buffer.sample()
                 if phase != "critic" and self.tcfg.lr_schedule == "adaptive":
                     self._adapt_lr(mb)  # before the loss, which may write the current policy's loc/scale into mb
-                losses = self.loss_module(mb)
+                losses = critic_loss(self.loss_module, mb) if phase == "critic" else self.loss_module(mb)
                 self._step(losses, phase)
                 for k, v in _loggable(losses, phase).items():
                     acc[k] = acc.get(k, 0.0) + v.detach()
