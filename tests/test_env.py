@@ -30,11 +30,15 @@ def test_check_env_specs(n, env4):
     assert layout["phase"].stop == env.observation_spec["observation"].shape[-1]
 
 
-def test_random_rollout_stays_finite_and_resets_fallen_worlds():
-    env = make_env(num_envs=4, device="cpu")  # rough ground, randomization on
+@pytest.mark.parametrize("autoreset", [True, False])
+def test_random_rollout_stays_finite_and_resets_fallen_worlds(autoreset):
+    env = make_env(num_envs=4, device="cpu", overrides=[f"env.autoreset={str(autoreset).lower()}"])  # rough, randomized
     env.set_seed(0)
     td = env.rollout(200, break_when_any_done=False)
-    assert torch.isfinite(td["next", "observation"]).all() and torch.isfinite(td["next", "reward"]).all()
+    obs, done = td["next", "observation"], td["next", "done"].squeeze(-1)
+    # under auto-reset a done step's "next" observation is invalid (NaN) by TorchRL's contract
+    assert torch.isfinite(obs[~done]).all() and torch.isfinite(td["next", "reward"]).all()
+    assert torch.isfinite(td["observation"]).all()  # what the policy saw: always a valid state
     assert td["next", "done"].any()  # random actions fall: those worlds were reset and went on
     assert ((td["next", "reward"] >= 0) & (td["next", "reward"] <= 1)).all()
     terms = td["next", "reward_terms"]

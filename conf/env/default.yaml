@@ -2,7 +2,7 @@
 num_envs: auto                 # worlds: auto = 4096 on a GPU, 64 on a CPU
 episode_s: 20.0
 reset_mode: reference          # reference: DeepMimic's reference-state initialization; zero: the paper's start
-autoreset: false               # true: done worlds reset inside the step (no host sync per step; TorchRL native auto-reset)
+autoreset: true                # done worlds reset inside the step (no host sync per step; TorchRL native auto-reset); false: TorchRL resets them
 action_offset: reference       # PD target = this + robot.action_scale * action: reference (the clip's pose now) | default (pose)
 target_frames: [0, 6]          # reference poses in the observation: now and 0.1 s ahead
 command:

@@ -71,7 +71,7 @@ class EnvConfig:
     target_frames: tuple[int, ...] = (0, 6)  # reference poses shown to the policy, in frames ahead (60 Hz)
     # reset done worlds inside the step (TorchRL's native auto-reset): no host sync to ask whether
     # any world is done; the "next" observation of a done step is then invalid (NaN) in rollouts
-    autoreset: bool = False
+    autoreset: bool = True
     # what the action is added to: "reference": the clip's joint angles now (a residual on the
     # clip); "default": the robot's default pose. PD target = offset + action_scale * action.
     action_offset: str = "reference"
