@@ -194,6 +194,41 @@ def test_autoreset_resets_done_worlds_inside_the_step_without_torchrl_resets():
     assert torch.allclose(base.t, torch.full_like(base.t, 10 / 60), atol=1e-4)  # clocks restarted at each reset
 
 
+def test_staggered_episodes_time_out_at_spread_times_then_run_full_length():
+    env = make_env(num_envs=8, device="cpu", overrides=["env.episode_s=0.5"])
+    base = env.base_env
+    env.set_seed(0)
+    td = env.reset()
+    base.stagger_episodes()
+    limits = base.episode_limit.clone()
+    assert ((limits > 0) & (limits <= 0.5)).all() and len(set(limits.tolist())) == 8
+    out = env.rollout(30, break_when_any_done=False, tensordict=td, auto_reset=False)
+    trunc = out["next", "truncated"].squeeze(-1)  # (8, 30)
+    first = trunc.float().argmax(-1)  # the step of each world's first time-out
+    assert trunc.any(-1).all() and len(set(first.tolist())) > 4  # not all together
+    torch.testing.assert_close((first + 1).float() / 60, limits, atol=1 / 60 + 1e-6, rtol=0)
+    assert (base.episode_limit == 0.5).all()  # every world was reset since: full episodes again
+
+
+def test_the_trainer_staggers_the_first_episodes_unless_told_not_to(tmp_path):
+    from humanoid_rl.agents import Trainer
+
+    for flag, expected in (("true", 1), ("false", 0)):
+        cfg = compose_config([
+            "+experiment=ppo", "device=cpu", "env.num_envs=4", "train.steps_per_env=4", "train.max_iterations=1",
+            "train.progress=false", "agent.actor_hidden=[32]", "agent.critic_hidden=[32]", "algo.minibatches=1",
+            "algo.epochs=1", f"train.stagger_episodes={flag}",
+        ])  # fmt: skip
+        trainer = Trainer(cfg, tmp_path / flag)
+        calls = []
+        original = trainer.base_env.stagger_episodes
+        trainer.base_env.stagger_episodes = lambda: calls.append(trainer.base_env.t.clone()) or original()
+        trainer.train()
+        assert len(calls) == expected
+        if expected:
+            assert (calls[0] == 0).all()  # right after the collector's reset, before any step
+
+
 def test_training_with_autoreset_has_finite_losses_and_episode_stats(tmp_path):
     from humanoid_rl.agents import Trainer
 

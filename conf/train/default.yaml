@@ -13,6 +13,7 @@ resume: null             # a run directory (or checkpoint file) to continue from
 evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
 compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
 cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
+stagger_episodes: true   # the first episodes end at random times in (0, env.episode_s], so the worlds' time-outs don't come together
 early_stop:
   patience: 500          # iterations without improvement of the smoothed mean reward; <= 0: never
   min_delta: 0.002

@@ -81,6 +81,7 @@ class TrainConfig:
     evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
     compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
     cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
+    stagger_episodes: bool = True  # the first episodes end at random times, so the worlds' time-outs don't come together
     early_stop: EarlyStopConfig = field(default_factory=EarlyStopConfig)
     obs_norm: ObsNormConfig = field(default_factory=ObsNormConfig)
 
@@ -339,6 +340,8 @@ class Trainer:
             track_traj_ids=False,  # its bookkeeping asks done.any() every step (a host sync); unused here
             compile_policy=self.tcfg.compile_policy or None, cudagraph_policy=self.tcfg.cudagraph_policy or None,
         )  # fmt: skip
+        if self.tcfg.stagger_episodes:
+            self.base_env.stagger_episodes()  # after the collector's reset: all worlds start at t = 0
         bar = tqdm(
             total=self.max_iterations, initial=self.iteration, disable=not (self.dist.is_main and self.tcfg.progress),
             desc=self.algo.name, unit="it", dynamic_ncols=True,

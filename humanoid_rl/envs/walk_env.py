@@ -112,6 +112,7 @@ class HumanoidWalkEnv(EnvBase):
         self._fixed_command = None if fixed is None else torch.tensor(fixed, device=dev, dtype=torch.float32).expand(n, 2)
         # per-world episode state
         self.t = torch.zeros(n, device=dev)  # s since reset
+        self.episode_limit = torch.full((n,), float(self.cfg.episode_s), device=dev)  # truncation time [s]
         self.ref_t0 = torch.zeros(n, device=dev)  # clip time at reset
         self.command = torch.zeros(n, 2, device=dev)  # world frame [m/s]
         self.since_command = torch.zeros(n, device=dev)
@@ -303,6 +304,7 @@ class HumanoidWalkEnv(EnvBase):
             zeros = torch.zeros(n, sim.num_joints, device=dev)
             sim.reset(mask, joint_pos=zeros, root_pos=self._zero_pose_root)
         self.t = torch.where(mask, torch.zeros_like(self.t), self.t)
+        self.episode_limit = torch.where(mask, torch.full_like(self.t, self.cfg.episode_s), self.episode_limit)
         self.ref_t0 = torch.where(mask, t0, self.ref_t0)
         # the reference path starts under the robot's new base
         now = self.ref.evaluate(self.ref_t0 + self.t)
@@ -325,7 +327,7 @@ class HumanoidWalkEnv(EnvBase):
             self._draw_commands(self.since_command >= c.resample_s, now.root_pos)
         out = self._observe(now, observation=not self.cfg.autoreset)
         terminated = (sim.fallen | sim.invalid).view(n, 1)
-        truncated = (self.t >= self.cfg.episode_s).view(n, 1) & ~terminated
+        truncated = (self.t >= self.episode_limit).view(n, 1) & ~terminated
         if self.cfg.autoreset:
             # the transition's info (and so its reward) is the pre-reset one; the observation is
             # taken after the done worlds' resets (which leave the other worlds bit-identical), so
@@ -341,6 +343,14 @@ class HumanoidWalkEnv(EnvBase):
             }
         )
         return out
+
+    def stagger_episodes(self) -> None:
+        """Spread the current episodes' time limits uniformly over (0, ``episode_s``], so worlds that
+        were reset together (at the start of training, after a resume) do not all time out together
+        ever after (legged_gym draws its first episode lengths the same way). A world's next
+        episode gets the full ``episode_s`` again."""
+        u = torch.rand(self.sim.world_count, generator=self.generator, device=self.device)
+        self.episode_limit = (1.0 - u) * self.cfg.episode_s
 
     def _set_seed(self, seed: int | None) -> None:
         seed = 0 if seed is None else int(seed)
