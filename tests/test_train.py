@@ -251,18 +251,24 @@ def test_the_critic_phase_loss_equals_the_loss_modules_critic_entry(experiment, 
     assert any(g.abs().sum() > 0 for g in grads[0])
 
 
-def test_multirun_sweep_runs_one_job_per_value(tmp_path):
-    cmd = [
-        sys.executable, "-m", "humanoid_rl.train", "--multirun", "+experiment=ppo", "reward.w_imitation=0.2,0.8",
-        *TINY, "train.max_iterations=1", "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path}",
-    ]  # fmt: skip
-    res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
-    assert res.returncode == 0, res.stderr[-3000:]
+def test_multirun_sweep_runs_one_job_per_value_and_resumes_each_with_resume_auto(tmp_path):
+    def sweep(*extra):
+        cmd = [
+            sys.executable, "-m", "humanoid_rl.train", "--multirun", "+experiment=ppo", "reward.w_imitation=0.2,0.8",
+            *TINY, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path}", *extra,
+        ]  # fmt: skip
+        res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
+        assert res.returncode == 0, res.stderr[-3000:]
+
+    sweep("train.max_iterations=1", "train.resume=auto")  # no checkpoints yet: auto starts each job
     runs = sorted(p for p in tmp_path.iterdir() if p.is_dir() and (p / "config.yaml").exists())
     assert len(runs) == 2
     weights = sorted((c["reward"]["w_imitation"], c["reward"]["w_command"]) for c in (yaml.safe_load((r / "config.yaml").read_text()) for r in runs))
     assert weights == [(0.2, pytest.approx(0.8)), (0.8, pytest.approx(0.2))]
-    assert all((r / "checkpoints" / "last.pt").is_file() for r in runs)
+    assert all(load_checkpoint(r)["iteration"] == 1 for r in runs)
+    sweep("train.max_iterations=2", "train.resume=auto")  # the same sweep again goes on where each job stopped
+    assert all(load_checkpoint(r)["iteration"] == 2 for r in runs)
+    assert all((r / "config_resumed_at_1.yaml").is_file() for r in runs)
 
 
 def _ddp_worker(rank: int, world_size: int, port: int, out: str) -> None:

@@ -9,7 +9,8 @@ max_grad_norm: 1.0
 checkpoint_every: 100    # iterations; best.pt (best mean reward, §4.2) and last.pt are kept besides
 log_every: 10            # iterations between lines in train.log
 progress: true           # progress bar on stderr
-resume: null             # a run directory (or checkpoint file) to continue from
+resume: null             # a run directory (or checkpoint file) to continue from; auto: the run directory's own last.pt if it has one
+                         #   (a sweep with a fixed hydra.sweep.dir then goes on where each job stopped)
 evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
 compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
 cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)

@@ -77,7 +77,7 @@ class TrainConfig:
     checkpoint_every: int = 100  # iterations; the best by mean reward is kept besides
     log_every: int = 10  # iterations between lines in the text log
     progress: bool = True  # the progress bar
-    resume: str | None = None  # a run directory (or a checkpoint file) to continue
+    resume: str | None = None  # a run directory (or a checkpoint file) to continue; "auto": this run's own last.pt if any
     evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
     compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
     cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
@@ -229,8 +229,11 @@ class Trainer:
         self.episode_return = torch.zeros(self.num_envs, device=self.device)  # of each world's current episode
         self.episode_steps = torch.zeros(self.num_envs, device=self.device)
         self.resumed_from: str | None = None
-        if self.tcfg.resume:
-            self._resume(self.tcfg.resume)
+        resume = self.tcfg.resume
+        if resume == "auto":  # continue this run directory if it has a last.pt, else start it
+            resume = str(self.run_dir) if (self.run_dir / "checkpoints" / "last.pt").is_file() else None
+        if resume:
+            self._resume(resume)
         elif list((self.run_dir / "checkpoints").glob("*.pt")):
             raise FileExistsError(  # never overwrite a user's checkpoints by starting afresh over them
                 f"run directory {self.run_dir} already holds checkpoints: pass train.resume={self.run_dir} to continue "
@@ -311,8 +314,8 @@ class Trainer:
             self.base_env.sim.generator.set_state(rng["sim"].cpu())
             if "cuda" in rng and self.device.type == "cuda":
                 torch.cuda.set_rng_state(rng["cuda"].cpu(), self.device)
-        if self.tcfg.resume and Path(self.tcfg.resume).is_dir():
-            self.run_dir = Path(self.tcfg.resume)  # keep writing into the run that is continued
+        if Path(where).is_dir():
+            self.run_dir = Path(where)  # keep writing into the run that is continued
         self.resumed_from = ckpt["path"]
 
     def _obs_norm(self) -> VecNorm | None:
