@@ -59,9 +59,10 @@ def main(cfg: DictConfig) -> None:
     m = evaluate(str(plain["checkpoint"]), device=str(plain["device"]), eval_cfg=plain["eval"], output=out)
     f = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
     log.info(
-        "walking: %s | fall rate %.2f, survival %.1f s, velocity error %s m/s, heading error %s deg, "
+        "walking: %s | fall rate %.2f, survival %.1f s, velocity error %s m/s (stride-averaged %s), heading error %s deg, "
         "joint RMSE %s rad, end-effector error %s m, cost of transport %s -> %s",
-        m["walking"], m["fall_rate"], m["mean_survival_s"], f(m["velocity_error"], ".3f"), f(m["heading_error_deg"], ".1f"),
+        m["walking"], m["fall_rate"], m["mean_survival_s"], f(m["velocity_error"], ".3f"), f(m["cycle_velocity_error"], ".3f"),
+        f(m["heading_error_deg"], ".1f"),
         f(m["joint_rmse_rad"], ".3f"), f(m["end_effector_error_m"], ".3f"), f(m["cost_of_transport"], ".2f"), out / "metrics.json",
     )  # fmt: skip
 

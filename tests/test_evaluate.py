@@ -34,7 +34,7 @@ def test_evaluate_writes_a_valid_metrics_json(tiny_run, tmp_path):
     m = evaluate(str(tiny_run), device="cpu", eval_cfg=dict(EVAL), output=tmp_path)
     on_disk = json.loads((tmp_path / "metrics.json").read_text())
     assert on_disk == json.loads(json.dumps(m))
-    for key in ("walking", "fall_rate", "mean_survival_s", "velocity_error", "heading_error_deg",
+    for key in ("walking", "fall_rate", "mean_survival_s", "velocity_error", "cycle_velocity_error", "heading_error_deg",
                 "joint_rmse_rad", "end_effector_error_m", "cost_of_transport"):  # fmt: skip
         assert key in on_disk, key
     assert isinstance(on_disk["walking"], bool) and on_disk["episodes"] == 3
@@ -48,6 +48,27 @@ def test_evaluate_writes_a_valid_metrics_json(tiny_run, tmp_path):
     assert trace["t"][-1] == pytest.approx(4.0)
     for name in ("joints.png", "heading.png"):  # the walk figures (Fig. 7, turning)
         assert (tmp_path / name).stat().st_size > 10_000, name
+
+
+def test_the_cycle_velocity_error_is_the_stride_averaged_tracking_error(tiny_run):
+    """Recomputed from the one world's trace: |c - displacement over one clip period / period|."""
+    import torch
+
+    from humanoid_rl.evaluation import WalkingCriteria, load_policy, run_walking_test
+
+    changes = {"command": {"fixed": [0.8660254, 0.5], "resample_s": 0.0}, "episode_s": 5.0, "autoreset": False}
+    policy = load_policy(str(tiny_run), num_envs=1, device="cpu", env_changes=changes)
+    criteria = WalkingCriteria(settle_s=0.72)  # just past one 0.7 s cycle of clips/walk_fast.txt
+    m, trace = run_walking_test(policy.env, policy.actor, seconds=4.0, criteria=criteria)
+    base = policy.env.base_env
+    dt, k = base.dt, int(round(base.ref.period / base.dt))
+    settle, up = int(round(0.72 / dt)), int(round(float(trace["survival_s"]) / dt))
+    assert settle >= k and up > settle + 2, (settle, k, up)  # the tiny policy stays up ~0.77 s: 3 samples
+    xy, c = torch.as_tensor(trace["root_pos"][:, :2]), torch.as_tensor(trace["command"][0])
+    steps = torch.arange(settle, min(up, len(xy)))
+    expected = (c - (xy[steps] - xy[steps - k]) / (k * dt)).norm(dim=-1).mean().item()
+    assert m["cycle_velocity_error"] == pytest.approx(expected, rel=1e-4)
+    assert m["cycle_velocity_error"] != pytest.approx(m["velocity_error"], rel=1e-3)  # not the instantaneous one
 
 
 def test_training_figures_are_written(tiny_run, tmp_path):

@@ -10,6 +10,9 @@ tracking errors after the first ``settle_s`` seconds, while it turns towards the
 - ``fall_rate``: fraction of episodes with a fall; ``mean_survival_s``: time to the first fall
   (``seconds`` when none).
 - ``velocity_error`` [m/s]: mean |c - v_xy| (commanded minus actual planar base velocity).
+- ``cycle_velocity_error`` [m/s]: mean |c - d/T|, d the base's planar displacement over the last
+  clip period T: the tracking error of the stride-averaged velocity, without the within-stride
+  sway that ``velocity_error`` also counts. Reported, not one of the criteria.
 - ``heading_error_deg``: mean |facing - commanded direction|.
 - ``joint_rmse_rad``: RMS of joint angle minus the clip's; ``end_effector_error_m``: mean
   distance of the end effectors from the clip's, relative to the base in each one's heading frame.
@@ -65,6 +68,10 @@ def run_walking_test(
     vel_sum, head_sum, track_n = z(), z(), z()
     jsq_sum, ee_sum, imit_n, work = z(), z(), z(), z()
     last_xy = start_xy.clone()
+    # planar base positions of the last K steps (one clip period), oldest first at slot (i + 1) % K
+    cycle = max(1, int(round(base.ref.period / dt)))
+    ring = start_xy.unsqueeze(0).repeat(cycle, 1, 1)  # slot 0 holds the start, "step -1"
+    cyc_sum, cyc_n = z(), z()
     keys = ("joint_pos", "joint_torque", "heading", "command_heading", "base_vel_xy", "command", "root_pos")
     trace: dict[str, list] = {k: [] for k in keys}
     with set_exploration_type(ExplorationType.DETERMINISTIC):
@@ -84,6 +91,11 @@ def run_walking_test(
             imit_n += w
             work += w * (info["joint_torque"] * info["joint_vel"]).abs().sum(-1) * dt
             last_xy = torch.where(up[:, None], info["root_pos"][:, :2], last_xy)
+            xy, slot = info["root_pos"][:, :2], (i + 1) % cycle
+            if i >= settle and i >= cycle - 1:  # the window [i - K, i] is whole; up now means up all along it
+                cyc_sum += w * (base.command - (xy - ring[slot]) / (cycle * dt)).norm(dim=-1)
+                cyc_n += w
+            ring[slot] = xy
             for k in keys:
                 trace[k].append(info[k][trace_world].cpu())
             td = step_mdp(td)
@@ -98,6 +110,7 @@ def run_walking_test(
         "fall_rate": fallen.float().mean().item(),
         "mean_survival_s": (survival * dt).mean().item(),
         "velocity_error": safe(vel_sum, track_n),
+        "cycle_velocity_error": safe(cyc_sum, cyc_n),
         "heading_error_deg": _maybe(math.degrees, safe(head_sum, track_n)),
         "joint_rmse_rad": _maybe(math.sqrt, safe(jsq_sum, imit_n)),
         "end_effector_error_m": safe(ee_sum, imit_n),
