@@ -7,6 +7,10 @@ iterations.
 
     python bench/train_throughput.py --device cpu --worlds 16 64 --iterations 3
     python bench/train_throughput.py --device cuda:0 --worlds 1024 4096 8192 --out train_bench.json
+
+``--profile-update``: after the rows, one update of a collected batch at the largest world count
+under ``torch.profiler``: host and device time, kernel launches, host syncs and the top ops (is
+the update bound by its launches or by the GPU?).
 """
 
 from __future__ import annotations
@@ -48,6 +52,37 @@ def measure_train(overrides: list[str], worlds: int, device: str, iterations: in
     }  # fmt: skip
 
 
+def profile_update(overrides: list[str], worlds: int, device: str, top: int = 12) -> dict:
+    """One PPO update (the trainer's own ``_update``) of one collected batch, profiled after a warm-up one."""
+    from torch.profiler import ProfilerActivity, profile
+
+    cfg = compose_config([*overrides, f"device={device}", f"env.num_envs={worlds}", "train.progress=false", "logger.backends=[csv]"])
+    with tempfile.TemporaryDirectory() as run_dir:
+        trainer = Trainer(cfg, run_dir)
+        with torch.no_grad():
+            batch = trainer.env.rollout(trainer.tcfg.steps_per_env, trainer.actor, break_when_any_done=False)
+        cuda = device.startswith("cuda")
+        sync = torch.cuda.synchronize if cuda else (lambda: None)
+        trainer._update(batch.clone())  # warm-up: allocator, cuBLAS handles, lazy inits
+        sync()
+        activities = [ProfilerActivity.CPU] + ([ProfilerActivity.CUDA] if cuda else [])
+        t0 = time.perf_counter()
+        with profile(activities=activities) as prof:
+            trainer._update(batch.clone())
+            sync()
+        wall = time.perf_counter() - t0
+    events = prof.key_averages()
+    count = lambda name: sum(e.count for e in events if e.key == name)  # noqa: E731
+    device_us = sum(e.self_device_time_total for e in events) if cuda else 0.0
+    sort = "self_cuda_time_total" if cuda else "self_cpu_time_total"
+    return {
+        "worlds": worlds, "frames": batch.numel(), "wall_s": wall, "device_busy_s": device_us / 1e6,
+        "kernel_launches": count("cudaLaunchKernel") + count("cuLaunchKernel"),
+        "host_syncs": count("cudaStreamSynchronize") + count("cudaDeviceSynchronize"),
+        "top": events.table(sort_by=sort, row_limit=top),
+    }
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--device", default="cpu")
@@ -56,6 +91,7 @@ def main() -> None:
     p.add_argument("--warmup", type=int, default=2)
     p.add_argument("--seconds", type=float, default=3.0, help="timed stepping of the raw simulation core per row")
     p.add_argument("--overrides", nargs="*", default=["+experiment=ppo"])
+    p.add_argument("--profile-update", action="store_true", help="profile one update at the largest world count")
     p.add_argument("--out")
     args = p.parse_args()
     wp.config.log_level = wp.LOG_WARNING
@@ -74,9 +110,18 @@ def main() -> None:
         )
         if args.device.startswith("cuda"):
             torch.cuda.empty_cache()
+    out = {"device": args.device, "card": card, "overrides": args.overrides, "rows": rows}
+    if args.profile_update:
+        prof = profile_update(args.overrides, max(args.worlds), args.device)
+        print(prof.pop("top"))
+        print(
+            f"one update of {prof['frames']:,} frames ({prof['worlds']} worlds): {prof['wall_s']:.3f} s wall, "
+            f"device busy {prof['device_busy_s']:.3f} s, {prof['kernel_launches']:,} kernel launches, {prof['host_syncs']} host syncs"
+        )
+        out["update_profile"] = prof
     if args.out:
         with open(args.out, "w") as f:
-            json.dump({"device": args.device, "card": card, "overrides": args.overrides, "rows": rows}, f, indent=1)
+            json.dump(out, f, indent=1)
 
 
 if __name__ == "__main__":
