@@ -231,11 +231,15 @@ def test_the_critic_phase_loss_equals_the_loss_modules_critic_entry(experiment, 
     """The critic-first update's critic phase skips the actor pass; value and gradient must not change."""
     from humanoid_rl.agents.losses import CRITIC_LOSS_KEYS, compute_advantage, critic_loss
 
-    trainer = Trainer(tiny_cfg(f"+experiment={experiment}"), tmp_path / "run")
+    trainer = Trainer(tiny_cfg(f"+experiment={experiment}", "env.episode_s=0.2"), tmp_path / "run")
     with torch.no_grad():
-        batch = trainer.env.rollout(6, trainer.actor, break_when_any_done=False)
+        batch = trainer.env.rollout(30, trainer.actor, break_when_any_done=False)
+    assert batch["next", "done"].any()  # a batch with resets, as in training
+    # as the trainer's update does: under auto-reset a done step's next observation is NaN
+    batch.set(("next", "observation"), torch.nan_to_num(batch.get(("next", "observation"))))
     compute_advantage(trainer.algo, trainer.estimator, batch)
     flat = batch.reshape(-1)
+    assert torch.isfinite(flat["value_target"]).all()
     full = trainer.loss_module(flat.clone())
     (key,) = [k for k in full.keys() if k in CRITIC_LOSS_KEYS]
     alone = critic_loss(trainer.loss_module, flat.clone())
