@@ -182,6 +182,22 @@ def test_resume_continues_from_the_saved_iteration(ppo_run, caplog):
     assert "resumed from" in (run / "train.log").read_text()
 
 
+def test_a_checkpoint_saved_with_unfused_adam_resumes_with_the_fused_one(ppo_run, tmp_path):
+    run, _, _ = ppo_run
+    old = load_checkpoint(run / "checkpoints" / "last.pt")
+    old = {k: v for k, v in old.items() if k not in ("format", "path")}
+    for key in ("actor_optim", "critic_optim"):  # as written before the optimizers were fused
+        for group in old[key]["param_groups"]:
+            group.update(fused=None, foreach=None)
+    save_checkpoint(tmp_path / "old.pt", old)
+    trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.resume={tmp_path / 'old.pt'}"), tmp_path / "r")
+    groups = trainer.actor_optim.param_groups + trainer.critic_optim.param_groups
+    assert all(g["fused"] is True and g["foreach"] is None for g in groups)
+    assert trainer.actor_optim.state_dict()["state"][0]["step"] == old["actor_optim"]["state"][0]["step"]
+    trainer.train()  # and it steps
+    assert trainer.iteration == 3
+
+
 def test_corrupt_foreign_and_mismatched_checkpoints_give_clear_errors(ppo_run, tmp_path):
     run, trainer, _ = ppo_run
     good = run / "checkpoints" / "best.pt"

@@ -112,6 +112,9 @@ class LoggerConfig:
 
 # The env's info entries the trainer reads (its logs); the others feed the reward transform only.
 TRAIN_INFO_KEYS = ("velocity_error", "heading_error")
+# What the update reads of a batch once its advantages are computed: the losses' inputs, and the
+# collecting policy's loc/scale for the adaptive learning rate's KL.
+UPDATE_KEYS = ("observation", "action", "action_log_prob", "loc", "scale", "state_value", "advantage", "value_target")
 
 
 def build_train_env(
@@ -200,8 +203,9 @@ class Trainer:
         self.loss_module, self.estimator = make_loss(self.algo, self.actor, self.critic, auto_reset_env=self.autoreset)
         self.actor_params = list(self.actor.parameters())
         self.critic_params = list(self.critic.parameters())
-        self.actor_optim = torch.optim.Adam(self.actor_params, lr=self.tcfg.lr)
-        self.critic_optim = torch.optim.Adam(self.critic_params, lr=self.tcfg.lr)
+        # fused Adam: one kernel per step for all of a network's tensors (28 aten calls for the foreach one)
+        self.actor_optim = torch.optim.Adam(self.actor_params, lr=self.tcfg.lr, fused=True)
+        self.critic_optim = torch.optim.Adam(self.critic_params, lr=self.tcfg.lr, fused=True)
         linear = self.tcfg.lr_schedule == "linear"
         lam = (lambda it: max(0.0, 1.0 - it / self.max_iterations)) if linear else (lambda it: 1.0)
         self.schedulers = [torch.optim.lr_scheduler.LambdaLR(o, lam) for o in (self.actor_optim, self.critic_optim)]
@@ -291,8 +295,10 @@ class Trainer:
         try:
             self.actor.load_state_dict(ckpt["actor"])
             self.critic.load_state_dict(ckpt["critic"])
-            self.actor_optim.load_state_dict(ckpt["actor_optim"])
-            self.critic_optim.load_state_dict(ckpt["critic_optim"])
+            for optim, key in ((self.actor_optim, "actor_optim"), (self.critic_optim, "critic_optim")):
+                optim.load_state_dict(ckpt[key])
+                for group in optim.param_groups:  # loading restores the saved groups' flags: keep this run's
+                    group.update(fused=True, foreach=None)
             for s, sd in zip(self.schedulers, ckpt["schedulers"], strict=True):
                 s.load_state_dict(sd)
             obs_norm = self._obs_norm()
@@ -504,7 +510,7 @@ class Trainer:
 
     def _epochs(self, batch: TensorDictBase, sums: dict, *, phase: str, epochs: int | None = None) -> None:
         self.buffer.empty()
-        self.buffer.extend(batch.reshape(-1))
+        self.buffer.extend(batch.reshape(-1).select(*UPDATE_KEYS))  # each key costs an index op per minibatch
         n_steps, acc = 0, {}
         for _ in range(self.algo.epochs if epochs is None else epochs):
             for _ in range(self.algo.minibatches):
