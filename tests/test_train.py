@@ -190,12 +190,29 @@ def test_a_checkpoint_saved_with_unfused_adam_resumes_with_the_fused_one(ppo_run
         for group in old[key]["param_groups"]:
             group.update(fused=None, foreach=None)
     save_checkpoint(tmp_path / "old.pt", old)
-    trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.resume={tmp_path / 'old.pt'}"), tmp_path / "r")
+    it = old["iteration"]  # the module's run may have been continued by an earlier test
+    trainer = Trainer(tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", f"train.resume={tmp_path / 'old.pt'}"), tmp_path / "r")
     groups = trainer.actor_optim.param_groups + trainer.critic_optim.param_groups
     assert all(g["fused"] is True and g["foreach"] is None for g in groups)
     assert trainer.actor_optim.state_dict()["state"][0]["step"] == old["actor_optim"]["state"][0]["step"]
     trainer.train()  # and it steps
-    assert trainer.iteration == 3
+    assert trainer.iteration == it + 1
+
+
+def test_a_checkpoint_from_another_kind_of_device_resumes_with_new_env_streams(ppo_run, tmp_path, caplog):
+    run, _, _ = ppo_run
+    ckpt = load_checkpoint(run / "checkpoints" / "last.pt")
+    ckpt = {k: v for k, v in ckpt.items() if k not in ("format", "path")}
+    # a CUDA generator's state is 16 bytes (seed and offset), a CPU one's 5,056
+    ckpt["rng"] = {**ckpt["rng"], "env": torch.zeros(16, dtype=torch.uint8), "sim": torch.zeros(16, dtype=torch.uint8)}
+    save_checkpoint(tmp_path / "gpu.pt", ckpt)
+    it = ckpt["iteration"]
+    with caplog.at_level(logging.WARNING, logger="humanoid_rl.train"):
+        trainer = Trainer(tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", f"train.resume={tmp_path / 'gpu.pt'}"), tmp_path / "r")
+    assert trainer.iteration == it
+    assert any("another kind of device" in r.message for r in caplog.records)
+    trainer.train()
+    assert trainer.iteration == it + 1
 
 
 def test_corrupt_foreign_and_mismatched_checkpoints_give_clear_errors(ppo_run, tmp_path):

@@ -316,8 +316,14 @@ class Trainer:
         if self.dist.is_main:  # other ranks keep their own (seed + rank) streams
             rng = ckpt["rng"]
             torch.set_rng_state(rng["torch"].cpu())
-            self.base_env.generator.set_state(rng["env"].cpu())  # generator states are CPU byte tensors
-            self.base_env.sim.generator.set_state(rng["sim"].cpu())
+            # the env's generators live on the training device: a CPU and a CUDA generator's states
+            # differ in size, so a run continued on another kind of device starts new streams there
+            gens = {"env": self.base_env.generator, "sim": self.base_env.sim.generator}
+            if all(rng[k].numel() == g.get_state().numel() for k, g in gens.items()):
+                for k, g in gens.items():
+                    g.set_state(rng[k].cpu())  # generator states are CPU byte tensors
+            else:
+                log.warning("%s was saved on another kind of device: the env's random streams start afresh", ckpt["path"])
             if "cuda" in rng and self.device.type == "cuda":
                 torch.cuda.set_rng_state(rng["cuda"].cpu(), self.device)
         if Path(where).is_dir():
