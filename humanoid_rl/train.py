@@ -37,6 +37,9 @@ def main(cfg: DictConfig) -> float:
             from humanoid_rl.evaluate import evaluate
 
             best = trainer.run_dir / "checkpoints" / "best.pt"
+            if not best.is_file():  # a run continued from a last.pt alone that has not beaten its record yet
+                logging.getLogger("humanoid_rl.train").warning("no %s: the walking test takes last.pt", best)
+                best = best.with_name("last.pt")
             m = evaluate(str(best), device=str(trainer.device), eval_cfg=plain["eval"], output=trainer.run_dir / "eval")
             logging.getLogger("humanoid_rl.train").info(
                 "walking test of %s: walking %s, fall rate %.2f, survival %.1f s", best, m["walking"], m["fall_rate"], m["mean_survival_s"]

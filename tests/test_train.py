@@ -215,6 +215,23 @@ def test_a_checkpoint_from_another_kind_of_device_resumes_with_new_env_streams(p
     assert trainer.iteration == it + 1
 
 
+def test_a_run_continued_from_its_last_checkpoint_alone_is_tested_on_it(ppo_run, tmp_path):
+    """Only last.pt was carried to the new machine: the entry point's walking test takes it."""
+    run, _, _ = ppo_run
+    (tmp_path / "checkpoints").mkdir()
+    (tmp_path / "checkpoints" / "last.pt").write_bytes((run / "checkpoints" / "last.pt").read_bytes())
+    it = load_checkpoint(tmp_path)["iteration"]
+    cmd = [
+        sys.executable, "-m", "humanoid_rl.train", "+experiment=ppo", *TINY, f"train.max_iterations={it}", "train.evaluate=true",
+        "eval.episodes=2", "eval.seconds=1.0", f"hydra.run.dir={tmp_path}", "train.resume=auto",
+    ]  # fmt: skip
+    res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-3000:]
+    assert "the walking test takes last.pt" in res.stdout + res.stderr
+    metrics = yaml.safe_load((tmp_path / "eval" / "metrics.json").read_text())
+    assert metrics["checkpoint"].endswith("last.pt") and metrics["iteration"] == it
+
+
 def test_corrupt_foreign_and_mismatched_checkpoints_give_clear_errors(ppo_run, tmp_path):
     run, trainer, _ = ppo_run
     good = run / "checkpoints" / "best.pt"
