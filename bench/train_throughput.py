@@ -73,11 +73,13 @@ def profile_update(overrides: list[str], worlds: int, device: str, top: int = 12
         wall = time.perf_counter() - t0
     events = prof.key_averages()
     count = lambda name: sum(e.count for e in events if e.key == name)  # noqa: E731
+    # top-level aten calls, counted as bench/env_ops.py counts them: each a dispatch, on a GPU mostly a launch
+    top_level = sum(1 for e in prof.events() if e.name.startswith("aten::") and not (e.cpu_parent and e.cpu_parent.name.startswith("aten::")))
     device_us = sum(e.self_device_time_total for e in events) if cuda else 0.0
     sort = "self_cuda_time_total" if cuda else "self_cpu_time_total"
     return {
-        "worlds": worlds, "frames": batch.numel(), "wall_s": wall, "device_busy_s": device_us / 1e6,
-        "kernel_launches": count("cudaLaunchKernel") + count("cuLaunchKernel"),
+        "worlds": worlds, "frames": batch.numel(), "wall_s": wall, "device_busy_s": device_us / 1e6, "aten_calls": top_level,
+        "kernel_launches": sum(count(k) for k in ("cudaLaunchKernel", "cuLaunchKernel", "cudaLaunchKernelExC", "cudaGraphLaunch")),
         "host_syncs": count("cudaStreamSynchronize") + count("cudaDeviceSynchronize"),
         "top": events.table(sort_by=sort, row_limit=top),
     }
@@ -116,7 +118,8 @@ def main() -> None:
         print(prof.pop("top"))
         print(
             f"one update of {prof['frames']:,} frames ({prof['worlds']} worlds): {prof['wall_s']:.3f} s wall, "
-            f"device busy {prof['device_busy_s']:.3f} s, {prof['kernel_launches']:,} kernel launches, {prof['host_syncs']} host syncs"
+            f"{prof['aten_calls']:,} top-level aten calls, device busy {prof['device_busy_s']:.3f} s, "
+            f"{prof['kernel_launches']:,} kernel launches, {prof['host_syncs']} host syncs"
         )
         out["update_profile"] = prof
     if args.out:
