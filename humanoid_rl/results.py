@@ -28,7 +28,8 @@ __all__ = ["WriteResults", "ablation_table", "collect_runs", "line_search_table"
 
 COLUMNS = (
     ("walking", "walking"), ("fall_rate", "fall rate"), ("mean_survival_s", "survival [s]"),
-    ("velocity_error", "velocity error [m/s]"), ("heading_error_deg", "heading error [deg]"),
+    ("velocity_error", "velocity error [m/s]"), ("cycle_velocity_error", "stride-averaged velocity error [m/s]"),
+    ("heading_error_deg", "heading error [deg]"),
 )  # fmt: skip
 
 

@@ -38,6 +38,7 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     assert all(r["metrics"] is not None and r["iterations"] == 2 for r in rows)  # each job ran the walking test
     table = (ablation / "results.md").read_text()
     assert "## Ablation (paper Table 2)" in table
+    assert "| velocity error [m/s] | stride-averaged velocity error [m/s] | heading error [deg] |" in table
     for cell in ("| PPO | r (eq. 11) | 1 |", "| PPO | r' (eq. 15) | 1 |", "| VPG | r (eq. 11) | 1 |", "| VPG | r' (eq. 15) | 1 |"):
         assert cell in table, cell
     assert "no (0/1)" in table  # two tiny iterations walk nowhere, and the table says so
