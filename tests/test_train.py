@@ -182,6 +182,29 @@ def test_resume_continues_from_the_saved_iteration(ppo_run, caplog):
     assert "resumed from" in (run / "train.log").read_text()
 
 
+def test_a_run_continued_in_its_own_directory_logs_each_line_once(ppo_run, tmp_path):
+    """Under Hydra the job log is already <run>/train.log: resuming there must not add a second writer."""
+    import shutil
+
+    run = tmp_path / "run"
+    shutil.copytree(ppo_run[0], run)
+    it = load_checkpoint(run / "checkpoints" / "last.pt")["iteration"]
+    hydra_like = logging.FileHandler(run / "train.log")  # what Hydra's job logging installs
+    root, level = logging.getLogger(), logging.getLogger().level
+    root.addHandler(hydra_like)
+    root.setLevel(logging.INFO)  # as Hydra's job logging sets it
+    try:
+        before = (run / "train.log").read_text()
+        Trainer(tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", "train.resume=auto"), run).train()
+    finally:
+        root.removeHandler(hydra_like)
+        root.setLevel(level)
+        hydra_like.close()
+    added = (run / "train.log").read_text()[len(before):].splitlines()
+    resumed = [line for line in added if "resumed from" in line]
+    assert len(resumed) == 1, added
+
+
 def test_a_checkpoint_saved_with_unfused_adam_resumes_with_the_fused_one(ppo_run, tmp_path):
     run, _, _ = ppo_run
     old = load_checkpoint(run / "checkpoints" / "last.pt")

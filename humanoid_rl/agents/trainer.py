@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import logging
 import math
+import os
 import time
 import warnings
 from collections.abc import Sequence
@@ -250,7 +251,8 @@ class Trainer:
             # a resumed run keeps the config it started with and records the one it resumed with
             name = f"config_resumed_at_{self.iteration}.yaml" if self.resumed_from else "config.yaml"
             (self.run_dir / name).write_text(yaml.safe_dump(cfg, sort_keys=False))
-            if self.resumed_from:  # the continued run's lines also go to that run's own log
+            if self.resumed_from and not _logs_to(self.run_dir / "train.log"):
+                # the continued run's lines also go to that run's own log (unless Hydra's job log is that file)
                 handler = logging.FileHandler(self.run_dir / "train.log")
                 handler.setFormatter(logging.Formatter("[%(asctime)s][%(name)s][%(levelname)s] - %(message)s"))
                 log.addHandler(handler)
@@ -589,3 +591,14 @@ def _loggable(losses: TensorDictBase, phase: str) -> dict[str, torch.Tensor]:
         if k in losses.keys() and (wanted is None or name in wanted):
             out[name] = losses[k]
     return out
+
+
+def _logs_to(path: Path) -> bool:
+    """Whether a file handler of this module's logger or its ancestors already writes ``path``."""
+    target = os.path.abspath(path)
+    logger: logging.Logger | None = log
+    while logger is not None:
+        if any(isinstance(h, logging.FileHandler) and h.baseFilename == target for h in logger.handlers):
+            return True
+        logger = logger.parent if logger.propagate else None
+    return False
