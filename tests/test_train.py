@@ -205,6 +205,40 @@ def test_a_run_continued_in_its_own_directory_logs_each_line_once(ppo_run, tmp_p
     assert len(resumed) == 1, added
 
 
+def test_a_run_started_from_a_policy_checkpoint_keeps_its_actor_while_the_critic_warms_up(ppo_run, tmp_path, caplog):
+    """train.init_policy: the actor and the normalization come from the (policy-only) checkpoint,
+    the critic and progress start fresh; during train.critic_warmup only the critic changes."""
+    from humanoid_rl.agents.checkpoint import save_policy_checkpoint
+
+    run, _, _ = ppo_run
+    policy = save_policy_checkpoint(run / "checkpoints" / "last.pt", tmp_path / "policy.pt")
+    src = load_checkpoint(policy)
+    with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
+        trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=2", f"train.init_policy={policy}", "train.critic_warmup=1"), tmp_path / "r")
+    assert trainer.iteration == 0 and trainer.frames == 0
+    assert any("critic and optimizers start fresh" in r.message for r in caplog.records)
+    for k, v in src["actor"].items():
+        torch.testing.assert_close(trainer.actor.state_dict()[k], v)
+    for k, v in src["obs_norm"].items():
+        torch.testing.assert_close(trainer._obs_norm().state_dict()[k], v)
+    critic0 = {k: v.clone() for k, v in trainer.critic.state_dict().items()}
+    trainer.max_iterations = 1
+    trainer.train()  # iteration 1: the warm-up, critic only
+    for k, v in src["actor"].items():
+        torch.testing.assert_close(trainer.actor.state_dict()[k], v)
+    assert any(not torch.equal(critic0[k], v) for k, v in trainer.critic.state_dict().items())
+    trainer.max_iterations = 2
+    trainer.train()  # iteration 2: both learn
+    assert any(not torch.equal(src["actor"][k], v) for k, v in trainer.actor.state_dict().items())
+    # a run that continues resumes its own checkpoint, not the initial policy
+    again = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.init_policy={policy}", "train.resume=auto"), tmp_path / "r")
+    assert again.iteration == 2
+    with pytest.raises(CheckpointError, match=r"train.init_policy: checkpoint .*policy.pt does not fit this run's actor"):
+        Trainer(tiny_cfg("+experiment=ppo", "agent.actor_hidden=[16]", f"train.init_policy={policy}"), tmp_path / "r2")
+    with pytest.raises(CheckpointError, match=r"no such file"):
+        Trainer(tiny_cfg("+experiment=ppo", f"train.init_policy={tmp_path / 'missing.pt'}"), tmp_path / "r3")
+
+
 def test_a_checkpoint_saved_with_unfused_adam_resumes_with_the_fused_one(ppo_run, tmp_path):
     run, _, _ = ppo_run
     old = load_checkpoint(run / "checkpoints" / "last.pt")

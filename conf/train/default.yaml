@@ -11,6 +11,9 @@ log_every: 10            # iterations between lines in train.log
 progress: true           # progress bar on stderr
 resume: null             # a run directory (or checkpoint file) to continue from; auto: the run directory's own last.pt if it has one
                          #   (a sweep with a fixed hydra.sweep.dir then goes on where each job stopped)
+init_policy: null        # a new run's actor and observation normalization start from this checkpoint's (fine-tuning,
+                         #   e.g. pretrained/ppo_walk.pt); its critic, optimizers and progress start fresh
+critic_warmup: 0         # iterations at a run's start in which only the critic learns (for init_policy's fresh critic)
 evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
 compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
 cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)

@@ -79,6 +79,8 @@ class TrainConfig:
     log_every: int = 10  # iterations between lines in the text log
     progress: bool = True  # the progress bar
     resume: str | None = None  # a run directory (or a checkpoint file) to continue; "auto": this run's own last.pt if any
+    init_policy: str | None = None  # a new run's actor and observation normalization start from this checkpoint's
+    critic_warmup: int = 0  # iterations at a run's start in which only the critic learns (init_policy's fresh critic)
     evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
     compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
     cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
@@ -97,6 +99,8 @@ class TrainConfig:
             raise ValueError(f"train.max_minutes must be > 0 or null, got {self.max_minutes!r}")
         if self.steps_per_env < 1:
             raise ValueError(f"train.steps_per_env must be >= 1, got {self.steps_per_env}")
+        if self.critic_warmup < 0:
+            raise ValueError(f"train.critic_warmup must be >= 0, got {self.critic_warmup}")
 
 
 @dataclass(frozen=True)
@@ -238,12 +242,14 @@ class Trainer:
         if resume == "auto":  # continue this run directory if it has a last.pt, else start it
             resume = str(self.run_dir) if (self.run_dir / "checkpoints" / "last.pt").is_file() else None
         if resume:
-            self._resume(resume)
+            self._resume(resume)  # a continued run already holds what init_policy gave it
         elif list((self.run_dir / "checkpoints").glob("*.pt")):
             raise FileExistsError(  # never overwrite a user's checkpoints by starting afresh over them
                 f"run directory {self.run_dir} already holds checkpoints: pass train.resume={self.run_dir} to continue "
                 "that run, or choose another hydra.run.dir"
             )
+        elif self.tcfg.init_policy:
+            self._init_policy(self.tcfg.init_policy)
 
         self.loggers: list[Logger] = []
         if self.dist.is_main:
@@ -331,6 +337,22 @@ class Trainer:
         if Path(where).is_dir():
             self.run_dir = Path(where)  # keep writing into the run that is continued
         self.resumed_from = ckpt["path"]
+
+    def _init_policy(self, where: str) -> None:
+        """Start the actor and the observation normalization from a checkpoint's (a policy-only one,
+        such as pretrained/ppo_walk.pt, or a run's); the critic, the optimizers and the progress
+        start fresh, so ``train.critic_warmup`` iterations of critic-only updates usually come first."""
+        ckpt = load_checkpoint(where, map_location=self.device)
+        check_compatible(ckpt, robot=self.robot_id, obs_dim=self.obs_dim, action_dim=self.action_dim, algo=self.algo.name)
+        try:
+            self.actor.load_state_dict(ckpt["actor"])
+            obs_norm = self._obs_norm()
+            if obs_norm is not None and ckpt.get("obs_norm") is not None:
+                obs_norm.load_state_dict(ckpt["obs_norm"])
+        except (RuntimeError, KeyError, ValueError) as e:
+            raise CheckpointError(f"train.init_policy: checkpoint {ckpt['path']} does not fit this run's actor ({self.net_cfg}): {e}") from None
+        log.info("actor and observation normalization from %s (its iteration %d); critic and optimizers start fresh",
+                 ckpt["path"], int(ckpt["iteration"]))  # fmt: skip
 
     def _obs_norm(self) -> VecNorm | None:
         for t in self.env.transform:
@@ -443,7 +465,7 @@ class Trainer:
                 "iter %d/%d | episode return %.2f (best %.2f @ %d), length %.2f s, %.1f falls/min | step reward %.3f | "
                 "actor %.4g critic %.4g | %s env-steps/s (collect %.2f s, update %.2f s)",
                 self.iteration, self.max_iterations, reward, self.best_reward, self.best_iteration,
-                m["episode/length_s"], m["episode/falls_per_min"], m["reward/mean"], m["loss/actor"], m["loss/critic"],
+                m["episode/length_s"], m["episode/falls_per_min"], m["reward/mean"], m.get("loss/actor", math.nan), m["loss/critic"],
                 f"{m['perf/env_steps_per_s']:,.0f}", m["perf/collect_s"], m["perf/update_s"],
             )  # fmt: skip
         if es.patience > 0 and self.since_improved >= es.patience:
@@ -495,7 +517,9 @@ class Trainer:
         explained = 1 - (target - value).var() / target.var().clamp_min(1e-8)
         old_log_prob = batch["action_log_prob"].clone()
         sums: dict[str, torch.Tensor] = {}
-        if algo.update == "critic_first":
+        if self.iteration < self.tcfg.critic_warmup:  # the actor stays as it is while a fresh critic learns it
+            self._epochs(batch, sums, phase="critic")
+        elif algo.update == "critic_first":
             self._epochs(batch, sums, phase="critic")
             compute_advantage(algo, self.estimator, batch)  # with the critic just trained
             self._epochs(batch, sums, phase="actor")
