@@ -392,8 +392,10 @@ class Trainer:
                 t_update0 = time.perf_counter()
                 metrics = self._batch_metrics(batch)
                 metrics.update(self._update(batch))
-                for s in self.schedulers:
-                    s.step()
+                with warnings.catch_warnings():  # the actor's optimizer has not stepped during train.critic_warmup
+                    warnings.filterwarnings("ignore", message=r"Detected call of `lr_scheduler.step\(\)` before")
+                    for s in self.schedulers:
+                        s.step()
                 if self.device.type == "cuda":
                     torch.cuda.synchronize(self.device)
                 t_end = time.perf_counter()
