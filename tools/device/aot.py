@@ -1,0 +1,33 @@
+"""Compile Warp's CUDA kernels (sm_90: H100, H200) ahead of time on a CPU machine, into WARP_CACHE_PATH.
+Runs a tiny CPU training + evaluation first so that every module (and generic overload) the
+project uses is loaded, then compiles each loaded module for arch 90."""
+import os, time, tempfile
+from pathlib import Path
+os.environ.setdefault("WARP_CACHE_PATH", os.path.abspath(".devwheels/cache"))
+import warp as wp
+wp.config.kernel_cache_dir = os.environ["WARP_CACHE_PATH"]
+from humanoid_rl.agents import Trainer
+from humanoid_rl.config import compose_config
+import warp._src.context as c
+
+with tempfile.TemporaryDirectory() as d:
+    cfg = compose_config(["+experiment=ppo", "device=cpu", "env.num_envs=4", "train.max_iterations=2",
+                          "train.progress=false", "logger.backends=[csv]", "train.evaluate=false"])
+    Trainer(cfg, d).train()
+from humanoid_rl.evaluate import evaluate
+ev = {"episodes": 2, "seconds": 0.2, "command": [0.8660254, 0.5], "reset_mode": None, "seed": 0, "output": None,
+      "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 0.1}}
+with tempfile.TemporaryDirectory() as d:
+    try:
+        evaluate("pretrained/ppo_walk.pt", device="cpu", eval_cfg=ev, output=Path(d))
+    except Exception as e:
+        print("evaluate failed (ignored):", e)
+mods = [m for m in list(c.user_modules.values()) if m.execs]
+print(len(mods), "modules loaded on CPU", flush=True)
+t0 = time.time(); n = 0
+for m in mods:
+    try:
+        wp.compile_aot_module(m, arch=90, use_ptx=False); n += 1
+    except Exception as e:
+        print("skip", m.name, type(e).__name__, str(e)[:200])
+print(f"compiled {n} modules for sm_90 in {time.time()-t0:.0f} s")

@@ -1,0 +1,19 @@
+#!/bin/bash
+# usage: bash .devwheels/job_chunk.sh NAME MINUTES [overrides...]
+# Trains run /root/runs/NAME for MINUTES (resumes its last.pt; seeds it from .devwheels/ckpt/NAME_last.pt on a new machine).
+set -u
+NAME=$1; MIN=$2; shift 2
+export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
+R=/root/runs/$NAME; mkdir -p $R/checkpoints
+if [ ! -f $R/checkpoints/last.pt ] && [ -f .devwheels/ckpt/${NAME}_last.pt ]; then cp .devwheels/ckpt/${NAME}_last.pt $R/checkpoints/last.pt; echo "seeded $R from the carried checkpoint"; fi
+(while true; do nvidia-smi --query-gpu=utilization.gpu,memory.used --format=csv,noheader >> $OUT/${NAME}_gpu.csv; sleep 30; done) &
+MON=$!
+python3 -m humanoid_rl.train +experiment=ppo device=cuda hydra.run.dir=$R train.resume=auto train.max_minutes=$MIN \
+  train.early_stop.patience=0 train.progress=false "$@" > $OUT/${NAME}_stdout.log 2>&1
+echo "train rc=$?"
+kill $MON 2>/dev/null
+cp $R/checkpoints/last.pt $OUT/${NAME}_last.pt 2>/dev/null
+cp $R/train.log $OUT/${NAME}_train.log 2>/dev/null
+ls $R/checkpoints
+tail -n 4 $R/train.log 2>/dev/null
+grep -v Deprecation $OUT/${NAME}_stdout.log | tail -n 5

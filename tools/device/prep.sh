@@ -1,0 +1,7 @@
+#!/bin/bash
+# after slim.sh 2: Warp's ahead-of-time sm_90 kernels into /root/warpcache, import check, card.
+set -eu
+mkdir -p /root/warpcache; [ -f .devwheels/cache.tar.xz ] && tar -C /root/warpcache -xJf .devwheels/cache.tar.xz
+export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
+python3 -c "import warp, newton, torchrl, tensordict, hydra, humanoid_rl; warp.init(); print('ready:', warp.__version__, newton.__version__, torchrl.__version__)"
