@@ -1,7 +1,9 @@
 """Compile Warp's CUDA kernels (sm_90: H100, H200) ahead of time on a CPU machine, into WARP_CACHE_PATH.
 Runs a tiny CPU training + evaluation first so that every module (and generic overload) the
 project uses is loaded, then compiles each loaded module for arch 90."""
-import os, time, tempfile
+import os
+import tempfile
+import time
 from pathlib import Path
 os.environ.setdefault("WARP_CACHE_PATH", os.path.abspath(".devwheels/cache"))
 import warp as wp
