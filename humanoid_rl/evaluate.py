@@ -23,22 +23,11 @@ log = logging.getLogger("humanoid_rl.evaluate")
 
 
 def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path) -> dict:
-    from humanoid_rl.evaluation import WalkingCriteria, load_policy, run_walking_test
+    from humanoid_rl.evaluation import load_policy, run_walking_test, walking_test_env_changes
     from humanoid_rl.evaluation.figures import plot_walk
-    from humanoid_rl.sim.config import dataclass_from_dict
 
-    known = {"episodes", "seconds", "command", "reset_mode", "seed", "output", "criteria"}
-    unknown = sorted(set(eval_cfg) - known)
-    if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in config section 'eval'; known keys: {sorted(known)}")
-    criteria = dataclass_from_dict(WalkingCriteria, eval_cfg.get("criteria"), where="eval.criteria")
+    env_changes, criteria = walking_test_env_changes(eval_cfg)
     seconds = float(eval_cfg["seconds"])
-    env_changes = {
-        "command": {"fixed": list(eval_cfg["command"]), "resample_s": 0.0}, "episode_s": seconds + 1.0,
-        "autoreset": False,  # a robot that falls stays down: its episode ends at its first fall
-    }  # fmt: skip
-    if eval_cfg.get("reset_mode"):
-        env_changes["reset_mode"] = eval_cfg["reset_mode"]
     policy = load_policy(checkpoint, num_envs=int(eval_cfg["episodes"]), device=device, env_changes=env_changes)
     metrics, trace = run_walking_test(policy.env, policy.actor, seconds=seconds, criteria=criteria, seed=int(eval_cfg["seed"]))
     metrics = {"checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"], **metrics}

@@ -30,6 +30,10 @@ def main(cfg: DictConfig) -> float:
     logging.getLogger("humanoid_rl").setLevel(logging.INFO)
     plain = OmegaConf.to_container(cfg, resolve=True)
     trainer = Trainer(plain, HydraConfig.get().runtime.output_dir)
+    if plain["train"].get("walk_test_every") and trainer.dist.is_main:
+        from humanoid_rl.evaluation.periodic import PeriodicWalkingTest
+
+        trainer.walk_test = PeriodicWalkingTest(plain, device=str(trainer.device))
     metrics = trainer.train()
     if trainer.dist.is_main:
         plot_training(trainer.run_dir)  # reward.png, losses.png into <run>/figures

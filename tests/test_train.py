@@ -125,6 +125,11 @@ def test_adaptive_learning_rate_follows_the_kl_and_resumes(experiment, tmp_path)
     resumed = Trainer(tiny_cfg(f"+experiment={experiment}", "train.max_iterations=3", "train.lr_schedule=adaptive",
                                f"train.resume={tmp_path / 'low'}"), tmp_path / "unused")  # fmt: skip
     assert resumed.actor_optim.param_groups[0]["lr"] == pytest.approx(m["train/lr"])
+    # the rate lives in one device tensor both optimizers read; the checkpoint holds it as a float
+    groups = resumed.actor_optim.param_groups + resumed.critic_optim.param_groups
+    assert all(g["lr"] is resumed.lr for g in groups) and resumed.lr.device == resumed.device
+    saved = load_checkpoint(tmp_path / "low")
+    assert isinstance(saved["actor_optim"]["param_groups"][0]["lr"], float) and saved["schedulers"] == []
 
 
 def test_the_collector_can_run_a_compiled_policy(tmp_path):
@@ -289,6 +294,32 @@ def test_a_run_continued_from_its_last_checkpoint_alone_is_tested_on_it(ppo_run,
     assert metrics["checkpoint"].endswith("last.pt") and metrics["iteration"] == it
 
 
+def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_path):
+    """train.walk_test_every through the entry point: the current actor takes the walking test
+    (eval.*) every N iterations. Started from the shipped policy with the actor held during the
+    critic warm-up, the first test passes: logged under walk/, kept as the time to walk in the
+    log and the checkpoint, saved as walking.pt. Loose criteria on 4 short episodes: this checks
+    the mechanism (a wrong observation normalization would fall everywhere), not the policy."""
+    cmd = [
+        sys.executable, "-m", "humanoid_rl.train", "+experiment=ppo", "device=cpu", "env.num_envs=4", "train.steps_per_env=8",
+        "train.progress=false", "algo.minibatches=2", "algo.epochs=1", "train.max_iterations=2", "train.walk_test_every=1",
+        f"train.init_policy={PROJECT_ROOT / 'pretrained' / 'ppo_walk.pt'}", "train.critic_warmup=2", "eval.episodes=4",
+        "eval.seconds=4.0", "eval.criteria.max_fall_rate=0.5", "eval.criteria.max_velocity_error=0.5",
+        "eval.criteria.max_heading_error_deg=30", f"hydra.run.dir={tmp_path}",
+    ]  # fmt: skip
+    res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
+    out = res.stdout + res.stderr
+    assert res.returncode == 0, out[-3000:]
+    assert "walking test at iteration 1: WALKING" in out and "walking test at iteration 2: WALKING" in out, out[-3000:]
+    assert "time to walk: the walking test was first passed at iteration 1, 32 frames" in out
+    rows = (tmp_path / "csv" / "scalars" / "walk" / "passed.csv").read_text().split()
+    assert [r.split(",")[:2] for r in rows] == [["1", "1.0"], ["2", "1.0"]]
+    fall = [float(r.split(",")[1]) for r in (tmp_path / "csv" / "scalars" / "walk" / "fall_rate.csv").read_text().split()]
+    assert all(0.0 <= f <= 0.5 for f in fall)
+    assert load_checkpoint(tmp_path / "checkpoints" / "walking.pt")["iteration"] == 2
+    assert load_checkpoint(tmp_path)["progress"]["first_walking"]["iteration"] == 1
+
+
 def test_corrupt_foreign_and_mismatched_checkpoints_give_clear_errors(ppo_run, tmp_path):
     run, trainer, _ = ppo_run
     good = run / "checkpoints" / "best.pt"
@@ -327,10 +358,32 @@ def test_a_non_finite_gradient_skips_the_step_and_is_counted(ppo_run):
     skipped = trainer.skipped_updates
     from tensordict import TensorDict
 
+    state = {k: v.clone() for k, v in trainer.actor_optim.state[trainer.actor_params[0]].items()}
     bad = trainer.actor_params[0].sum() * float("nan")
     trainer._step(TensorDict({"loss_objective": bad}, []), "actor")
     assert trainer.skipped_updates == skipped + 1
     assert all(torch.equal(a, b) for a, b in zip(before, trainer.actor_params, strict=True))
+    after = trainer.actor_optim.state[trainer.actor_params[0]]  # Adam's moments and step count too
+    assert all(torch.equal(v, after[k]) for k, v in state.items()), (state["step"], after["step"])
+    good = trainer.actor_params[0].sum()  # and the next finite step is taken
+    trainer._step(TensorDict({"loss_objective": good}, []), "actor")
+    assert trainer.skipped_updates == skipped + 1 and not torch.equal(before[0], trainer.actor_params[0])
+
+
+@pytest.mark.parametrize("coeff", [0.0, 0.01])
+def test_the_ppo_loss_has_an_entropy_term_only_with_a_coefficient(ppo_run, coeff):
+    """At coefficient 0 the term adds nothing but a host sync per actor step (TorchRL's finiteness check)."""
+    from dataclasses import replace
+
+    from humanoid_rl.agents.losses import make_loss
+
+    _, trainer, _ = ppo_run
+    loss, _ = make_loss(replace(trainer.algo, entropy_coeff=coeff), trainer.actor, trainer.critic)
+    with torch.no_grad():
+        batch = trainer.env.rollout(4, trainer.actor, break_when_any_done=False)
+        trainer.estimator(batch)
+    out = loss(batch.reshape(-1))
+    assert ("loss_entropy" in out.keys()) == (coeff > 0) and torch.isfinite(out["loss_objective"])
 
 
 @pytest.mark.parametrize("experiment", ["ppo", "vpg"])

@@ -15,6 +15,8 @@ init_policy: null        # a new run's actor and observation normalization start
                          #   e.g. pretrained/ppo_walk.pt); its critic, optimizers and progress start fresh
 critic_warmup: 0         # iterations at a run's start in which only the critic learns (for init_policy's fresh critic)
 evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
+walk_test_every: 0       # during training, the walking test (eval.*) of the current actor every N iterations
+                         #   (logged under walk/; a pass saves checkpoints/walking.pt; the first one is the time to walk); 0: never
 compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
 cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
 stagger_episodes: true   # the first episodes end at random times in (0, env.episode_s], so the worlds' time-outs don't come together

@@ -19,7 +19,7 @@ import math
 import os
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -82,6 +82,7 @@ class TrainConfig:
     init_policy: str | None = None  # a new run's actor and observation normalization start from this checkpoint's
     critic_warmup: int = 0  # iterations at a run's start in which only the critic learns (init_policy's fresh critic)
     evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
+    walk_test_every: int = 0  # iterations between walking tests (eval.*) of the current actor during training; 0: none
     compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
     cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
     stagger_episodes: bool = True  # the first episodes end at random times, so the worlds' time-outs don't come together
@@ -101,6 +102,8 @@ class TrainConfig:
             raise ValueError(f"train.steps_per_env must be >= 1, got {self.steps_per_env}")
         if self.critic_warmup < 0:
             raise ValueError(f"train.critic_warmup must be >= 0, got {self.critic_warmup}")
+        if self.walk_test_every < 0:
+            raise ValueError(f"train.walk_test_every must be >= 0, got {self.walk_test_every}")
 
 
 @dataclass(frozen=True)
@@ -208,12 +211,18 @@ class Trainer:
         self.loss_module, self.estimator = make_loss(self.algo, self.actor, self.critic, auto_reset_env=self.autoreset)
         self.actor_params = list(self.actor.parameters())
         self.critic_params = list(self.critic.parameters())
-        # fused Adam: one kernel per step for all of a network's tensors (28 aten calls for the foreach one)
-        self.actor_optim = torch.optim.Adam(self.actor_params, lr=self.tcfg.lr, fused=True)
-        self.critic_optim = torch.optim.Adam(self.critic_params, lr=self.tcfg.lr, fused=True)
-        linear = self.tcfg.lr_schedule == "linear"
-        lam = (lambda it: max(0.0, 1.0 - it / self.max_iterations)) if linear else (lambda it: 1.0)
-        self.schedulers = [torch.optim.lr_scheduler.LambdaLR(o, lam) for o in (self.actor_optim, self.critic_optim)]
+        # fused Adam: one kernel per step for all of a network's tensors (28 aten calls for the foreach one).
+        # The adaptive schedule keeps the rate in one tensor on the training device, shared by both
+        # optimizers and steered there, so an actor step needs no host sync; constant and linear use LambdaLR.
+        self.adaptive_lr = self.tcfg.lr_schedule == "adaptive"
+        self.lr: float | torch.Tensor = torch.tensor(self.tcfg.lr, device=self.device) if self.adaptive_lr else self.tcfg.lr
+        self.actor_optim = torch.optim.Adam(self.actor_params, lr=self.lr, fused=True)
+        self.critic_optim = torch.optim.Adam(self.critic_params, lr=self.lr, fused=True)
+        self.schedulers: list[torch.optim.lr_scheduler.LRScheduler] = []
+        if not self.adaptive_lr:
+            linear = self.tcfg.lr_schedule == "linear"
+            lam = (lambda it: max(0.0, 1.0 - it / self.max_iterations)) if linear else (lambda it: 1.0)
+            self.schedulers = [torch.optim.lr_scheduler.LambdaLR(o, lam) for o in (self.actor_optim, self.critic_optim)]
         self.frames_per_batch = self.num_envs * self.tcfg.steps_per_env
         self.minibatch = max(1, self.frames_per_batch // self.algo.minibatches)
         self.buffer = TensorDictReplayBuffer(
@@ -232,12 +241,16 @@ class Trainer:
         self.ema: float | None = None
         self.ema_best = -math.inf
         self.since_improved = 0
-        self.skipped_updates = 0
+        self._skipped_steps = torch.zeros((), dtype=torch.int64, device=self.device)  # counted on the device
         self.train_seconds = 0.0  # wall-clock of collecting and updating, over all invocations
         self.recent_episodes: list[tuple[float, float]] = []  # (sum of returns, count) per recent iteration
         self.episode_return = torch.zeros(self.num_envs, device=self.device)  # of each world's current episode
         self.episode_steps = torch.zeros(self.num_envs, device=self.device)
         self.resumed_from: str | None = None
+        # the walking test during training (train.walk_test_every): set by the entry point, which
+        # builds it from the evaluation layer; called as walk_test(actor, obs_norm_state) -> metrics
+        self.walk_test: Callable[[Any, dict | None], dict[str, Any]] | None = None
+        self.first_walking: dict[str, float] | None = None  # when the walking test was first passed
         resume = self.tcfg.resume
         if resume == "auto":  # continue this run directory if it has a last.pt, else start it
             resume = str(self.run_dir) if (self.run_dir / "checkpoints" / "last.pt").is_file() else None
@@ -276,13 +289,13 @@ class Trainer:
             "obs_dim": self.obs_dim, "action_dim": self.action_dim, "algo": self.algo.name,
             "actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
             "obs_norm": obs_norm.state_dict() if obs_norm is not None else None,
-            "actor_optim": self.actor_optim.state_dict(), "critic_optim": self.critic_optim.state_dict(),
+            "actor_optim": _optim_state(self.actor_optim), "critic_optim": _optim_state(self.critic_optim),
             "schedulers": [s.state_dict() for s in self.schedulers],
             "progress": {
                 "best_reward": self.best_reward, "best_iteration": self.best_iteration, "ema": self.ema,
                 "recent_episodes": [list(x) for x in self.recent_episodes],
                 "ema_best": self.ema_best, "since_improved": self.since_improved, "skipped_updates": self.skipped_updates,
-                "train_seconds": self.train_seconds,
+                "train_seconds": self.train_seconds, "first_walking": self.first_walking,
             },
             "rng": rng, "config": self.cfg,
         }  # fmt: skip
@@ -307,8 +320,16 @@ class Trainer:
                 optim.load_state_dict(ckpt[key])
                 for group in optim.param_groups:  # loading restores the saved groups' flags: keep this run's
                     group.update(fused=True, foreach=None)
-            for s, sd in zip(self.schedulers, ckpt["schedulers"], strict=True):
-                s.load_state_dict(sd)
+            if self.adaptive_lr:  # the saved rate, back into the one tensor both optimizers share
+                self.lr.fill_(float(self.actor_optim.param_groups[0]["lr"]))
+                for group in self.actor_optim.param_groups + self.critic_optim.param_groups:
+                    group["lr"] = self.lr
+            elif len(ckpt["schedulers"]) == len(self.schedulers):
+                for s, sd in zip(self.schedulers, ckpt["schedulers"], strict=True):
+                    s.load_state_dict(sd)
+            else:
+                log.warning("%s was trained with the adaptive learning rate: the %s schedule starts afresh",
+                            ckpt["path"], self.tcfg.lr_schedule)  # fmt: skip
             obs_norm = self._obs_norm()
             if obs_norm is not None and ckpt.get("obs_norm") is not None:
                 obs_norm.load_state_dict(ckpt["obs_norm"])
@@ -318,9 +339,11 @@ class Trainer:
         self.iteration, self.frames = int(ckpt["iteration"]), int(ckpt["frames"])
         self.best_reward, self.best_iteration = float(p["best_reward"]), int(p["best_iteration"])
         self.ema, self.ema_best = p["ema"], float(p["ema_best"])
-        self.since_improved, self.skipped_updates = int(p["since_improved"]), int(p["skipped_updates"])
+        self.since_improved = int(p["since_improved"])
+        self._skipped_steps.fill_(int(p["skipped_updates"]))
         self.recent_episodes = [tuple(x) for x in p["recent_episodes"]]
         self.train_seconds = float(p.get("train_seconds", 0.0))
+        self.first_walking = p.get("first_walking")
         if self.dist.is_main:  # other ranks keep their own (seed + rank) streams
             rng = ckpt["rng"]
             torch.set_rng_state(rng["torch"].cpu())
@@ -353,6 +376,14 @@ class Trainer:
             raise CheckpointError(f"train.init_policy: checkpoint {ckpt['path']} does not fit this run's actor ({self.net_cfg}): {e}") from None
         log.info("actor and observation normalization from %s (its iteration %d); critic and optimizers start fresh",
                  ckpt["path"], int(ckpt["iteration"]))  # fmt: skip
+
+    @property
+    def skipped_updates(self) -> int:
+        """Gradient steps skipped for a non-finite gradient (counted on the device, read here)."""
+        return int(self._skipped_steps)
+
+    def current_lr(self) -> float:
+        return float(self.lr) if self.adaptive_lr else self.schedulers[0].get_last_lr()[0]
 
     def _obs_norm(self) -> VecNorm | None:
         for t in self.env.transform:
@@ -406,7 +437,7 @@ class Trainer:
                     {
                         "perf/collect_s": t_update0 - t_collect0, "perf/update_s": t_end - t_update0,
                         "perf/env_steps_per_s": self.frames_per_batch * self.dist.world_size / (t_end - t_collect0),
-                        "train/lr": self.schedulers[0].get_last_lr()[0], "train/frames": float(self.frames),
+                        "train/lr": self.current_lr(), "train/frames": float(self.frames),
                         "train/minutes": self.train_seconds / 60,
                         "health/invalid_resets": float(self.base_env.invalid_resets), "health/skipped_updates": float(self.skipped_updates),
                     }
@@ -425,6 +456,9 @@ class Trainer:
             bar.close()
             collector.shutdown()
         self.save("last.pt")
+        if self.first_walking is not None:
+            log.info("time to walk: the walking test was first passed at iteration %(iteration)d, "
+                     "%(frames)d frames, %(train_minutes).1f min of training", self.first_walking)  # fmt: skip
         if getattr(self, "_log_handler", None) is not None:
             log.removeHandler(self._log_handler)
             self._log_handler.close()
@@ -456,6 +490,9 @@ class Trainer:
         else:
             self.since_improved += 1
         m["episode/return_smoothed"], m["episode/return_best"] = self.ema, self.best_reward
+        every = self.tcfg.walk_test_every
+        if self.walk_test is not None and every > 0 and self.iteration % every == 0:
+            m.update(self._walking_test())
         for lg in self.loggers:
             for k, v in m.items():
                 lg.log_scalar(k, v, step=self.iteration)
@@ -474,6 +511,31 @@ class Trainer:
             log.info("early stop at iteration %d: the smoothed mean reward has not improved for %d iterations", self.iteration, es.patience)
             return True
         return False
+
+    def _walking_test(self) -> dict[str, float]:
+        """The walking test of the current actor (see ``walk_test``); a pass saves ``walking.pt``."""
+        t0 = time.perf_counter()
+        obs_norm = self._obs_norm()
+        r = self.walk_test(self.actor, obs_norm.state_dict() if obs_norm is not None else None)
+        nan = lambda v: math.nan if v is None else float(v)  # noqa: E731  (None: every robot fell before settling)
+        out = {
+            "walk/passed": float(r["walking"]), "walk/fall_rate": float(r["fall_rate"]),
+            "walk/velocity_error": nan(r["velocity_error"]), "walk/cycle_velocity_error": nan(r.get("cycle_velocity_error")),
+            "walk/heading_error_deg": nan(r["heading_error_deg"]), "walk/test_s": time.perf_counter() - t0,
+        }  # fmt: skip
+        if r["walking"]:
+            if self.first_walking is None:
+                self.first_walking = {"iteration": self.iteration, "frames": self.frames, "train_minutes": self.train_seconds / 60}
+            self.save("walking.pt")  # the latest iteration that passed
+        log.info(
+            "walking test at iteration %d: %s | fall rate %.3f, velocity error %.3f m/s (stride-averaged %.3f), "
+            "heading error %.1f deg (%.1f s)%s",
+            self.iteration, "WALKING" if r["walking"] else "not walking", out["walk/fall_rate"], out["walk/velocity_error"],
+            out["walk/cycle_velocity_error"], out["walk/heading_error_deg"], out["walk/test_s"],
+            "" if self.first_walking is None else
+            " | first passed at iteration {iteration}, after {train_minutes:.1f} min of training".format(**self.first_walking),
+        )  # fmt: skip
+        return out
 
     @torch.no_grad()
     def _batch_metrics(self, batch: TensorDictBase) -> dict[str, float]:
@@ -564,25 +626,21 @@ class Trainer:
         """The adaptive schedule of rsl_rl (the legged-robot PPO of legged_gym): the KL between the
         policy that collected ``mb`` and the current one, Gaussian in closed form; the learning rate
         of both optimizers is divided by 1.5 when it is over twice ``train.desired_kl``, multiplied
-        by 1.5 when under half of it, within [1e-5, 1e-2]. One host sync per actor step."""
+        by 1.5 when under half of it, within [1e-5, 1e-2]. All on the device (``self.lr``, the tensor
+        both optimizers read): no host sync."""
         new = self.actor.get_dist(mb.select("observation")).base_dist
         mu0, sd0, mu1, sd1 = mb["loc"], mb["scale"], new.loc, new.scale
         kl = (torch.log(sd1 / sd0) + (sd0.square() + (mu0 - mu1).square()) / (2 * sd1.square()) - 0.5).sum(-1).mean()
-        kl = float(mean_over_ranks(kl, self.dist))  # every rank takes the same step
-        lr = self.schedulers[0].base_lrs[0]
-        target = self.tcfg.desired_kl
-        if kl > 2 * target:
-            lr = max(lr / 1.5, 1e-5)
-        elif kl < target / 2:
-            lr = min(lr * 1.5, 1e-2)
-        for sched in self.schedulers:
-            sched.base_lrs = [lr] * len(sched.base_lrs)  # what LambdaLR (lambda = 1) restores each iteration
-            for group in sched.optimizer.param_groups:
-                group["lr"] = lr
+        kl = mean_over_ranks(kl, self.dist)  # every rank takes the same step
+        lr, target = self.lr, self.tcfg.desired_kl
+        lower, higher = (lr / 1.5).clamp_min(1e-5), (lr * 1.5).clamp_max(1e-2)
+        lr.copy_(torch.where(kl > 2 * target, lower, torch.where(kl < target / 2, higher, lr)))
 
     def _step(self, losses: TensorDictBase, phase: str) -> None:
         """One gradient step on the ``loss_*`` entries of ``phase``; skipped (and counted) if the
-        gradient is not finite, on every rank alike (the norm is taken after the all-reduce)."""
+        gradient is not finite, on every rank alike (the norm is taken after the all-reduce). The
+        skip is decided on the device (fused Adam's ``found_inf``, as AMP's GradScaler uses it), so a
+        step needs no host sync."""
         critic_keys = [k for k in losses.keys() if k in CRITIC_LOSS_KEYS]
         actor_keys = [k for k in losses.keys() if k.startswith("loss_") and k not in CRITIC_LOSS_KEYS]
         keys, optims, params = {
@@ -596,12 +654,11 @@ class Trainer:
         total.backward()
         all_reduce_grads(params, self.dist)
         norm = torch.nn.utils.clip_grad_norm_(params, self.tcfg.max_grad_norm)
-        if not torch.isfinite(norm):
-            self.skipped_updates += 1
-            for o in optims:
-                o.zero_grad(set_to_none=True)
-            return
+        bad = ~torch.isfinite(norm)
+        self._skipped_steps += bad
+        found_inf = bad.to(torch.float32)
         for o in optims:
+            o.found_inf = found_inf  # fused Adam leaves weights, moments and step count alone where it is 1
             o.step()
 
 
@@ -617,6 +674,13 @@ def _loggable(losses: TensorDictBase, phase: str) -> dict[str, torch.Tensor]:
         if k in losses.keys() and (wanted is None or name in wanted):
             out[name] = losses[k]
     return out
+
+
+def _optim_state(optim: torch.optim.Optimizer) -> dict[str, Any]:
+    """An optimizer's state dict with its learning rates as plain floats (the adaptive schedule's is a tensor)."""
+    sd = optim.state_dict()
+    sd["param_groups"] = [{**g, "lr": float(g["lr"])} for g in sd["param_groups"]]
+    return sd
 
 
 def _logs_to(path: Path) -> bool:

@@ -23,7 +23,7 @@ from humanoid_rl.agents.trainer import ObsNormConfig
 from humanoid_rl.sim import resolve_device
 from humanoid_rl.sim.config import dataclass_from_dict
 
-__all__ = ["LoadedPolicy", "load_policy"]
+__all__ = ["LoadedPolicy", "build_env", "load_policy", "set_obs_norm"]
 
 
 @dataclass
@@ -49,15 +49,9 @@ def load_policy(
     if Path(checkpoint).is_dir() and best.is_file():
         checkpoint = best  # a run directory means its best iteration (§4.2), not its last
     ckpt = load_checkpoint(checkpoint, map_location=device)
-    cfg = copy.deepcopy(ckpt.get("config") or {})
-    if not cfg:
+    if not ckpt.get("config"):
         raise CheckpointError(f"checkpoint {ckpt['path']} carries no config to rebuild its env from")
-    cfg = _merge(cfg, config_changes or {})
-    cfg["env"] = _merge(cfg.get("env") or {}, env_changes or {})
-    cfg["device"] = device
-    obs_norm = dataclass_from_dict(ObsNormConfig, (cfg.get("train") or {}).get("obs_norm"), where="train.obs_norm")
-    seed = int(cfg.get("seed", 0))
-    env = build_train_env(cfg, num_envs=num_envs, device=device, obs_norm=obs_norm, seed=seed, info_keys=None)
+    env, cfg = build_env(ckpt["config"], num_envs=num_envs, device=device, env_changes=env_changes, config_changes=config_changes)
     if list(env.base_env.sim.joint_names) != list(ckpt["robot"]["joint_names"]):
         raise CheckpointError(f"checkpoint {ckpt['path']}: its robot's joints do not match the env rebuilt from its config")
     net = dataclass_from_dict(NetworkConfig, cfg["agent"], where="agent")
@@ -66,13 +60,34 @@ def load_policy(
         actor.load_state_dict(ckpt["actor"])
     except RuntimeError as e:
         raise CheckpointError(f"checkpoint {ckpt['path']}: actor weights do not fit agent config {net}: {e}") from None
-    for t in env.transform:
-        if isinstance(t, VecNorm) and ckpt.get("obs_norm") is not None:
-            env.reset()  # VecNorm allocates its statistics on first use; then they are overwritten
-            t.load_state_dict(ckpt["obs_norm"])
-            t.freeze()
+    if ckpt.get("obs_norm") is not None:
+        set_obs_norm(env, ckpt["obs_norm"])
     actor.eval()
     return LoadedPolicy(env=env, actor=actor, config=cfg, checkpoint=ckpt)
+
+
+def build_env(
+    cfg: dict[str, Any], *, num_envs: int, device: str, env_changes: dict[str, Any] | None = None,
+    config_changes: dict[str, Any] | None = None,
+) -> tuple[TransformedEnv, dict[str, Any]]:  # fmt: skip
+    """The training env of config ``cfg`` (with its observation normalization, all info kept), with
+    an evaluation's changes deep-merged in; returns the env and the config it was built from."""
+    cfg = _merge(copy.deepcopy(cfg), config_changes or {})
+    cfg["env"] = _merge(cfg.get("env") or {}, env_changes or {})
+    cfg["device"] = device
+    obs_norm = dataclass_from_dict(ObsNormConfig, (cfg.get("train") or {}).get("obs_norm"), where="train.obs_norm")
+    env = build_train_env(cfg, num_envs=num_envs, device=device, obs_norm=obs_norm, seed=int(cfg.get("seed", 0)), info_keys=None)
+    return env, cfg
+
+
+def set_obs_norm(env: TransformedEnv, state: dict[str, Any]) -> None:
+    """Give the env's observation normalizer these (training) statistics, frozen."""
+    for t in env.transform:
+        if isinstance(t, VecNorm):
+            if not t.frozen:
+                env.reset()  # VecNorm allocates its statistics on first use; then they are overwritten
+            t.load_state_dict(state)
+            t.freeze()
 
 
 def _merge(base: dict, changes: dict) -> dict:

@@ -36,7 +36,9 @@ from torchrl.envs import TransformedEnv
 from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 from torchrl.modules import ProbabilisticActor
 
-__all__ = ["WalkingCriteria", "run_walking_test"]
+from humanoid_rl.sim.config import dataclass_from_dict
+
+__all__ = ["WalkingCriteria", "run_walking_test", "walking_test_env_changes"]
 
 GRAVITY = 9.81
 
@@ -47,6 +49,25 @@ class WalkingCriteria:
     max_velocity_error: float = 0.15  # m/s
     max_heading_error_deg: float = 15.0
     settle_s: float = 3.0  # tracking errors count after this long
+
+
+EVAL_KEYS = ("episodes", "seconds", "command", "reset_mode", "seed", "output", "criteria")
+
+
+def walking_test_env_changes(eval_cfg: dict[str, Any]) -> tuple[dict[str, Any], WalkingCriteria]:
+    """From the ``eval`` config section: the changes the test makes to the training env (a fixed
+    command, episodes long enough, no auto-reset) and its criteria; unknown keys are named."""
+    unknown = sorted(set(eval_cfg) - set(EVAL_KEYS))
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in config section 'eval'; known keys: {sorted(EVAL_KEYS)}")
+    criteria = dataclass_from_dict(WalkingCriteria, eval_cfg.get("criteria"), where="eval.criteria")
+    env_changes: dict[str, Any] = {
+        "command": {"fixed": list(eval_cfg["command"]), "resample_s": 0.0}, "episode_s": float(eval_cfg["seconds"]) + 1.0,
+        "autoreset": False,  # a robot that falls stays down: its episode ends at its first fall
+    }  # fmt: skip
+    if eval_cfg.get("reset_mode"):
+        env_changes["reset_mode"] = eval_cfg["reset_mode"]
+    return env_changes, criteria
 
 
 @torch.no_grad()
