@@ -14,6 +14,8 @@ echo "train rc=$?"
 kill $MON 2>/dev/null
 cp $R/checkpoints/last.pt $OUT/${NAME}_last.pt 2>/dev/null
 cp $R/train.log $OUT/${NAME}_train.log 2>/dev/null
+cp $R/checkpoints/walking.pt $OUT/${NAME}_walking.pt 2>/dev/null
+grep -E "walking test|time to walk" $R/train.log | tail -n 8
 ls $R/checkpoints
 tail -n 4 $R/train.log 2>/dev/null
 grep -v Deprecation $OUT/${NAME}_stdout.log | tail -n 5
