@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import math
 
 import pytest
@@ -44,6 +45,16 @@ def test_random_rollout_stays_finite_and_resets_fallen_worlds(autoreset):
     terms = td["next", "reward_terms"]
     for name in ("joint_pos", "joint_vel", "end_effector", "root_pos", "root_vel", "imitation", "command"):
         assert name in terms.keys()
+
+
+def test_a_heightfield_too_small_for_an_episodes_walk_is_warned_about(caplog):
+    # 5 m spawn + 1.2 m/s x 20 s = 29 m from the centre: the default 60 m field holds it, 40 m does not
+    with caplog.at_level(logging.WARNING, logger="humanoid_rl.envs.walk_env"):
+        make_env(num_envs=1, device="cpu")
+        assert not [r for r in caplog.records if "terrain.size" in r.message]
+        make_env(num_envs=1, device="cpu", overrides=["terrain.size=40"])
+    (msg,) = [r.message for r in caplog.records if "terrain.size" in r.message]
+    assert "terrain.size=40 m" in msg and "29.0 m from the centre" in msg and "terrain.size >= 58" in msg
 
 
 def test_state_set_to_the_reference_gives_imitation_reward_one(env4):

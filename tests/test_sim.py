@@ -203,7 +203,7 @@ def test_rough_ground_heights_and_contact(spec):
     sole_centre = sim.body_pos[:, feet] + torch.tensor([0.025, 0.0, -0.05])  # feet barely rotate here
     gap = sole_centre[..., 2] - sim.ground_height(sole_centre[..., :2])
     assert gap[sim.foot_contact].abs().max() < 0.02
-    assert sim.ground_height(torch.tensor([[30.0, 0.0]])).item() < -cfg.height_range
+    assert sim.ground_height(torch.tensor([[cfg.size / 2 + 10.0, 0.0]])).item() < -cfg.height_range
 
 
 def test_config_rejects_unknown_keys():

@@ -22,6 +22,7 @@ and the clip ``phase``.
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass, field
 
@@ -44,6 +45,8 @@ from humanoid_rl.motion.reference import (
 )
 from humanoid_rl.sim import HumanoidSim
 from humanoid_rl.sim.config import register_dataclass
+
+log = logging.getLogger(__name__)
 
 __all__ = ["CommandConfig", "EnvConfig", "HumanoidWalkEnv"]
 
@@ -110,6 +113,7 @@ class HumanoidWalkEnv(EnvBase):
         self._zero_pose_root = torch.tensor([0.0, 0.0, float(-lowest) + 0.005], device=dev).expand(n, 3)
         fixed = self.cfg.command.fixed
         self._fixed_command = None if fixed is None else torch.tensor(fixed, device=dev, dtype=torch.float32).expand(n, 2)
+        self._check_terrain_reach(sim)
         # per-world episode state
         self.t = torch.zeros(n, device=dev)  # s since reset
         self.episode_limit = torch.full((n,), float(self.cfg.episode_s), device=dev)  # truncation time [s]
@@ -351,6 +355,23 @@ class HumanoidWalkEnv(EnvBase):
         episode gets the full ``episode_s`` again."""
         u = torch.rand(self.sim.world_count, generator=self.generator, device=self.device)
         self.episode_limit = (1.0 - u) * self.cfg.episode_s
+
+    def _check_terrain_reach(self, sim: HumanoidSim) -> None:
+        """Warn when a robot that follows its command for a whole episode can walk off the rough
+        heightfield (onto the flat catch plane around it): the episode then ends on flat ground."""
+        tc = sim.terrain_cfg
+        if tc.kind != "rough":
+            return
+        c = self.cfg.command
+        speed = math.hypot(*c.fixed) if c.fixed is not None else max(c.speed_range)
+        reach = tc.spawn_xy_range + speed * self.cfg.episode_s
+        if reach > tc.size / 2:
+            log.warning(
+                "terrain.size=%g m: a robot spawned within +-%g m (terrain.spawn_xy_range) that walks %.2f m/s for "
+                "env.episode_s=%g s gets up to %.1f m from the centre, off the heightfield (+-%g m) onto flat ground; "
+                "terrain.size >= %.0f keeps it on rough ground", tc.size, tc.spawn_xy_range, speed, self.cfg.episode_s,
+                reach, tc.size / 2, 2 * math.ceil(reach),
+            )  # fmt: skip
 
     def _set_seed(self, seed: int | None) -> None:
         seed = 0 if seed is None else int(seed)

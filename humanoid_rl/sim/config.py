@@ -88,7 +88,7 @@ class TerrainConfig:
     """
 
     kind: str = "rough"
-    size: float = 40.0  # m, side of the square heightfield centred on the origin
+    size: float = 60.0  # m, side of the square heightfield centred on the origin
     height_range: float = 0.05  # m, heights uniform in [-height_range, +height_range]
     bump_size: float = 0.4  # m, spacing of the random heights
     resolution: float = 0.1  # m, heightfield cell size
