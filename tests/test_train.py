@@ -145,6 +145,48 @@ def test_the_collector_can_run_a_compiled_policy(tmp_path):
         Trainer(tiny_cfg("+experiment=ppo", "train.cudagraph_policy=true"), tmp_path / "cg")
 
 
+def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path):
+    """train.compile_update: the losses and the KL go through torch.compile; same values and
+    gradients as eager on one minibatch (policy moved off the collecting one, so the KL is not 0),
+    and a training iteration runs with them."""
+    import torch._dynamo
+
+    from humanoid_rl.agents.losses import compute_advantage, critic_loss
+    from humanoid_rl.agents.trainer import UPDATE_KEYS
+
+    torch._dynamo.reset()
+    trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=1", "train.compile_update=true"), tmp_path)
+    with torch.no_grad():
+        batch = trainer.env.rollout(8, trainer.actor, break_when_any_done=False)
+        batch.set(("next", "observation"), torch.nan_to_num(batch.get(("next", "observation"))))
+        compute_advantage(trainer.algo, trainer.estimator, batch)
+        for p in trainer.actor_params:
+            p.add_(0.01 * torch.randn_like(p))
+    mb = batch.reshape(-1).select(*UPDATE_KEYS)[:16]
+    pairs = {
+        "actor": (trainer._actor_loss, trainer.loss_module, "loss_objective", trainer.actor_params),
+        "critic": (trainer._critic_loss, lambda b: critic_loss(trainer.loss_module, b), "loss_critic", trainer.critic_params),
+    }  # fmt: skip
+    for name, (compiled, eager, key, params) in pairs.items():
+        got = []
+        for fn in (compiled, eager):
+            for p in params:
+                p.grad = None
+            loss = fn(mb.clone())[key]
+            loss.backward()
+            got.append((loss.detach(), [p.grad.clone() for p in params]))
+        torch.testing.assert_close(got[0][0], got[1][0], rtol=1e-4, atol=1e-6, msg=lambda m: f"{name}: {m}")
+        for gc, ge in zip(got[0][1], got[1][1], strict=True):  # fused kernels sum in another order: relative norms
+            assert (gc - ge).norm() <= 1e-4 * ge.norm() + 1e-8, (name, (gc - ge).norm().item(), ge.norm().item())
+    with torch.no_grad():
+        kl_c, kl_e = trainer._kl(mb.clone()), trainer._policy_kl(mb.clone())
+    assert kl_e > 0
+    torch.testing.assert_close(kl_c, kl_e, rtol=1e-4, atol=1e-7)
+    assert torch._dynamo.utils.counters["stats"]["unique_graphs"] > 0
+    m = trainer.train()
+    assert math.isfinite(m["loss/actor"]) and math.isfinite(m["loss/critic"]) and trainer.skipped_updates == 0
+
+
 def test_max_minutes_stops_after_the_iteration_that_passes_it(tmp_path, caplog):
     with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
         trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=50", "train.max_minutes=0.0001"), tmp_path)

@@ -19,6 +19,7 @@ walk_test_every: 0       # during training, the walking test (eval.*) of the cur
                          #   (logged under walk/; a pass saves checkpoints/walking.pt; the first one is the time to walk); 0: never
 compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
 cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
+compile_update: false    # the update's critic and actor losses and the adaptive rate's KL through torch.compile
 stagger_episodes: true   # the first episodes end at random times in (0, env.episode_s], so the worlds' time-outs don't come together
 early_stop:
   patience: 500          # iterations without improvement of the smoothed mean reward; <= 0: never

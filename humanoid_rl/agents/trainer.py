@@ -14,6 +14,7 @@ Only rank 0 logs and writes checkpoints. Everything the loop reads comes in as p
 
 from __future__ import annotations
 
+import functools
 import logging
 import math
 import os
@@ -85,6 +86,7 @@ class TrainConfig:
     walk_test_every: int = 0  # iterations between walking tests (eval.*) of the current actor during training; 0: none
     compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
     cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
+    compile_update: bool = False  # the update's losses and KL through torch.compile (forward and backward fused)
     stagger_episodes: bool = True  # the first episodes end at random times, so the worlds' time-outs don't come together
     early_stop: EarlyStopConfig = field(default_factory=EarlyStopConfig)
     obs_norm: ObsNormConfig = field(default_factory=ObsNormConfig)
@@ -223,6 +225,13 @@ class Trainer:
             linear = self.tcfg.lr_schedule == "linear"
             lam = (lambda it: max(0.0, 1.0 - it / self.max_iterations)) if linear else (lambda it: 1.0)
             self.schedulers = [torch.optim.lr_scheduler.LambdaLR(o, lam) for o in (self.actor_optim, self.critic_optim)]
+        # the minibatch step's torch work outside the optimizer: the critic and actor losses and the
+        # adaptive rate's KL, eager or compiled (torch.compile; backward through AOTAutograd)
+        self._actor_loss = self.loss_module
+        self._critic_loss = functools.partial(critic_loss, self.loss_module)
+        self._kl = self._policy_kl
+        if self.tcfg.compile_update:
+            self._actor_loss, self._critic_loss, self._kl = (torch.compile(f) for f in (self._actor_loss, self._critic_loss, self._kl))
         self.frames_per_batch = self.num_envs * self.tcfg.steps_per_env
         self.minibatch = max(1, self.frames_per_batch // self.algo.minibatches)
         self.buffer = TensorDictReplayBuffer(
@@ -613,7 +622,7 @@ class Trainer:
                 mb = self.buffer.sample()
                 if phase != "critic" and self.tcfg.lr_schedule == "adaptive":
                     self._adapt_lr(mb)  # before the loss, which may write the current policy's loc/scale into mb
-                losses = critic_loss(self.loss_module, mb) if phase == "critic" else self.loss_module(mb)
+                losses = self._critic_loss(mb) if phase == "critic" else self._actor_loss(mb)
                 self._step(losses, phase)
                 for k, v in _loggable(losses, phase).items():
                     acc[k] = acc.get(k, 0.0) + v.detach()
@@ -628,13 +637,16 @@ class Trainer:
         of both optimizers is divided by 1.5 when it is over twice ``train.desired_kl``, multiplied
         by 1.5 when under half of it, within [1e-5, 1e-2]. All on the device (``self.lr``, the tensor
         both optimizers read): no host sync."""
-        new = self.actor.get_dist(mb.select("observation")).base_dist
-        mu0, sd0, mu1, sd1 = mb["loc"], mb["scale"], new.loc, new.scale
-        kl = (torch.log(sd1 / sd0) + (sd0.square() + (mu0 - mu1).square()) / (2 * sd1.square()) - 0.5).sum(-1).mean()
-        kl = mean_over_ranks(kl, self.dist)  # every rank takes the same step
+        kl = mean_over_ranks(self._kl(mb), self.dist)  # every rank takes the same step
         lr, target = self.lr, self.tcfg.desired_kl
         lower, higher = (lr / 1.5).clamp_min(1e-5), (lr * 1.5).clamp_max(1e-2)
         lr.copy_(torch.where(kl > 2 * target, lower, torch.where(kl < target / 2, higher, lr)))
+
+    def _policy_kl(self, mb: TensorDictBase) -> torch.Tensor:
+        """Mean KL(collecting policy || current policy) over ``mb``, Gaussians in closed form."""
+        new = self.actor.get_dist(mb.select("observation")).base_dist
+        mu0, sd0, mu1, sd1 = mb["loc"], mb["scale"], new.loc, new.scale
+        return (torch.log(sd1 / sd0) + (sd0.square() + (mu0 - mu1).square()) / (2 * sd1.square()) - 0.5).sum(-1).mean()
 
     def _step(self, losses: TensorDictBase, phase: str) -> None:
         """One gradient step on the ``loss_*`` entries of ``phase``; skipped (and counted) if the
