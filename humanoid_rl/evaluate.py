@@ -22,15 +22,21 @@ register_resolvers()
 log = logging.getLogger("humanoid_rl.evaluate")
 
 
-def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path) -> dict:
+def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, changes: dict | None = None) -> dict:
+    """The walking test of ``checkpoint`` under its training config, with ``changes`` deep-merged into
+    that config first (for example ``{"terrain": {"size": 60.0}}``: test it on other ground)."""
     from humanoid_rl.evaluation import load_policy, run_walking_test, walking_test_env_changes
     from humanoid_rl.evaluation.figures import plot_walk
 
     env_changes, criteria = walking_test_env_changes(eval_cfg)
     seconds = float(eval_cfg["seconds"])
-    policy = load_policy(checkpoint, num_envs=int(eval_cfg["episodes"]), device=device, env_changes=env_changes)
+    policy = load_policy(
+        checkpoint, num_envs=int(eval_cfg["episodes"]), device=device, env_changes=env_changes, config_changes=changes
+    )
     metrics, trace = run_walking_test(policy.env, policy.actor, seconds=seconds, criteria=criteria, seed=int(eval_cfg["seed"]))
     metrics = {"checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"], **metrics}
+    if changes:
+        metrics["changes"] = changes  # what differed from the training config
     output.mkdir(parents=True, exist_ok=True)
     (output / "metrics.json").write_text(json.dumps(metrics, indent=1))
     np.savez_compressed(output / "trace.npz", **trace)
@@ -45,7 +51,8 @@ def main(cfg: DictConfig) -> None:
     wp.config.log_level = wp.LOG_WARNING
     plain = OmegaConf.to_container(cfg, resolve=True)
     out = Path(plain["eval"]["output"] or HydraConfig.get().runtime.output_dir)
-    m = evaluate(str(plain["checkpoint"]), device=str(plain["device"]), eval_cfg=plain["eval"], output=out)
+    m = evaluate(str(plain["checkpoint"]), device=str(plain["device"]), eval_cfg=plain["eval"], output=out,
+                 changes=plain.get("changes") or None)  # fmt: skip
     f = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
     log.info(
         "walking: %s | fall rate %.2f, survival %.1f s, velocity error %s m/s (stride-averaged %s), heading error %s deg, "

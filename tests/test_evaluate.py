@@ -91,15 +91,30 @@ def test_unknown_eval_key_is_named(tiny_run, tmp_path):
         evaluate(str(tiny_run), device="cpu", eval_cfg={**EVAL, "episdoes": 3}, output=tmp_path)
 
 
+def test_evaluate_applies_config_changes_and_names_a_wrong_key(tiny_run, tmp_path, caplog):
+    """``changes`` rebuild the test env on other conditions: here the flat-trained run on a rough
+    field too small for its walk, which the env warns about; the metrics record the changes."""
+    import logging
+
+    changes = {"terrain": {"kind": "rough", "size": 14.0}}
+    with caplog.at_level(logging.WARNING, logger="humanoid_rl.envs.walk_env"):
+        m = evaluate(str(tiny_run), device="cpu", eval_cfg={**EVAL, "seconds": 2.0}, output=tmp_path, changes=changes)
+    assert any("terrain.size=14 m" in r.message for r in caplog.records)
+    assert json.loads((tmp_path / "metrics.json").read_text())["changes"] == changes == m["changes"]
+    with pytest.raises(ValueError, match=r"sizee"):
+        evaluate(str(tiny_run), device="cpu", eval_cfg=dict(EVAL), output=tmp_path, changes={"terrain": {"sizee": 60.0}})
+
+
 def test_evaluate_cli_takes_the_documented_overrides(tiny_run, tmp_path):
     cmd = [
         sys.executable, "-m", "humanoid_rl.evaluate", f"checkpoint={tiny_run}", "device=cpu", "eval.episodes=2",
-        "eval.seconds=1.0", f"eval.output={tmp_path}",
+        "eval.seconds=1.0", f"eval.output={tmp_path}", "+changes.randomization.push.enabled=false",
     ]  # fmt: skip
     res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-3000:]
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert m["episodes"] == 2 and m["seconds"] == 1.0
+    assert m["changes"] == {"randomization": {"push": {"enabled": False}}}
 
 
 def _gl_available() -> str | None:
