@@ -54,6 +54,7 @@ def measure_train(overrides: list[str], worlds: int, device: str, iterations: in
 
 def profile_update(overrides: list[str], worlds: int, device: str, top: int = 12) -> dict:
     """One PPO update (the trainer's own ``_update``) of one collected batch, profiled after a warm-up one."""
+    from torch.autograd import DeviceType
     from torch.profiler import ProfilerActivity, profile
 
     cfg = compose_config([*overrides, f"device={device}", f"env.num_envs={worlds}", "train.progress=false", "logger.backends=[csv]"])
@@ -75,7 +76,9 @@ def profile_update(overrides: list[str], worlds: int, device: str, top: int = 12
     count = lambda name: sum(e.count for e in events if e.key == name)  # noqa: E731
     # top-level aten calls, counted as bench/env_ops.py counts them: each a dispatch, on a GPU mostly a launch
     top_level = sum(1 for e in prof.events() if e.name.startswith("aten::") and not (e.cpu_parent and e.cpu_parent.name.startswith("aten::")))
-    device_us = sum(e.self_device_time_total for e in events) if cuda else 0.0
+    # the kernels' own time, counted as the profiler's table totals it: an aten op's "self device time" is its
+    # kernels' again, so summing every event's would count each kernel twice
+    device_us = sum(e.self_device_time_total for e in events if e.device_type == DeviceType.CUDA and not e.is_user_annotation)
     sort = "self_cuda_time_total" if cuda else "self_cpu_time_total"
     return {
         "worlds": worlds, "frames": batch.numel(), "wall_s": wall, "device_busy_s": device_us / 1e6, "aten_calls": top_level,
