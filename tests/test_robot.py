@@ -100,6 +100,9 @@ def test_spec_resolves_patterns_per_joint(spec, robot_dict):
         ({"stiffness": {"*_hip_*": 100}}, "no value for joint"),
         ({"damping": {"*": 1, "*_wrist": 2}}, "matches no joint"),
         ({"default_pose": {"left_knee": 3.0}}, "outside its limits"),
+        ({"sole_spheres": {"grid": [3, 2], "radius": 0.01}}, r"test.yaml: sole_spheres must be .*grid: \[nx, ny\], radius"),
+        ({"sole_spheres": {"grid": [0, 2], "radius": 0.01, "below": 0}}, "sole_spheres must be"),
+        ({"sole_spheres": {"grid": [3, 2], "radius": 0.01, "below": -0.01}}, "sole_spheres must be"),
     ],
 )
 def test_spec_errors_name_the_problem(robot_dict, change, message):

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import newton
 import numpy as np
 import pytest
 import torch
+import warp as wp
 
 from humanoid_rl.sim import FrictionRandomization, MassRandomization, RandomizationConfig, SimConfig, TerrainConfig
+from humanoid_rl.sim.simulator import _spheres_for_soles
 from humanoid_rl.sim.terrain import rough_heights
 
 from conftest import NO_RANDOMIZATION, make_sim, zero_gains
@@ -204,6 +208,32 @@ def test_rough_ground_heights_and_contact(spec):
     gap = sole_centre[..., 2] - sim.ground_height(sole_centre[..., :2])
     assert gap[sim.foot_contact].abs().max() < 0.02
     assert sim.ground_height(torch.tensor([[cfg.size / 2 + 10.0, 0.0]])).item() < -cfg.height_range
+
+
+def test_sole_spheres_are_studs_under_the_box_soles(spec):
+    studs = dataclasses.replace(spec, sole_spheres=(3, 2, 0.015, 0.004))
+    box, sim = make_sim(spec, 2), make_sim(studs, 2)
+    # each foot keeps its box and gets 3 x 2 spheres; the feet keep their mass
+    assert sim.solver.mjw_model.ngeom == box.solver.mjw_model.ngeom + 2 * 6
+    assert torch.equal(wp.to_torch(sim.model.body_mass), wp.to_torch(box.model.body_mass))
+    # like the URDF's shapes, the studs don't collide with the robot itself (a stud catching the other foot)
+    m = sim.model
+    body, flags, world = m.shape_body.numpy(), m.shape_flags.numpy(), m.shape_world.numpy()
+    colliders = [i for i in range(m.shape_count) if body[i] >= 0 and world[i] == 0 and flags[i] & newton.ShapeFlags.COLLIDE_SHAPES]
+    left = [i for i in colliders if m.shape_type.numpy()[i] == newton.GeoType.SPHERE and body[i] == sim.foot_ids[0]]
+    assert len(left) == 6
+    assert all(m.shape_collision_filter_contains(a, b) for a in left for b in colliders if a != b)
+    for s in (box, sim):
+        s.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
+        run(s, 2.0)
+        assert s.foot_contact.all() and not s.fallen.any()
+    # the robot stands on the studs: 4 mm higher than on the box soles (MuJoCo's soft contacts sink ~1 mm)
+    lift = sim.root_pos[:, 2] - box.root_pos[:, 2]
+    assert ((lift > 0.003) & (lift < 0.005)).all(), lift
+    bare = newton.ModelBuilder()
+    bare.add_body(label="left_foot")  # a foot without a box
+    with pytest.raises(ValueError, match="sole_spheres needs link 'left_foot' to have exactly one box"):
+        _spheres_for_soles(bare, studs)
 
 
 def test_config_rejects_unknown_keys():

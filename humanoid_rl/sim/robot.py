@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 import fnmatch
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -21,8 +21,9 @@ __all__ = ["RobotSpec", "UrdfJoint", "read_urdf_joints"]
 
 _KEYS = {
     "name", "urdf", "base_link", "feet", "end_effectors", "spawn_height", "action_scale",
-    "armature", "stiffness", "damping", "default_pose",
+    "armature", "stiffness", "damping", "default_pose", "sole_spheres",
 }  # fmt: skip
+_OPTIONAL = {"default_pose", "sole_spheres"}
 
 
 @dataclass(frozen=True)
@@ -76,6 +77,21 @@ def _per_joint(table: Any, joints: list[str], *, field: str, source: str, defaul
     return tuple(values)
 
 
+def _sole_spheres(value: Any, source: str) -> tuple[int, int, float, float] | None:
+    """``sole_spheres: {grid: [nx, ny], radius: r, below: d}`` (or null) as (nx, ny, r, d)."""
+    if value is None:
+        return None
+    expected = "null or {grid: [nx, ny], radius: r, below: d} with whole nx, ny >= 1, r > 0 and d >= 0 (m)"
+    if not isinstance(value, Mapping) or set(value) != {"grid", "radius", "below"}:
+        raise ValueError(f"{source}: sole_spheres must be {expected}; got {value!r}")
+    grid, radius, below = value["grid"], value["radius"], value["below"]
+    ok_grid = isinstance(grid, Sequence) and len(grid) == 2 and all(isinstance(n, int) and n >= 1 for n in grid)
+    ok_sizes = all(isinstance(v, (int, float)) for v in (radius, below)) and radius > 0 and below >= 0
+    if not (ok_grid and ok_sizes):
+        raise ValueError(f"{source}: sole_spheres must be {expected}; got {dict(value)!r}")
+    return int(grid[0]), int(grid[1]), float(radius), float(below)
+
+
 @dataclass(frozen=True)
 class RobotSpec:
     """Everything the simulation needs to know about one robot. Per-joint tuples follow ``joint_names``."""
@@ -95,6 +111,9 @@ class RobotSpec:
     armature: float  # kg m^2 added to every joint
     action_scale: float  # rad per unit action
     spawn_height: float  # m, base height above the ground at the default pose
+    # (nx, ny, radius, below): an nx x ny grid of sphere studs under each foot's box sole, their
+    # lowest points `below` metres under it (the box still collides); None: the box alone
+    sole_spheres: tuple[int, int, float, float] | None = None
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any], *, source: str = "robot config", root: Path = PROJECT_ROOT) -> RobotSpec:
@@ -102,7 +121,7 @@ class RobotSpec:
         unknown = sorted(set(data) - _KEYS)
         if unknown:
             raise ValueError(f"{source}: unknown key(s) {unknown}; known keys: {sorted(_KEYS)}")
-        missing = sorted(k for k in _KEYS - {"default_pose"} if k not in data)
+        missing = sorted(k for k in _KEYS - _OPTIONAL if k not in data)
         if missing:
             raise ValueError(f"{source}: missing key(s) {missing}")
         urdf = Path(data["urdf"])
@@ -138,6 +157,7 @@ class RobotSpec:
             armature=float(data["armature"]),
             action_scale=float(data["action_scale"]),
             spawn_height=float(data["spawn_height"]),
+            sole_spheres=_sole_spheres(data.get("sole_spheres"), source),
         )
         if min(spec.stiffness) < 0 or min(spec.damping) < 0 or spec.armature < 0:
             raise ValueError(f"{source}: stiffness, damping and armature must be >= 0")

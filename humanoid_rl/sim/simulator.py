@@ -164,6 +164,8 @@ class HumanoidSim:
         ]
         names = [name for name, _ in sorted(dof_joints, key=lambda t: t[1])]
         spec = spec.reordered(names)
+        if spec.sole_spheres is not None:
+            _spheres_for_soles(b, spec)
         if b.joint_dof_count != _ROOT_DOFS + spec.num_joints:
             raise ValueError(f"{spec.urdf}: expected a floating base and {spec.num_joints} 1-DOF joints")
         for i in range(spec.num_joints):
@@ -401,3 +403,43 @@ class HumanoidSim:
         self.push(due, dv)
         self._time_since_push.masked_fill_(due, 0.0)
         self._push_phase.masked_fill_(due, 0.0)
+
+
+def _spheres_for_soles(b: newton.ModelBuilder, spec: RobotSpec) -> None:
+    """Studs under each foot's box sole: an nx x ny grid of massless spheres over its bottom face
+    (corners included) whose lowest points lie ``below`` metres under it. The spheres carry the
+    robot; the box still collides where a stud doesn't reach (a toe stubbed on a bump).
+
+    Why: MuJoCo collides a convex geom with a heightfield prism by prism, one contact point per
+    prism, and for a flat box sole on a nearly flat prism that point is ill-defined (any point of
+    the face is as deep as any other), so the sole's support wanders; a sphere's deepest point is
+    always well defined. Measured with the shipped policy in docs/training-notes.md (session 7):
+    without the box (studs alone) half the walking test's episodes fell.
+    """
+    nx, ny, radius, below = spec.sole_spheres
+    labels = [label.split("/")[-1] for label in b.body_label]
+    # the robot's own shapes don't collide (add_urdf's enable_self_collisions=False made the
+    # filter pairs of the URDF's shapes; the studs need theirs too, or a stud hits the other foot)
+    robot_colliders = [i for i, flags in enumerate(b.shape_flags) if flags & newton.ShapeFlags.COLLIDE_SHAPES]
+    cfg = b.default_shape_cfg.copy()
+    cfg.density = 0.0  # the URDF's inertials stay the feet's mass
+    for foot in spec.feet:
+        body = labels.index(foot)
+        boxes = [
+            i for i, (sb, st, sf) in enumerate(zip(b.shape_body, b.shape_type, b.shape_flags, strict=True))
+            if sb == body and st == newton.GeoType.BOX and sf & newton.ShapeFlags.COLLIDE_SHAPES
+        ]  # fmt: skip
+        if len(boxes) != 1:
+            raise ValueError(
+                f"{spec.urdf}: robot.sole_spheres needs link '{foot}' to have exactly one box collision geometry "
+                f"(its sole), found {len(boxes)}"
+            )
+        hx, hy, hz = (float(v) for v in b.shape_scale[boxes[0]])  # half extents
+        xform = b.shape_transform[boxes[0]]  # box frame -> body frame
+        for x in np.linspace(-hx, hx, nx) if nx > 1 else [0.0]:
+            for y in np.linspace(-hy, hy, ny) if ny > 1 else [0.0]:
+                centre = wp.transform_point(xform, wp.vec3(float(x), float(y), radius - hz - below))
+                stud = b.add_shape_sphere(body, xform=wp.transform(centre, wp.quat_identity()), radius=radius, cfg=cfg)
+                for other in robot_colliders:
+                    b.add_shape_collision_filter_pair(other, stud)
+                robot_colliders.append(stud)
