@@ -4,9 +4,9 @@ This is a regression check of the shipped file (it loads policy-only, its normal
 observation layout still match the env, it still walks towards the command), not the walking
 verdict: the full test (32 episodes of 20 s) and its numbers are in docs/training-notes.md. The
 bounds leave room for the policy's measured spread: over seeds 0-3 of this very test on a 2-core
-CPU machine, 1-3 of 16 robots fell within 8 s, velocity error 0.15-0.19 m/s, heading error 8-11
-degrees, 6.6-7.8 m walked. A broken policy (wrong normalization or layout) falls within about a
-second and walks nowhere.
+CPU machine (the policy of session 8, with sole studs), 0-1 of 16 robots fell within 8 s,
+velocity error 0.154-0.160 m/s, heading error 10-11 degrees, 7.8-7.9 m walked. A broken policy
+(wrong normalization or layout) falls within about a second and walks nowhere.
 """
 
 from __future__ import annotations
@@ -24,6 +24,7 @@ def test_the_shipped_policy_is_small_and_policy_only():
     ckpt = load_checkpoint(PRETRAINED)
     assert ckpt["kind"] == "policy" and ckpt["algo"] == "ppo"
     assert ckpt["config"]["env"]["action_offset"] == "reference" and ckpt["config"]["terrain"]["kind"] == "rough"
+    assert ckpt["config"]["robot"]["sole_spheres"] is not None  # trained with the studs, tested with them
 
 
 def test_the_shipped_policy_walks_towards_the_command_in_short_episodes(tmp_path):
@@ -32,7 +33,7 @@ def test_the_shipped_policy_walks_towards_the_command_in_short_episodes(tmp_path
         "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 3.0},
     }  # fmt: skip
     m = evaluate(str(PRETRAINED), device="cpu", eval_cfg=eval_cfg, output=tmp_path)
-    assert m["fall_rate"] <= 5 / 16, m  # rough ground, friction and mass randomization, pushes
-    assert m["velocity_error"] <= 0.25 and m["heading_error_deg"] <= 15.0, m
-    assert m["mean_distance_m"] > 5.0, m  # ~1 m/s for 8 s, falls included
+    assert m["fall_rate"] <= 3 / 16, m  # rough ground, friction and mass randomization, pushes
+    assert m["velocity_error"] <= 0.20 and m["heading_error_deg"] <= 15.0, m
+    assert m["mean_distance_m"] > 6.5, m  # ~1 m/s for 8 s, falls included
     assert (tmp_path / "metrics.json").is_file() and (tmp_path / "heading.png").is_file()

@@ -211,8 +211,9 @@ def test_rough_ground_heights_and_contact(spec):
 
 
 def test_sole_spheres_are_studs_under_the_box_soles(spec):
+    assert spec.sole_spheres == (2, 2, 0.015, 0.004)  # the robot config's default: 2 x 2 corner studs
     studs = dataclasses.replace(spec, sole_spheres=(3, 2, 0.015, 0.004))
-    box, sim = make_sim(spec, 2), make_sim(studs, 2)
+    box, sim = make_sim(dataclasses.replace(spec, sole_spheres=None), 2), make_sim(studs, 2)
     # each foot keeps its box and gets 3 x 2 spheres; the feet keep their mass
     assert sim.solver.mjw_model.ngeom == box.solver.mjw_model.ngeom + 2 * 6
     assert torch.equal(wp.to_torch(sim.model.body_mass), wp.to_torch(box.model.body_mass))

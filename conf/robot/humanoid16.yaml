@@ -10,9 +10,10 @@ end_effectors: [left_hand, right_hand, left_foot, right_foot]
 spawn_height: 0.745    # m: pelvis height at the default pose with the soles on z = 0 (0.739) plus 6 mm
 action_scale: 0.5      # rad: PD target = default_pose + action_scale * action
 armature: 0.01         # kg m^2 per joint (reflected rotor inertia); keeps the stiff PD loops stable
-sole_spheres: null     # or {grid: [nx, ny], radius: r, below: d}: an nx x ny grid of sphere studs under each
-                       #   foot's box sole, their lowest points d m below it (the box still collides). MuJoCo gives a
-                       #   flat box on a heightfield ill-defined contact points; see docs/training-notes.md, session 7
+sole_spheres:          # an nx x ny grid of sphere studs under each foot's box sole, their lowest points `below` m
+  grid: [2, 2]         #   under it (the box still collides; massless). MuJoCo gives a flat box on a heightfield
+  radius: 0.015        #   ill-defined contact points and the robot falls; null: the box alone (checkpoints before
+  below: 0.004         #   session 8). See docs/training-notes.md, sessions 7 and 8
 stiffness:             # N m / rad
   "*_hip_yaw": 80
   "*_hip_roll": 120

@@ -1,5 +1,5 @@
 """Compile Warp's CUDA kernels (sm_90: H100, H200) ahead of time on a CPU machine, into WARP_CACHE_PATH.
-Runs a tiny CPU training + evaluation first so that every module (and generic overload) the
+Runs a tiny CPU training (box soles and sole studs) + evaluation first so that every module (and generic overload) the
 project uses is loaded, then compiles each loaded module for arch 90."""
 import os
 import tempfile
@@ -12,10 +12,12 @@ from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 import warp._src.context as c
 
-with tempfile.TemporaryDirectory() as d:
-    cfg = compose_config(["+experiment=ppo", "device=cpu", "env.num_envs=4", "train.max_iterations=2",
-                          "train.progress=false", "logger.backends=[csv]", "train.evaluate=false"])
-    Trainer(cfg, d).train()
+# box soles, then the sole studs (sphere-heightfield collision kernels of their own)
+for extra in ([], ["robot.sole_spheres={grid:[2,2],radius:0.015,below:0.004}"]):
+    with tempfile.TemporaryDirectory() as d:
+        cfg = compose_config(["+experiment=ppo", "device=cpu", "env.num_envs=4", "train.max_iterations=2",
+                              "train.progress=false", "logger.backends=[csv]", "train.evaluate=false", *extra])
+        Trainer(cfg, d).train()
 from humanoid_rl.evaluate import evaluate
 ev = {"episodes": 2, "seconds": 0.2, "command": [0.8660254, 0.5], "reset_mode": None, "seed": 0, "output": None,
       "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 0.1}}
