@@ -431,7 +431,7 @@ def _spheres_for_soles(b: newton.ModelBuilder, spec: RobotSpec) -> None:
         if len(boxes) != 1:
             raise ValueError(
                 f"{spec.urdf}: robot.sole_spheres needs link '{foot}' to have exactly one box collision geometry "
-                f"(its sole), found {len(boxes)}"
+                f"(its sole), found {len(boxes)}; set sole_spheres: null in the robot config for other feet"
             )
         hx, hy, hz = (float(v) for v in b.shape_scale[boxes[0]])  # half extents
         xform = b.shape_transform[boxes[0]]  # box frame -> body frame
