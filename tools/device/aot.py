@@ -12,8 +12,8 @@ from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 import warp._src.context as c
 
-# box soles, then the sole studs (sphere-heightfield collision kernels of their own)
-for extra in ([], ["robot.sole_spheres={grid:[2,2],radius:0.015,below:0.004}"]):
+# the default sole studs, then box soles, so that either config's modules are compiled
+for extra in ([], ["robot.sole_spheres=null"]):
     with tempfile.TemporaryDirectory() as d:
         cfg = compose_config(["+experiment=ppo", "device=cpu", "env.num_envs=4", "train.max_iterations=2",
                               "train.progress=false", "logger.backends=[csv]", "train.evaluate=false", *extra])

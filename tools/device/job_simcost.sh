@@ -6,6 +6,6 @@ set -u
 W=${*:-4096 8192}
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 STUDS='robot.sole_spheres={grid:[2,2],radius:0.015,below:0.004}'
-python3 bench/sim_throughput.py --device cuda:0 --worlds $W --seconds 3 --capture on --out $OUT/sim_box.json > $OUT/sim_box.log 2>&1; echo "box rc=$?"
+python3 bench/sim_throughput.py --device cuda:0 --worlds $W --seconds 3 --capture on --out $OUT/sim_box.json --overrides robot.sole_spheres=null > $OUT/sim_box.log 2>&1; echo "box rc=$?"
 python3 bench/sim_throughput.py --device cuda:0 --worlds $W --seconds 3 --capture on --out $OUT/sim_studs.json --overrides "$STUDS" > $OUT/sim_studs.log 2>&1; echo "studs rc=$?"
 for f in box studs; do echo "== $f"; grep -v -i deprecat $OUT/sim_$f.log | tail -n 8; done
