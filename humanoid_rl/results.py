@@ -38,7 +38,11 @@ def collect_runs(sweep_dir: str | Path) -> list[dict[str, Any]]:
     from humanoid_rl.evaluation.figures import read_scalars
 
     rows = []
-    for cfg_path in sorted(Path(sweep_dir).glob("*/config.yaml")):
+    def job_order(path: Path) -> tuple:  # Hydra's job numbers in numeric order: 0, 1, 2, ..., 10, 11
+        name = path.parent.name
+        return (0, int(name), "") if name.isdigit() else (1, 0, name)
+
+    for cfg_path in sorted(Path(sweep_dir).glob("*/config.yaml"), key=job_order):
         run = cfg_path.parent
         cfg = yaml.safe_load(cfg_path.read_text())
         row: dict[str, Any] = {
@@ -59,12 +63,12 @@ def collect_runs(sweep_dir: str | Path) -> list[dict[str, Any]]:
 
 
 def _stat(values: list) -> str:
+    """Mean ± std of the values that exist; "(n of m)" where some runs have none (e.g. every episode fell too soon)."""
     vals = [float(v) for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
     if not vals:
         return "n/a"
-    if len(vals) == 1:
-        return f"{vals[0]:.3g}"
-    return f"{np.mean(vals):.3g} ± {np.std(vals):.2g}"
+    text = f"{vals[0]:.3g}" if len(vals) == 1 else f"{np.mean(vals):.3g} ± {np.std(vals):.2g}"
+    return text if len(vals) == len(values) else f"{text} ({len(vals)} of {len(values)})"
 
 
 def _cells(rows: list[dict]) -> list[str]:
@@ -89,8 +93,10 @@ def ablation_table(rows: list[dict]) -> str:
     for r in rows:
         groups[(r["algo"], r["reward"])].append(r)
     names = {"paper": "r (eq. 11)", "alive": "r' (eq. 15)"}
+    order = {"ppo": 0, "vpg": 1, "paper": 0, "alive": 1}  # the paper's order: PPO before VPG, r before r'
     header = ["algorithm", "reward", "seeds", "best mean episode return"] + [label for _, label in COLUMNS]
-    body = [[algo.upper(), names.get(reward, reward), *_cells(g)] for (algo, reward), g in sorted(groups.items())]
+    cells = sorted(groups.items(), key=lambda kv: tuple((order.get(k, 2), k) for k in kv[0]))
+    body = [[algo.upper(), names.get(reward, reward), *_cells(g)] for (algo, reward), g in cells]
     return _table(header, body)
 
 
@@ -118,10 +124,15 @@ def write_results(sweep_dir: str | Path) -> Path:
     if len(weights) > 1:
         parts += ["", "## Line search over w_I", "", line_search_table(rows), "", "![w_I](w_imitation.png)"]
         _plot_line_search(rows, sweep_dir / "w_imitation.png")
+
+    def test(r: dict, key: str) -> str:
+        return "n/a" if r["metrics"] is None else _stat([r["metrics"].get(key)])
+
     parts += ["", "## Runs", "", _table(
-        ["run", "algorithm", "reward", "w_I", "seed", "iterations", "best return", "walking"],
+        ["run", "algorithm", "reward", "w_I", "seed", "iterations", "best return", "walking", "fall rate", "survival [s]"],
         [[r["run"], r["algo"], r["reward"], str(r["w_imitation"]), str(r["seed"]), str(r["iterations"]),
-          _stat([r["return_best"]]), "n/a" if r["metrics"] is None else str(r["metrics"]["walking"])] for r in rows],
+          _stat([r["return_best"]]), "n/a" if r["metrics"] is None else str(r["metrics"]["walking"]),
+          test(r, "fall_rate"), test(r, "mean_survival_s")] for r in rows],
     )]  # fmt: skip
     out = sweep_dir / "results.md"
     out.write_text("\n".join(parts) + "\n")

@@ -11,7 +11,7 @@ import pytest
 from nbclient import NotebookClient
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.results import collect_runs
+from humanoid_rl.results import _stat, collect_runs
 
 TINY = [
     "device=cpu", "env.num_envs=2", "train.steps_per_env=4", "train.progress=false", "terrain=flat",
@@ -42,6 +42,15 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     for cell in ("| PPO | r (eq. 11) | 1 |", "| PPO | r' (eq. 15) | 1 |", "| VPG | r (eq. 11) | 1 |", "| VPG | r' (eq. 15) | 1 |"):
         assert cell in table, cell
     assert "no (0/1)" in table  # two tiny iterations walk nowhere, and the table says so
+
+
+def test_runs_come_in_job_order_and_partial_statistics_say_so(tmp_path):
+    for job in (0, 1, 2, 10, 11):
+        (tmp_path / str(job)).mkdir()
+        (tmp_path / str(job) / "config.yaml").write_text("algo: {name: ppo}\nreward: {kind: paper, w_imitation: 0.7}\nseed: 0\n")
+    assert [r["run"] for r in collect_runs(tmp_path)] == ["0", "1", "2", "10", "11"]  # not 0, 1, 10, 11, 2
+    assert _stat([1.0, None, 3.0]) == "2 ± 1 (2 of 3)"  # a mean over the runs that have a value, and how many
+    assert _stat([2.0, 2.0]) == "2 ± 0" and _stat([None, float("nan")]) == "n/a"
 
 
 def test_line_search_table_and_plot(tmp_path):
