@@ -37,11 +37,11 @@ def collect_runs(sweep_dir: str | Path) -> list[dict[str, Any]]:
     """One row per job directory that has a ``config.yaml``."""
     from humanoid_rl.evaluation.figures import read_scalars
 
-    rows = []
     def job_order(path: Path) -> tuple:  # Hydra's job numbers in numeric order: 0, 1, 2, ..., 10, 11
         name = path.parent.name
-        return (0, int(name), "") if name.isdigit() else (1, 0, name)
+        return (0, int(name)) if name.isdigit() else (1, name)
 
+    rows = []
     for cfg_path in sorted(Path(sweep_dir).glob("*/config.yaml"), key=job_order):
         run = cfg_path.parent
         cfg = yaml.safe_load(cfg_path.read_text())
