@@ -2,7 +2,7 @@
 # The ablation of Table 2: {PPO, VPG} x {r (eq. 11), r' (eq. 15)}, three seeds each. Every job
 # trains, then runs the walking test on its best checkpoint; when the last job returns,
 # results.md in the sweep directory holds the table (mean ± std over seeds).
-#   python -m humanoid_rl.train +experiment=ablation train.max_iterations=1500    # a GPU
+#   python -m humanoid_rl.train +experiment=ablation train.max_iterations=300     # a GPU: 8192 worlds, ~8 min a job on an H100
 #   python -m humanoid_rl.train +experiment=ablation hydra.launcher.n_jobs=4      # 4 jobs at a time
 defaults:
   - override /hydra/launcher: joblib

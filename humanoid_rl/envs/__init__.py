@@ -17,7 +17,7 @@ from .walk_env import CommandConfig, EnvConfig, HumanoidWalkEnv
 
 __all__ = ["CommandConfig", "EnvConfig", "HumanoidWalkEnv", "env_from_config", "make_env", "resolve_num_envs"]
 
-AUTO_NUM_ENVS = {"cuda": 4096, "cpu": 64}  # what ``env.num_envs: auto`` means where it runs
+AUTO_NUM_ENVS = {"cuda": 8192, "cpu": 64}  # what ``env.num_envs: auto`` means where it runs (docs/performance.md)
 
 
 def resolve_num_envs(num_envs: int | str, device: str) -> int:
