@@ -42,6 +42,17 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     for cell in ("| PPO | r (eq. 11) | 1 |", "| PPO | r' (eq. 15) | 1 |", "| VPG | r (eq. 11) | 1 |", "| VPG | r' (eq. 15) | 1 |"):
         assert cell in table, cell
     assert "no (0/1)" in table  # two tiny iterations walk nowhere, and the table says so
+    assert sorted(r["run"] for r in rows) == ["ppo_alive_s0", "ppo_paper_s0", "vpg_alive_s0", "vpg_paper_s0"]
+
+
+def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(tmp_path):
+    # two parts into one sweep directory, as across device sessions: a cell on the command line narrows the sweep
+    run_train("+experiment=ablation", "algo=vpg", "reward=paper", "seed=0", *TINY, f"hydra.sweep.dir={tmp_path}")
+    run_train("+experiment=ablation", "algo=ppo", "reward=alive", "seed=1", *TINY, f"hydra.sweep.dir={tmp_path}")
+    assert sorted(r["run"] for r in collect_runs(tmp_path)) == ["ppo_alive_s1", "vpg_paper_s0"]
+    table = (tmp_path / "results.md").read_text()  # written by the second part, over both
+    assert "| PPO | r' (eq. 15) | 1 |" in table and "| VPG | r (eq. 11) | 1 |" in table
+    assert "| PPO | r (eq. 11)" not in table and "| VPG | r' (eq. 15)" not in table
 
 
 def test_runs_come_in_job_order_and_partial_statistics_say_so(tmp_path):
