@@ -1,0 +1,21 @@
+#!/bin/bash
+# usage: bash .devwheels/job_ablation.sh MINUTES CELL...   (CELL = algo:reward:seed, e.g. ppo:paper:0)
+# The ablation at GPU size, a part at a time (docs/results.md): each cell's job trains into
+# runs/sweeps/abl_gpu/<algo>_<reward>_s<seed> of this checkout for at most MINUTES
+# (train.resume=auto: a carried runs/sweeps/abl_gpu continues its unfinished jobs), then runs its
+# walking test; the sweep's results.md is rewritten over all the jobs there. Back in
+# $OUT/abl_gpu.tar: the sweep directory without iter_*.pt and TensorBoard files (carry it next time).
+# DEVICE (default cuda) and EXTRA (more overrides) are for trying it on a CPU.
+set -u
+MIN=$1; shift
+export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
+S=runs/sweeps/abl_gpu
+for c in "$@"; do
+  IFS=: read -r A R SEED <<< "$c"
+  python3 -m humanoid_rl.train +experiment=ablation device=${DEVICE:-cuda} hydra.sweep.dir=$S train.resume=auto \
+    train.max_iterations=300 train.max_minutes=$MIN train.progress=false algo=$A reward=$R seed=$SEED ${EXTRA:-} \
+    > $OUT/abl_${A}_${R}_s$SEED.log 2>&1
+  echo "$c: rc=$?"; grep -E "stopping at|walking test of" $S/${A}_${R}_s$SEED/train.log | tail -n 2
+done
+tar -cf $OUT/abl_gpu.tar --exclude='iter_*.pt' --exclude='tensorboard' $S
+sed -n '/## Ablation/,/## Runs/p' $S/results.md
