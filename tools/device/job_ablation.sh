@@ -4,7 +4,8 @@
 # runs/sweeps/abl_gpu/<algo>_<reward>_s<seed> of this checkout for at most MINUTES
 # (train.resume=auto: a carried runs/sweeps/abl_gpu continues its unfinished jobs), then runs its
 # walking test; the sweep's results.md is rewritten over all the jobs there. Back in
-# $OUT/abl_gpu.tar: the sweep directory without iter_*.pt and TensorBoard files (carry it next time).
+# $OUT/abl_gpu.tar: the sweep directory without iter_*.pt and TensorBoard files; unpack every call's
+# tar into one runs/sweeps/abl_gpu on the dev machine (tools/device/README.md).
 # DEVICE (default cuda) and EXTRA (more overrides) are for trying it on a CPU.
 set -u
 MIN=$1; shift
