@@ -37,7 +37,7 @@ def collect_runs(sweep_dir: str | Path) -> list[dict[str, Any]]:
     """One row per job directory that has a ``config.yaml``."""
     from humanoid_rl.evaluation.figures import read_scalars
 
-    def job_order(path: Path) -> tuple:  # Hydra's job numbers in numeric order: 0, 1, 2, ..., 10, 11
+    def job_order(path: Path) -> tuple:  # job numbers in numeric order (0, 1, 2, ..., 10, 11), then named jobs (ppo_paper_s0)
         name = path.parent.name
         return (0, int(name)) if name.isdigit() else (1, name)
 
