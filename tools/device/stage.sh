@@ -26,5 +26,5 @@ WARP_CACHE_PATH=$PWD/$D/cache python "$HERE/aot.py"
 mkdir -p $D/cache_gpu/1.19.0
 for d in $D/cache/*/*/; do ls "$d" | grep -q cubin && cp -r "$d" $D/cache_gpu/1.19.0/; done
 tar -C $D/cache_gpu -cJf $D/cache.tar.xz .; rm -rf $D/cache_gpu
-cp "$HERE"/slim.sh "$HERE"/prep.sh "$HERE"/job_chunk.sh "$HERE"/job_select.sh "$HERE"/job_bench.sh "$HERE"/job_simcost.sh $D/
+cp "$HERE"/slim.sh "$HERE"/prep.sh "$HERE"/job_chunk.sh "$HERE"/job_select.sh "$HERE"/job_bench.sh "$HERE"/job_simcost.sh "$HERE"/job_ablation.sh $D/
 du -sh $D/s1 $D/s2 $D/cache.tar.xz
