@@ -2,8 +2,9 @@
 # usage: bash .devwheels/job_ablation.sh MINUTES CELL...   (CELL = algo:reward:seed, e.g. ppo:paper:0)
 # The ablation at GPU size, a part at a time (docs/results.md): each cell's job trains into
 # runs/sweeps/abl_gpu/<algo>_<reward>_s<seed> of this checkout for at most MINUTES
-# (train.resume=auto: a carried runs/sweeps/abl_gpu continues its unfinished jobs), then runs its
-# walking test; the sweep's results.md is rewritten over all the jobs there. Back in
+# (train.resume=auto: a carried runs/sweeps/abl_gpu, or the one a warm machine kept, continues its
+# unfinished jobs), then runs its walking test; the sweep's results.md is rewritten over all the
+# jobs there. Several CELLs train side by side on the card (one process each). Back in
 # $OUT/abl_gpu.tar: the sweep directory without iter_*.pt and TensorBoard files; unpack every call's
 # tar into one runs/sweeps/abl_gpu on the dev machine (tools/device/README.md).
 # DEVICE (default cuda) and EXTRA (more overrides) are for trying it on a CPU.
@@ -15,8 +16,12 @@ for c in "$@"; do
   IFS=: read -r A R SEED <<< "$c"
   python3 -m humanoid_rl.train +experiment=ablation device=${DEVICE:-cuda} hydra.sweep.dir=$S train.resume=auto \
     train.max_iterations=300 train.max_minutes=$MIN train.progress=false algo=$A reward=$R seed=$SEED ${EXTRA:-} \
-    > $OUT/abl_${A}_${R}_s$SEED.log 2>&1
-  echo "$c: rc=$?"; grep -E "stopping at|walking test of" $S/${A}_${R}_s$SEED/train.log | tail -n 2
+    > $OUT/abl_${A}_${R}_s$SEED.log 2>&1 &
+done
+wait
+for c in "$@"; do
+  IFS=: read -r A R SEED <<< "$c"
+  echo "$c:"; grep -E "stopping at|walking test of|Error" $OUT/abl_${A}_${R}_s$SEED.log | tail -n 3
 done
 tar -cf $OUT/abl_gpu.tar --exclude='iter_*.pt' --exclude='tensorboard' $S
 sed -n '/## Ablation/,/## Runs/p' $S/results.md

@@ -4,4 +4,4 @@ set -eu
 mkdir -p /root/warpcache; [ -f .devwheels/cache.tar.xz ] && tar -C /root/warpcache -xJf .devwheels/cache.tar.xz
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
-python3 -c "import warp, newton, torchrl, tensordict, hydra, humanoid_rl; warp.init(); print('ready:', warp.__version__, newton.__version__, torchrl.__version__)"
+python3 -c "import warp, newton, torchrl, tensordict, hydra, hydra_plugins.hydra_joblib_launcher, humanoid_rl; warp.init(); print('ready:', warp.__version__, newton.__version__, torchrl.__version__)"

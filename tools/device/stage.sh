@@ -15,6 +15,7 @@ D=.devwheels; HERE=$(cd "$(dirname "$0")" && pwd)
 bash ../shared/device/stage-wheels.sh
 rm -rf $D/site $D/s1 $D/s2 $D/cache $D/site.tar.xz; mkdir -p $D/site $D/dl
 cp $D/p*/* $D/dl/
+pip download --no-deps -q -d $D/dl hydra-joblib-launcher==1.2.0 joblib==1.6.0   # the sweeps' launcher (pyproject), not in the shared set
 (cd $D/dl && for sum in *.sha256; do [ -e "$sum" ] || continue; w=${sum%.sha256}; cat "$w".piece.* > "$w"; sha256sum -c "$sum"; rm "$w".piece.* "$sum"; done
  for w in *.whl; do unzip -q -o "$w" -d ../site; done)
 rm -rf $D/dl $D/site/warp/bin/warp-clang.so $D/site/sota-implementations   # the CPU compiler is not needed on the GPU
