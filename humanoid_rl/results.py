@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
@@ -135,7 +136,9 @@ def write_results(sweep_dir: str | Path) -> Path:
           test(r, "fall_rate"), test(r, "mean_survival_s")] for r in rows],
     )]  # fmt: skip
     out = sweep_dir / "results.md"
-    out.write_text("\n".join(parts) + "\n")
+    tmp = out.with_name(f"results.md.{os.getpid()}.tmp")  # sweeps run side by side may finish together:
+    tmp.write_text("\n".join(parts) + "\n")             # each replaces the table whole, none sees a torn one
+    os.replace(tmp, out)
     return out
 
 
