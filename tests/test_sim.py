@@ -238,7 +238,7 @@ def test_sole_spheres_are_studs_under_the_box_soles(spec):
 
 
 def test_config_rejects_unknown_keys():
-    from humanoid_rl.sim.config import dataclass_from_dict
+    from humanoid_rl.config import dataclass_from_dict
 
     with pytest.raises(ValueError, match=r"unknown key\(s\) \['substep'\] in config section 'sim'"):
         dataclass_from_dict(SimConfig, {"substep": 4}, where="sim")

@@ -10,3 +10,8 @@ njmax: 256
 nconmax: 128
 contact_force_threshold: 1.0   # N: a body touches the ground above this contact force
 graph_capture: true
+# Which robot shapes collide with the ground: feet (the sole boxes and studs; every other shape
+# passes through, and a fall is one of them reaching the ground under it, computed from geometry),
+# studs (the sole studs alone) or all (every shape; a fall is a contact force above
+# contact_force_threshold, the path before 2026-12-16). See docs/performance.md.
+ground_contact: feet

@@ -17,7 +17,7 @@ from torch import nn
 from torchrl.data import TensorSpec
 from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor, ValueOperator
 
-from humanoid_rl.sim.config import register_dataclass
+from humanoid_rl.config import register_dataclass
 
 __all__ = ["ACTIVATIONS", "NetworkConfig", "StdConfig", "make_actor", "make_critic"]
 

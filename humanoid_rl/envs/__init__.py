@@ -10,8 +10,8 @@ from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.motion import load_clip
 from humanoid_rl.motion.reference import ReferenceMotion
 from humanoid_rl.rewards import RewardConfig, WalkReward
-from humanoid_rl.sim import resolve_device, sim_from_config
-from humanoid_rl.sim.config import dataclass_from_dict
+from humanoid_rl.config import dataclass_from_dict, resolve_device
+from humanoid_rl.sim import sim_from_config
 
 from .walk_env import CommandConfig, EnvConfig, HumanoidWalkEnv
 

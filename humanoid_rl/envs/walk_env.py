@@ -44,7 +44,7 @@ from humanoid_rl.motion.reference import (
     yaw_matrix,
 )
 from humanoid_rl.sim import HumanoidSim
-from humanoid_rl.sim.config import register_dataclass
+from humanoid_rl.config import register_dataclass
 
 log = logging.getLogger(__name__)
 

@@ -20,8 +20,7 @@ from humanoid_rl.agents import build_train_env, load_checkpoint, make_actor
 from humanoid_rl.agents.checkpoint import CheckpointError
 from humanoid_rl.agents.networks import NetworkConfig
 from humanoid_rl.agents.trainer import ObsNormConfig
-from humanoid_rl.sim import resolve_device
-from humanoid_rl.sim.config import dataclass_from_dict
+from humanoid_rl.config import dataclass_from_dict, resolve_device
 
 __all__ = ["LoadedPolicy", "build_env", "load_policy", "set_obs_norm"]
 

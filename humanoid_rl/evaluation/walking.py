@@ -36,7 +36,7 @@ from torchrl.envs import TransformedEnv
 from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 from torchrl.modules import ProbabilisticActor
 
-from humanoid_rl.sim.config import dataclass_from_dict
+from humanoid_rl.config import dataclass_from_dict
 
 __all__ = ["WalkingCriteria", "run_walking_test", "walking_test_env_changes"]
 

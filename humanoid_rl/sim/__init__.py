@@ -8,7 +8,7 @@ from .config import (
     SimConfig,
     TerrainConfig,
 )
-from .build import resolve_device, sim_from_config
+from .build import sim_from_config
 from .robot import RobotSpec
 from .simulator import HumanoidSim
 
@@ -21,6 +21,5 @@ __all__ = [
     "RobotSpec",
     "SimConfig",
     "TerrainConfig",
-    "resolve_device",
     "sim_from_config",
 ]

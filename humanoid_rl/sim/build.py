@@ -5,21 +5,13 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from .config import RandomizationConfig, SimConfig, TerrainConfig, dataclass_from_dict
+from humanoid_rl.config import dataclass_from_dict, resolve_device
+
+from .config import RandomizationConfig, SimConfig, TerrainConfig
 from .robot import RobotSpec
 from .simulator import HumanoidSim
 
-__all__ = ["resolve_device", "sim_from_config"]
-
-
-def resolve_device(device: str) -> str:
-    """``auto`` picks ``cuda:0`` when Warp sees a GPU, else ``cpu``."""
-    if device != "auto":
-        return device
-    import warp as wp
-
-    wp.init()
-    return "cuda:0" if wp.is_cuda_available() else "cpu"
+__all__ = ["sim_from_config"]
 
 
 def sim_from_config(cfg: Mapping[str, Any], *, world_count: int, device: str | None = None) -> HumanoidSim:

@@ -1,15 +1,14 @@
 """Plain, typed settings for the simulation core, built from mappings (Hydra config at the edge).
 
-Every ``from_dict`` rejects unknown keys by name, so a typo in a config or an override fails
-loudly instead of being ignored.
+``humanoid_rl.config.dataclass_from_dict`` builds them and rejects unknown keys by name, so a typo
+in a config or an override fails loudly instead of being ignored.
 """
 
 from __future__ import annotations
 
-import dataclasses
-from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, TypeVar
+
+from humanoid_rl.config import register_dataclass
 
 __all__ = [
     "FrictionRandomization",
@@ -18,33 +17,9 @@ __all__ = [
     "RandomizationConfig",
     "SimConfig",
     "TerrainConfig",
-    "dataclass_from_dict",
 ]
 
-T = TypeVar("T")
-
-
-def dataclass_from_dict(cls: type[T], data: Mapping[str, Any] | None, *, where: str) -> T:
-    """Build dataclass ``cls`` from ``data``; nested dataclass fields are built recursively.
-
-    ``where`` names the config section in error messages (for example ``"sim"``).
-    """
-    data = dict(data or {})
-    fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(data) - set(fields))
-    if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in config section '{where}'; known keys: {sorted(fields)}")
-    kwargs = {}
-    for name, value in data.items():
-        ftype = fields[name].type
-        sub = _DATACLASSES.get(ftype if isinstance(ftype, str) else getattr(ftype, "__name__", ""))
-        if sub is not None and isinstance(value, Mapping):
-            value = dataclass_from_dict(sub, value, where=f"{where}.{name}")
-        elif isinstance(value, list):
-            value = tuple(value)
-        kwargs[name] = value
-    return cls(**kwargs)
-
+GROUND_CONTACT = ("all", "feet", "studs")  # sim.ground_contact: which robot shapes touch the ground
 
 @dataclass(frozen=True)
 class SimConfig:
@@ -63,12 +38,22 @@ class SimConfig:
     nconmax: int = 128  # contact candidates per world (lying on rough ground: ~90)
     contact_force_threshold: float = 1.0  # N: a body touches the ground above this normal force
     graph_capture: bool = True
+    # Which robot shapes collide with the ground. "all": every shape, and fallen (paper eq. 15) is a
+    # body other than a foot pushing on the ground with more than contact_force_threshold. "feet":
+    # only the feet's shapes (sole box and studs) collide; "studs": only the sole studs. With either
+    # of these, fallen is geometric: a non-colliding shape's lowest point at or below the ground
+    # under it. A config without this key (checkpoints before 2026-12-16) gets "all".
+    ground_contact: str = "all"
 
     def __post_init__(self) -> None:
         if self.policy_hz <= 0 or self.substeps < 1:
             raise ValueError(f"sim.policy_hz must be > 0 and sim.substeps >= 1, got {self.policy_hz}, {self.substeps}")
         if self.solver != "mujoco":
             raise ValueError(f"sim.solver: only 'mujoco' (SolverMuJoCo) is supported, got {self.solver!r}")
+        if self.ground_contact not in GROUND_CONTACT:
+            raise ValueError(f"sim.ground_contact must be one of {list(GROUND_CONTACT)}, got {self.ground_contact!r}")
+        if self.njmax < 1 or self.nconmax < 1:
+            raise ValueError(f"sim.njmax and sim.nconmax must be >= 1, got {self.njmax}, {self.nconmax}")
 
     @property
     def physics_dt(self) -> float:
@@ -84,7 +69,9 @@ class TerrainConfig:
     """Ground: ``flat`` plane or ``rough`` heightfield (paper §4.1.2: heights within +-0.05 m).
 
     Rough ground is random heights on a coarse grid of ``bump_size`` metres, bilinearly
-    interpolated onto a heightfield of ``resolution`` metres, so slopes stay walkable.
+    interpolated onto a heightfield of ``resolution`` metres, so slopes stay walkable. MuJoCo
+    collides with the heightfield's triangles; with ``resolution == bump_size`` the triangles span
+    the random heights themselves, the cheapest field that shows them.
     """
 
     kind: str = "rough"
@@ -115,6 +102,7 @@ def _check_range(value: tuple[float, float], name: str, *, minimum: float) -> No
         raise ValueError(f"{name} must be [low, high] with {minimum} <= low <= high, got {list(value)}")
 
 
+@register_dataclass
 @dataclass(frozen=True)
 class FrictionRandomization:
     """Per-world friction of the robot's shapes, drawn once at start-up (paper: U(0.25, 1.75))."""
@@ -126,6 +114,7 @@ class FrictionRandomization:
         _check_range(self.range, "randomization.friction.range", minimum=0.0)
 
 
+@register_dataclass
 @dataclass(frozen=True)
 class MassRandomization:
     """Per-world mass (and inertia) scale of the named links, drawn once at start-up (paper: 5%)."""
@@ -138,6 +127,7 @@ class MassRandomization:
         _check_range(self.range, "randomization.mass.range", minimum=1e-3)
 
 
+@register_dataclass
 @dataclass(frozen=True)
 class PushRandomization:
     """Periodic pushes: every ``interval_s`` each world's base gets a horizontal velocity change of
@@ -158,19 +148,10 @@ class PushRandomization:
             )
 
 
+@register_dataclass
 @dataclass(frozen=True)
 class RandomizationConfig:
     friction: FrictionRandomization = field(default_factory=FrictionRandomization)
     mass: MassRandomization = field(default_factory=MassRandomization)
     push: PushRandomization = field(default_factory=PushRandomization)
 
-
-_DATACLASSES = {
-    c.__name__: c for c in (FrictionRandomization, MassRandomization, PushRandomization, RandomizationConfig)
-}
-
-
-def register_dataclass(cls: type) -> type:
-    """Let :func:`dataclass_from_dict` build ``cls`` when it appears as a nested field type."""
-    _DATACLASSES[cls.__name__] = cls
-    return cls

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import contextlib
 import fnmatch
+import functools
+from dataclasses import dataclass
 
 import numpy as np
 import torch
@@ -43,6 +45,12 @@ class HumanoidSim:
     physics step. Flags after each step: ``body_contact`` (N, B), ``foot_contact`` (N, F),
     ``fallen`` (N,) (a body other than a foot touches the ground, paper eq. 15) and ``invalid`` (N,)
     (non-finite state or a solver buffer overflow: reset that world).
+
+    ``sim.ground_contact`` chooses which robot shapes collide with the ground. With ``all``,
+    ``fallen`` comes from the contact forces. With ``feet`` or ``studs`` the other shapes pass
+    through the ground (MuJoCo then collides a handful of small shapes with the heightfield instead
+    of every link), and ``fallen`` is geometric: one of them reaches down to the ground under it
+    (:meth:`shape_clearance`), computed on the device after each step, with no host sync.
     """
 
     def __init__(
@@ -166,6 +174,7 @@ class HumanoidSim:
         spec = spec.reordered(names)
         if spec.sole_spheres is not None:
             _spheres_for_soles(b, spec)
+        self._fall_shapes = _limit_ground_contact(b, spec, self.cfg.ground_contact)
         if b.joint_dof_count != _ROOT_DOFS + spec.num_joints:
             raise ValueError(f"{spec.urdf}: expected a floating base and {spec.num_joints} 1-DOF joints")
         for i in range(spec.num_joints):
@@ -265,6 +274,7 @@ class HumanoidSim:
         self._foot_index = torch.tensor(self.foot_ids, device=self.device)
         self._non_foot = torch.ones(b, dtype=torch.bool, device=self.device)
         self._non_foot[list(self.foot_ids)] = False
+        self._fall_geometry = _FallGeometry.of(self._fall_shapes, device=self.device)
 
     # ------------------------------------------------------------------ stepping
     def _simulate(self) -> None:
@@ -318,9 +328,34 @@ class HumanoidSim:
         force = self._contact_force.norm(dim=-1).amax(dim=-1)  # (N, B) [N]
         torch.gt(force, self.cfg.contact_force_threshold, out=self.body_contact)
         self.foot_contact.copy_(self.body_contact[:, self._foot_index])
-        torch.any(self.body_contact & self._non_foot, dim=-1, out=self.fallen)
+        if self.cfg.ground_contact == "all":
+            torch.any(self.body_contact & self._non_foot, dim=-1, out=self.fallen)
+        else:
+            torch.any(self.shape_clearance() <= 0.0, dim=-1, out=self.fallen)
         finite = torch.isfinite(self._q).all(-1) & torch.isfinite(self._qd).all(-1)
         self.invalid.copy_(~finite | ((self._overflow & ~_ITERATION_LIMITS) != 0))
+
+    def shape_clearance(self) -> torch.Tensor:
+        """(N, S) height [m] of the lowest point of each shape that may not touch the ground (every
+        collision shape off the feet) above the ground under that point; <= 0: it reaches the ground.
+
+        A shape's lowest point is its support point along -z: for a box of half extents h in a frame
+        R it lies at R (-h * sign(R^T z)), for a sphere one radius down, for a cylinder at the rim of
+        its lower end. The ground height is taken under that point (:class:`GroundHeight`).
+        """
+        g = self._fall_geometry
+        body_rot = _quat_to_matrix(self.body_quat[:, g.body])  # (N, S, 3, 3)
+        centre = self.body_pos[:, g.body] + (body_rot @ g.pos[..., None]).squeeze(-1)  # (N, S, 3)
+        rot = body_rot @ g.rot  # shape frame -> world
+        down = -rot[..., 2, :]  # (N, S, 3): world -z in the shape's frame
+        radial = down * g.radial_mask  # the cylinder's radial direction (its local x, y)
+        support = (
+            g.half_extents * torch.sign(down)
+            + g.sphere_radius[..., None] * down
+            + g.disc_radius[..., None] * radial / radial.norm(dim=-1, keepdim=True).clamp_min(1e-6)
+        )  # (N, S, 3) in the shape's frame
+        lowest = centre + (rot @ support[..., None]).squeeze(-1)
+        return lowest[..., 2] - self.ground_height(lowest[..., :2])
 
     def set_joint_targets(self, targets: torch.Tensor) -> None:
         """PD position targets (N, J) [rad], held until the next call."""
@@ -442,3 +477,98 @@ def _spheres_for_soles(b: newton.ModelBuilder, spec: RobotSpec) -> None:
                 for other in robot_colliders:
                     b.add_shape_collision_filter_pair(other, stud)
                 robot_colliders.append(stud)
+
+
+@dataclass(frozen=True)
+class _FallShape:
+    """A robot collision shape that may not touch the ground, in its body's frame."""
+
+    body: int  # body index within a world
+    pos: tuple[float, float, float]  # shape origin in the body frame [m]
+    quat: tuple[float, float, float, float]  # shape rotation in the body frame (x, y, z, w)
+    half_extents: tuple[float, float, float]  # box half extents; a cylinder's or capsule's (0, 0, half height)
+    sphere_radius: float  # sphere or capsule radius
+    disc_radius: float  # cylinder radius
+
+
+def _fall_shape(body: int, xform, geo_type: int, scale) -> _FallShape:
+    sx, sy, sz = (float(v) for v in scale)
+    pos = tuple(float(v) for v in wp.transform_get_translation(xform))
+    quat = tuple(float(v) for v in wp.transform_get_rotation(xform))
+    if geo_type == newton.GeoType.BOX:
+        return _FallShape(body, pos, quat, (sx, sy, sz), 0.0, 0.0)
+    if geo_type == newton.GeoType.SPHERE:
+        return _FallShape(body, pos, quat, (0.0, 0.0, 0.0), sx, 0.0)
+    if geo_type == newton.GeoType.CAPSULE:  # scale: radius, half height (along local z)
+        return _FallShape(body, pos, quat, (0.0, 0.0, sy), sx, 0.0)
+    if geo_type == newton.GeoType.CYLINDER:
+        return _FallShape(body, pos, quat, (0.0, 0.0, sy), 0.0, sx)
+    raise ValueError(
+        f"robot shape of type {newton.GeoType(geo_type).name} on body {body}: the geometric fall check handles "
+        "box, sphere, capsule and cylinder collision geometry; use sim.ground_contact=all for other shapes"
+    )
+
+
+def _limit_ground_contact(b: newton.ModelBuilder, spec: RobotSpec, mode: str) -> list[_FallShape]:
+    """Apply ``sim.ground_contact`` to the robot's builder; return the shapes whose reaching the
+    ground is a fall (every collision shape not on a foot).
+
+    With ``feet`` the shapes off the feet get collision group 0 (Newton: collides with nothing), with
+    ``studs`` the sole boxes too. They stay in the MuJoCo model (with contype = conaffinity = 0), so
+    renders still draw them; only the broadphase forgets them.
+    """
+    labels = [label.split("/")[-1] for label in b.body_label]
+    feet = {labels.index(f) for f in spec.feet}
+    colliders = [i for i, flags in enumerate(b.shape_flags) if flags & newton.ShapeFlags.COLLIDE_SHAPES]
+    off_feet = [i for i in colliders if b.shape_body[i] not in feet]
+    fall = [_fall_shape(b.shape_body[i], b.shape_transform[i], b.shape_type[i], b.shape_scale[i]) for i in off_feet]
+    if mode == "all":
+        return fall
+    silent = off_feet
+    if mode == "studs":
+        if spec.sole_spheres is None:
+            raise ValueError(f"sim.ground_contact=studs needs robot.sole_spheres (robot '{spec.name}' has none)")
+        silent = off_feet + [i for i in colliders if b.shape_body[i] in feet and b.shape_type[i] == newton.GeoType.BOX]
+    for i in silent:
+        b.shape_collision_group[i] = 0
+    return fall
+
+
+@dataclass(frozen=True)
+class _FallGeometry:
+    """:class:`_FallShape` s as tensors, for :meth:`HumanoidSim.shape_clearance`."""
+
+    body: torch.Tensor  # (S,) long
+    pos: torch.Tensor  # (S, 3)
+    rot: torch.Tensor  # (S, 3, 3) shape frame -> body frame
+    half_extents: torch.Tensor  # (S, 3)
+    sphere_radius: torch.Tensor  # (S,)
+    disc_radius: torch.Tensor  # (S,)
+    radial_mask: torch.Tensor  # (S, 3): 1, 1, 0 (a cylinder's rim lies in its local x, y)
+
+    @classmethod
+    def of(cls, shapes: list[_FallShape], *, device: torch.device) -> _FallGeometry:
+        f = functools.partial(torch.tensor, dtype=torch.float32, device=device)
+        quat = f([s.quat for s in shapes]).reshape(-1, 4)
+        return cls(
+            body=torch.tensor([s.body for s in shapes], dtype=torch.long, device=device),
+            pos=f([s.pos for s in shapes]).reshape(-1, 3),
+            rot=_quat_to_matrix(quat),
+            half_extents=f([s.half_extents for s in shapes]).reshape(-1, 3),
+            sphere_radius=f([s.sphere_radius for s in shapes]),
+            disc_radius=f([s.disc_radius for s in shapes]),
+            radial_mask=f([1.0, 1.0, 0.0]),
+        )
+
+
+def _quat_to_matrix(q: torch.Tensor) -> torch.Tensor:
+    """(..., 4) unit quaternions (x, y, z, w) -> (..., 3, 3) rotation matrices."""
+    x, y, z, w = q.unbind(-1)
+    return torch.stack(
+        [
+            1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+            2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+            2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y),
+        ],
+        dim=-1,
+    ).reshape(*q.shape[:-1], 3, 3)  # fmt: skip

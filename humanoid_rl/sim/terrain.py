@@ -48,12 +48,14 @@ def add_terrain(builder: newton.ModelBuilder, cfg: TerrainConfig) -> list[int]:
 
 
 class GroundHeight:
-    """Ground height [m] under world-frame x, y points, on the same grid MuJoCo collides with.
+    """Ground height [m] under world-frame x, y points, on the triangles MuJoCo collides with.
 
     Heightfield element ``[row, col]`` sits at ``x = -size/2 + col * resolution`` and
-    ``y = -size/2 + row * resolution``; between elements the height is bilinear (MuJoCo's
-    triangles differ from that by well under a millimetre on this smooth ground). Off the
-    heightfield, the catch plane's height.
+    ``y = -size/2 + row * resolution``. MuJoCo splits each cell into two triangles along the
+    diagonal from its (row, col) corner to its (row + 1, col + 1) corner (``mjc_ConvexHField``;
+    MuJoCo-Warp's ``ccd_hfield_kernel``), and the height here is that plane's, so it is exact at any
+    resolution: on a field sampled at its bump grid a bilinear lookup would be up to
+    ``height_range`` off at a cell's centre. Off the heightfield, the catch plane's height.
     """
 
     def __init__(self, cfg: TerrainConfig, device: torch.device) -> None:
@@ -79,5 +81,8 @@ class GroundHeight:
         w = u - i0
         c = self._corners[(i0[..., 1] * (n - 1) + i0[..., 0]).long()]  # (..., 4): [r0 c0, r0 c1, r1 c0, r1 c1]
         wx, wy = w[..., 0], w[..., 1]
-        z = torch.lerp(torch.lerp(c[..., 0], c[..., 1], wx), torch.lerp(c[..., 2], c[..., 3], wx), wy)
+        h00, h10, h01, h11 = c.unbind(-1)  # h10: one cell along x (column), h01: along y (row)
+        below = h00 + wx * (h10 - h00) + wy * (h11 - h10)  # wx >= wy: triangle (0,0) (1,0) (1,1)
+        above = h00 + wy * (h01 - h00) + wx * (h11 - h01)  # wy > wx: triangle (0,0) (0,1) (1,1)
+        z = torch.where(wx >= wy, below, above)
         return torch.where(inside, z, torch.full_like(z, self.outside))
