@@ -1,0 +1,50 @@
+#!/bin/bash
+# usage: bash tools/device/job_rough.sh [SECONDS]   (after slim.sh 2 + prep.sh; about 7 minutes on an H100)
+# The rough-ground levers of sim.ground_contact, terrain.resolution and sim.substeps, each in a process
+# of its own (GPU memory per row is then comparable), one after another on the same card:
+#   the simulation core (bench/sim_throughput.py, captured) for the old default (every shape on a
+#   0.1 m heightfield) and the new one at 4,096 / 8,192 / 16,384 worlds, each lever alone at 8,192;
+#   then training throughput (bench/train_throughput.py) at 8,192 worlds, old and new.
+# Results: $OUT/rough_sim.jsonl (one JSON object a variant), $OUT/rough_train_*.json and the logs.
+set -u
+S=${1:-3}
+export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
+OLD="sim.ground_contact=all terrain.resolution=0.1"
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee $OUT/card.txt
+sim() {  # NAME WORLDS... -- OVERRIDES...
+  local name=$1; shift; local w=(); while [ "$1" != "--" ]; do w+=("$1"); shift; done; shift
+  timeout 150 python3 bench/sim_throughput.py --device cuda:0 --worlds "${w[@]}" --seconds "$S" --capture on \
+    --out /root/sim_$name.json --overrides "$@" > /root/sim_$name.log 2>&1
+  echo "$name rc=$?"
+  python3 -c "import json,sys; d=json.load(open('/root/sim_$name.json')); d['name']='$name'; print(json.dumps(d))" >> $OUT/rough_sim.jsonl 2>/dev/null \
+    || tail -n 5 /root/sim_$name.log
+}
+sim old 4096 8192 16384 -- $OLD
+sim new 4096 8192 16384 --
+sim all_r04 8192 -- sim.ground_contact=all terrain.resolution=0.4
+sim feet_r01 8192 -- sim.ground_contact=feet terrain.resolution=0.1
+sim studs_r04 8192 -- sim.ground_contact=studs
+sim feet_sub3 8192 -- sim.substeps=3
+sim feet_sub2 8192 -- sim.substeps=2
+sim feet_ncon48 8192 -- sim.nconmax=48 sim.njmax=128
+for name in old new new_mb2; do
+  case $name in old) ov="+experiment=ppo $OLD";; new) ov="+experiment=ppo";; new_mb2) ov="+experiment=ppo algo.minibatches=2";; esac
+  timeout 150 python3 bench/train_throughput.py --device cuda:0 --worlds 8192 --out $OUT/rough_train_$name.json \
+    --overrides $ov > /root/train_$name.log 2>&1; echo "train $name rc=$?"
+done
+cat /root/sim_*.log /root/train_*.log | grep -v -i deprecat > $OUT/rough_logs.txt
+python3 - <<'PY'
+import json, os
+print(f"{'variant':>12} {'worlds':>7} {'env-steps/s':>12} {'GPU MB':>8} {'syncs':>5}")
+for line in open(os.environ["OUT"] + "/rough_sim.jsonl"):
+    d = json.loads(line)
+    for r in d["rows"]:
+        print(f"{d['name']:>12} {r['worlds']:7d} {r['env_steps_per_s']:12,.0f} {r.get('gpu_mem_mb', 0):8.0f} {r.get('torch_host_syncs_in_5_steps')}")
+for name in ("old", "new", "new_mb2"):
+    try:
+        d = json.load(open(f"{os.environ['OUT']}/rough_train_{name}.json"))
+    except OSError:
+        continue
+    for r in d.get("rows", []):
+        print(f"train {name:>8} {r['worlds']:6d} samples/s {r['samples_per_s']:10,.0f} collect {r['collect_s']:.3f} s update {r['update_s']:.3f} s core {r.get('sim_env_steps_per_s', 0):10,.0f}")
+PY
