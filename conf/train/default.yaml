@@ -16,6 +16,7 @@ init_policy: null        # a new run's actor and observation normalization start
 critic_warmup: 0         # iterations at a run's start in which only the critic learns (for init_policy's fresh critic)
 evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
 walk_test_every: 0       # during training, the walking test (eval.*) of the current actor every N iterations
+stop_after_walking: null  # stop N iterations after the walking test first passed (0: at that pass); null: don't
                          #   (logged under walk/; a pass saves checkpoints/walking.pt; the first one is the time to walk); 0: never
 compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
 cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)

@@ -83,6 +83,7 @@ class TrainConfig:
     critic_warmup: int = 0  # iterations at a run's start in which only the critic learns (init_policy's fresh critic)
     evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
     walk_test_every: int = 0  # iterations between walking tests (eval.*) of the current actor during training; 0: none
+    stop_after_walking: int | None = None  # stop this many iterations after the walking test first passed; None: don't
     compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
     cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
     compile_update: bool = False  # the update's losses and KL through torch.compile (forward and backward fused)
@@ -105,6 +106,11 @@ class TrainConfig:
             raise ValueError(f"train.critic_warmup must be >= 0, got {self.critic_warmup}")
         if self.walk_test_every < 0:
             raise ValueError(f"train.walk_test_every must be >= 0, got {self.walk_test_every}")
+        if self.stop_after_walking is not None and (self.stop_after_walking < 0 or self.walk_test_every == 0):
+            raise ValueError(
+                f"train.stop_after_walking must be null or >= 0 with train.walk_test_every > 0, got "
+                f"{self.stop_after_walking} (walk_test_every={self.walk_test_every})"
+            )
 
 
 @dataclass(frozen=True)
@@ -515,6 +521,10 @@ class Trainer:
                 m["episode/length_s"], m["episode/falls_per_min"], m["reward/mean"], m.get("loss/actor", math.nan), m["loss/critic"],
                 f"{m['perf/env_steps_per_s']:,.0f}", m["perf/collect_s"], m["perf/update_s"],
             )  # fmt: skip
+        after = self.tcfg.stop_after_walking
+        if after is not None and self.first_walking is not None and self.iteration >= self.first_walking["iteration"] + after:
+            log.info("stopping at iteration %d: train.stop_after_walking=%d after the first pass", self.iteration, after)
+            return True
         if es.patience > 0 and self.since_improved >= es.patience:
             log.info("early stop at iteration %d: the smoothed mean reward has not improved for %d iterations", self.iteration, es.patience)
             return True

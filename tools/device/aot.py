@@ -1,5 +1,5 @@
 """Compile Warp's CUDA kernels (sm_90: H100, H200) ahead of time on a CPU machine, into WARP_CACHE_PATH.
-Runs a tiny CPU training (box soles and sole studs) + evaluation first so that every module (and generic overload) the
+Runs a tiny CPU training of each config variant + an evaluation first so that every module (and generic overload) the
 project uses is loaded, then compiles each loaded module for arch 90."""
 import os
 import tempfile
@@ -12,8 +12,9 @@ from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 import warp._src.context as c
 
-# the default sole studs, then box soles, so that either config's modules are compiled
-for extra in ([], ["robot.sole_spheres=null"]):
+# the defaults (feet-only ground contact, sole studs), the studs alone, box soles, and the contact path of
+# checkpoints before 2026-12-16 (every shape on a 0.1 m heightfield), so that each config's modules are compiled
+for extra in ([], ["sim.ground_contact=studs"], ["robot.sole_spheres=null"], ["sim.ground_contact=all", "terrain.resolution=0.1"]):
     with tempfile.TemporaryDirectory() as d:
         cfg = compose_config(["+experiment=ppo", "device=cpu", "env.num_envs=4", "train.max_iterations=2",
                               "train.progress=false", "logger.backends=[csv]", "train.evaluate=false", *extra])
