@@ -113,6 +113,9 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
         "format": "humanoid_rl.policy/1",
         "checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"],
         "robot": robot.name, "urdf": str(robot.urdf), "joint_names": list(sim.joint_names),
+        "link_names": list(sim.body_names), "base_link": robot.base_link, "feet": list(robot.feet),
+        "joint_effort": list(robot.joint_effort), "armature": robot.armature,
+        "sole_spheres": None if robot.sole_spheres is None else list(robot.sole_spheres),
         "stiffness": list(robot.stiffness), "damping": list(robot.damping),
         "default_joint_pos": list(robot.default_joint_pos), "action_scale": robot.action_scale,
         "action_offset": base.cfg.action_offset,
@@ -123,6 +126,11 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
         "observation_frames": "heading frame of the base (x along its facing direction, z up); see humanoid_rl/envs/walk_env.py",
         "target_frames": list(base.cfg.target_frames), "clip": policy.config["clip"]["path"],
         "obs_loc": loc.tolist(), "obs_scale": scale.tolist(),
+        "reference": base.ref.frames(),  # the clip's rows (joint_names order), so a controller needs no clip file
+        "physics": {
+            "substeps": sim.cfg.substeps, "iterations": sim.cfg.iterations, "ls_iterations": sim.cfg.ls_iterations,
+            "friction": sim.terrain_cfg.friction, "terrain": dict(policy.config.get("terrain") or {}),
+        },
         "outputs": {"action": "[-1, 1] per joint", "joint_targets": targets},
     }  # fmt: skip
 

@@ -195,6 +195,15 @@ class ReferenceMotion:
         self._table, self._successor, self._stride_row = t(table), t(successor), t(stride_row)
         self._link_count = n_links
 
+    def frames(self) -> dict[str, object]:
+        """The clip's rows as plain lists, for a controller outside torch (``policy.json``'s
+        ``reference``): what :meth:`evaluate` interpolates between, with the timing and the stride."""
+        table = self._table.cpu().numpy()
+        out: dict[str, object] = {"dt": self.dt, "period": self.period, "loop": self.loop, "stride": self.stride.tolist()}
+        for name in ("joint_pos", "joint_vel", "root_pos", "root_quat", "root_lin_vel", "root_ang_vel"):
+            out[name] = table[:, self._cols[name]].tolist()
+        return out
+
     def phase(self, t: torch.Tensor) -> torch.Tensor:
         """(N,) seconds -> (N,) phase in [0, 1) of the cycle."""
         return torch.remainder(t / self.period, 1.0) if self.loop else torch.clamp(t / self.period, 0.0, 1.0)

@@ -1,0 +1,315 @@
+"""``python -m humanoid_rl.sim2sim EXPORT_DIR``: the exported policy walking in plain MuJoCo.
+
+    python -m humanoid_rl.sim2sim exported/ [--terrain flat|rough] [--seconds 20] [--command 0.866 0.5]
+        [--pushes] [--episodes 16] [--video walk_mujoco.mp4] [--effort-limits] [--seed 0] [--out metrics.json]
+
+A second simulator for the policy, built apart from the training one: MuJoCo's own compiler reads
+the robot's URDF (``mujoco.MjSpec``), this module adds the free base, the sole studs, the joint
+armature, one position actuator per joint with the PD gains of ``policy.json``, and a flat floor or a
+fresh random heightfield of the training terrain's statistics; plain ``mujoco`` (C, CPU) steps it at
+the training's physics rate, and :class:`humanoid_rl.deploy.WalkController`, which knows only
+``policy.onnx`` and ``policy.json``, drives it at 60 Hz. Every robot shape collides with the
+ground here, as a real robot's would; a fall is any link but a foot pressing on the ground with
+more than 1 N (paper eq. 15). The report is the walking test's (``humanoid_rl.evaluate``) metrics
+and criteria (``conf/eval/default.yaml``).
+
+This path imports nothing from ``humanoid_rl.sim``, ``humanoid_rl.envs`` or ``humanoid_rl.agents``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import yaml
+
+from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.deploy.controller import RobotState, WalkController
+
+__all__ = ["MujocoWalk", "build_model", "main", "run_episodes"]
+
+ROBOT_GROUP, GROUND_GROUP = 1, 0  # geom groups: rays for the ground height see group 0 only
+FALL_FORCE = 1.0  # N, as training's sim.contact_force_threshold
+
+
+def _urdf_path(meta: dict) -> Path:
+    path = Path(meta["urdf"])
+    if path.is_file():
+        return path
+    local = PROJECT_ROOT / "assets" / path.name  # an export made on another machine
+    if local.is_file():
+        return local
+    raise ValueError(f"policy.json: urdf '{meta['urdf']}' not found (nor {local})")
+
+
+def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limits: bool = False) -> mujoco.MjModel:
+    """The robot of ``policy.json`` on a floor (``flat``) or a heightfield (``rough``), compiled by MuJoCo."""
+    spec = mujoco.MjSpec.from_file(str(_urdf_path(meta)))
+    spec.compiler.fusestatic = False  # keep torso and hands as bodies: the observation has their poses
+    phys = meta["physics"]
+    spec.option.timestep = 1.0 / (meta["policy_hz"] * phys["substeps"])
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST  # as training's SolverMuJoCo
+    spec.option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
+    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    spec.option.iterations, spec.option.ls_iterations = phys["iterations"], phys["ls_iterations"]
+    base = spec.body(meta["base_link"])
+    base.add_freejoint()
+    mu = float(phys["friction"])
+    for body in spec.bodies:
+        for geom in body.geoms:
+            geom.group, geom.priority = ROBOT_GROUP, 1  # a contact takes the robot's friction
+            geom.friction = [mu, 0.005, 0.0001]
+            geom.contype, geom.conaffinity = 0, 1  # the ground, not the robot itself
+    if meta.get("sole_spheres"):
+        nx, ny, radius, below = meta["sole_spheres"]
+        for foot in meta["feet"]:
+            body = spec.body(foot)
+            boxes = [g for g in body.geoms if g.type == mujoco.mjtGeom.mjGEOM_BOX]
+            if len(boxes) != 1:
+                raise ValueError(f"sole_spheres: link '{foot}' has {len(boxes)} box geoms, expected one sole")
+            box = boxes[0]
+            rot = np.zeros(9)
+            mujoco.mju_quat2Mat(rot, np.asarray(box.quat, float))
+            hx, hy, hz = box.size
+            for x in np.linspace(-hx, hx, nx) if nx > 1 else [0.0]:
+                for y in np.linspace(-hy, hy, ny) if ny > 1 else [0.0]:
+                    centre = np.asarray(box.pos) + rot.reshape(3, 3) @ np.array([x, y, radius - hz - below])
+                    body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0], pos=centre, mass=0.0,
+                                  group=ROBOT_GROUP, priority=1, friction=[mu, 0.005, 0.0001], contype=0, conaffinity=1)  # fmt: skip
+    for name, kp, kd, effort in zip(meta["joint_names"], meta["stiffness"], meta["damping"], meta["joint_effort"], strict=True):
+        spec.joint(name).armature = float(meta["armature"])
+        act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
+        act.gaintype, act.biastype = mujoco.mjtGain.mjGAIN_FIXED, mujoco.mjtBias.mjBIAS_AFFINE
+        act.gainprm[0] = kp
+        act.biasprm[:3] = [0.0, -kp, -kd]  # position servo: kp (target - q) - kd qd, damping implicit
+        if effort_limits:
+            act.forcelimited, act.forcerange = True, [-effort, effort]
+    world = spec.worldbody
+    if terrain == "flat":
+        world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], friction=[mu, 0.005, 0.0001], group=GROUND_GROUP,
+                       contype=1, conaffinity=0)  # fmt: skip
+    elif terrain == "rough":
+        t = phys["terrain"]
+        size, h, bump = float(t.get("size", 60.0)), float(t.get("height_range", 0.05)), float(t.get("bump_size", 0.4))
+        n = int(round(size / bump)) + 1
+        heights = np.random.default_rng(1000 + seed).uniform(-h, h, size=(n, n))  # a field training never saw
+        spec.add_hfield(name="rough", size=[size / 2, size / 2, 2 * h, 0.1], nrow=n, ncol=n,
+                        userdata=((heights + h) / (2 * h)).ravel().tolist())  # fmt: skip
+        world.add_geom(type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname="rough", pos=[0, 0, -h], friction=[mu, 0.005, 0.0001],
+                       group=GROUND_GROUP, contype=1, conaffinity=0)  # fmt: skip
+        world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], pos=[0, 0, -h - 1e-3], group=GROUND_GROUP,
+                       friction=[mu, 0.005, 0.0001], contype=1, conaffinity=0)  # the catch plane beyond its edge  # fmt: skip
+    else:
+        raise ValueError(f"--terrain must be flat or rough, got {terrain!r}")
+    return spec.compile()
+
+
+@dataclass
+class EpisodeResult:
+    fell: bool
+    survival_s: float
+    velocity_error: list[float]  # per policy step after settling
+    heading_error: list[float]  # rad
+    distance: float
+
+
+class MujocoWalk:
+    """One robot in MuJoCo driven by a :class:`WalkController`."""
+
+    def __init__(self, export_dir: str | Path, *, terrain: str = "flat", seed: int = 0, effort_limits: bool = False) -> None:
+        self.ctrl = WalkController(export_dir)
+        self.meta = self.ctrl.meta
+        self.model = build_model(self.meta, terrain=terrain, seed=seed, effort_limits=effort_limits)
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        name = lambda kind, i: mujoco.mj_id2name(m, kind, i)  # noqa: E731
+        self.body_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in self.ctrl.link_names])
+        joints = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in self.ctrl.joint_names]
+        self.qpos_adr, self.dof_adr = m.jnt_qposadr[joints], m.jnt_dofadr[joints]
+        self.act_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in self.ctrl.joint_names])
+        feet = {mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, f) for f in self.meta["feet"]}
+        self.ground_geoms = {g for g in range(m.ngeom) if m.geom_bodyid[g] == 0}
+        self.non_foot_geoms = {g for g in range(m.ngeom) if m.geom_bodyid[g] != 0 and m.geom_bodyid[g] not in feet}
+        self.base_body = self.body_ids[self.ctrl.base_index]
+        self.substeps = int(self.meta["physics"]["substeps"])
+        self.names = name
+        self._vel = np.zeros(6)
+
+    # ------------------------------------------------------------------ state
+    def ground_height(self, xy: np.ndarray) -> float:
+        groups = np.zeros(6, np.uint8)
+        groups[GROUND_GROUP] = 1
+        dist = mujoco.mj_ray(self.model, self.data, np.array([xy[0], xy[1], 5.0]), np.array([0.0, 0.0, -1.0]), groups, 1, -1,
+                             np.zeros(1, np.int32))  # fmt: skip
+        return 0.0 if dist < 0 else 5.0 - dist
+
+    def state(self) -> RobotState:
+        d, ids = self.data, self.body_ids
+        lin, ang = np.zeros((len(ids), 3)), np.zeros((len(ids), 3))
+        for k, b in enumerate(ids):  # velocity of each link's centre of mass, world frame (as Newton's body_qd)
+            mujoco.mj_objectVelocity(self.model, d, mujoco.mjtObj.mjOBJ_BODY, int(b), self._vel, 0)
+            ang[k], lin[k] = self._vel[:3], self._vel[3:]
+        quat = d.xquat[ids][:, [1, 2, 3, 0]]  # MuJoCo w, x, y, z -> x, y, z, w
+        return RobotState(
+            joint_pos=d.qpos[self.qpos_adr].copy(), joint_vel=d.qvel[self.dof_adr].copy(), link_pos=d.xpos[ids].copy(),
+            link_quat=quat, link_lin_vel=lin, link_ang_vel=ang, ground_height=self.ground_height(d.xpos[self.base_body]),
+        )  # fmt: skip
+
+    def fallen(self) -> bool:
+        d, force = self.data, np.zeros(6)
+        for i in range(d.ncon):
+            c = d.contact[i]
+            pair = {int(c.geom1), int(c.geom2)}
+            if pair & self.ground_geoms and pair & self.non_foot_geoms:
+                mujoco.mj_contactForce(self.model, d, i, force)
+                if force[0] > FALL_FORCE:
+                    return True
+        return False
+
+    # ------------------------------------------------------------------ episodes
+    def reset(self, *, command: tuple[float, float], phase: float, xy: tuple[float, float] = (0.0, 0.0)) -> None:
+        """The robot on the clip's pose at ``phase`` (reference-state initialisation, as in training)."""
+        m, d, ref = self.model, self.data, self.ctrl.reference
+        mujoco.mj_resetData(m, d)
+        t0 = phase * ref.period
+        now = ref.evaluate(t0)
+        ground = max(self.ground_height(np.array(xy) + np.array([dx, dy])) for dx in (-0.2, 0.0, 0.2) for dy in (-0.2, 0.0, 0.2))
+        d.qpos[:3] = [xy[0], xy[1], now["root_pos"][2] + ground]
+        d.qpos[3:7] = np.asarray(now["root_quat"])[[3, 0, 1, 2]]
+        d.qpos[self.qpos_adr] = now["joint_pos"]
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, d.qpos[3:7])
+        d.qvel[:3] = now["root_lin_vel"]  # world frame
+        d.qvel[3:6] = rot.reshape(3, 3).T @ now["root_ang_vel"]  # a free joint's angular velocity is in its body frame
+        d.qvel[self.dof_adr] = now["joint_vel"]
+        d.ctrl[self.act_ids] = now["joint_pos"]
+        mujoco.mj_forward(m, d)
+        self.ctrl.reset(d.xpos[self.base_body], command=command, ref_time=t0)
+
+    def step(self) -> None:
+        """One policy step: the controller's targets held for ``substeps`` physics steps."""
+        self.data.ctrl[self.act_ids] = self.ctrl.step(self.state())
+        mujoco.mj_step(self.model, self.data, nstep=self.substeps)
+
+
+def run_episodes(walk: MujocoWalk, *, episodes: int, seconds: float, command: tuple[float, float], pushes: bool,
+                 settle_s: float, seed: int = 0, frames: list | None = None, renderer=None) -> list[EpisodeResult]:  # fmt: skip
+    """``episodes`` episodes of ``seconds`` each; a robot that falls ends its episode."""
+    rng = np.random.default_rng(seed)
+    steps, dt = int(round(seconds * walk.ctrl.policy_hz)), walk.ctrl.dt
+    cmd_heading = math.atan2(command[1], command[0])
+    push_every = int(round(5.0 * walk.ctrl.policy_hz))
+    results = []
+    for ep in range(episodes):
+        walk.reset(command=command, phase=float(rng.uniform()))
+        start = walk.data.xpos[walk.base_body][:2].copy()
+        push_phase = int(rng.integers(push_every))
+        vel_err, head_err, survival, fell = [], [], seconds, False
+        for k in range(steps):
+            if pushes and (k + push_phase) % push_every == push_every - 1:
+                angle, speed = rng.uniform(0, 2 * math.pi), rng.uniform(0, 0.5)
+                walk.data.qvel[:2] += speed * np.array([math.cos(angle), math.sin(angle)])
+            walk.step()
+            if renderer is not None and frames is not None and ep == 0:
+                renderer(walk, frames)
+            if walk.fallen():
+                fell, survival = True, (k + 1) * dt
+                break
+            if (k + 1) * dt >= settle_s:
+                mujoco.mj_objectVelocity(walk.model, walk.data, mujoco.mjtObj.mjOBJ_BODY, int(walk.base_body), walk._vel, 0)
+                vel_err.append(float(np.linalg.norm(np.asarray(command) - walk._vel[3:5])))
+                q = walk.data.xquat[walk.base_body]
+                yaw = math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
+                head_err.append(abs((yaw - cmd_heading + math.pi) % (2 * math.pi) - math.pi))
+        distance = float(np.linalg.norm(walk.data.xpos[walk.base_body][:2] - start))
+        results.append(EpisodeResult(fell, survival, vel_err, head_err, distance))
+    return results
+
+
+def summarize(results: list[EpisodeResult], criteria: dict, *, seconds: float) -> dict:
+    """The walking test's metrics and verdict over the episodes (samples pooled over episodes)."""
+    vel = [v for r in results for v in r.velocity_error]
+    head = [h for r in results for h in r.heading_error]
+    fall_rate = float(np.mean([r.fell for r in results]))
+    out = {
+        "episodes": len(results), "fall_rate": fall_rate,
+        "mean_survival_s": float(np.mean([r.survival_s for r in results])),
+        "velocity_error": float(np.mean(vel)) if vel else None,
+        "heading_error_deg": float(np.degrees(np.mean(head))) if head else None,
+        "distance_m": float(np.mean([r.distance for r in results])),
+        "speed_m_s": float(np.mean([r.distance / r.survival_s for r in results])),
+    }  # fmt: skip
+    out["walking"] = bool(
+        fall_rate <= criteria["max_fall_rate"]
+        and out["velocity_error"] is not None and out["velocity_error"] <= criteria["max_velocity_error"]
+        and out["heading_error_deg"] is not None and out["heading_error_deg"] <= criteria["max_heading_error_deg"]
+    )  # fmt: skip
+    return out
+
+
+def _follow_camera(width: int, height: int):
+    renderer_box = {}
+
+    def draw(walk: MujocoWalk, frames: list) -> None:
+        if "r" not in renderer_box:
+            renderer_box["r"] = mujoco.Renderer(walk.model, height=height, width=width)
+            cam = mujoco.MjvCamera()
+            cam.distance, cam.azimuth, cam.elevation = 3.0, 135.0, -18.0
+            renderer_box["cam"] = cam
+        r, cam = renderer_box["r"], renderer_box["cam"]
+        cam.lookat[:] = walk.data.xpos[walk.base_body] * [1, 1, 0.8]
+        r.update_scene(walk.data, camera=cam)
+        frames.append(r.render().copy())
+
+    return draw
+
+
+def main(argv: list[str] | None = None) -> dict:
+    p = argparse.ArgumentParser(prog="python -m humanoid_rl.sim2sim", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("export_dir", help="a folder with policy.onnx and policy.json (python -m humanoid_rl.evaluation.export)")
+    p.add_argument("--terrain", choices=["flat", "rough"], default="flat")
+    p.add_argument("--seconds", type=float, default=20.0)
+    p.add_argument("--command", type=float, nargs=2, default=[0.8660254, 0.5], metavar=("VX", "VY"))
+    p.add_argument("--pushes", action="store_true", help="a push of up to 0.5 m/s every 5 s, as in training")
+    p.add_argument("--episodes", type=int, default=16)
+    p.add_argument("--effort-limits", action="store_true", help="clip each actuator to its URDF effort (training does not)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--video", help="write the first episode as an mp4 here")
+    p.add_argument("--out", help="write the metrics as JSON here")
+    args = p.parse_args(argv)
+    criteria = yaml.safe_load((PROJECT_ROOT / "conf" / "eval" / "default.yaml").read_text())["criteria"]
+    walk = MujocoWalk(args.export_dir, terrain=args.terrain, seed=args.seed, effort_limits=args.effort_limits)
+    frames: list = []
+    fps_every = max(1, int(round(walk.ctrl.policy_hz / 30)))
+    draw = None
+    if args.video:
+        cam = _follow_camera(640, 480)
+        counter = {"k": 0}
+
+        def draw(w, f):  # every other policy step: 30 fps
+            counter["k"] += 1
+            if counter["k"] % fps_every == 0:
+                cam(w, f)
+
+    results = run_episodes(walk, episodes=args.episodes, seconds=args.seconds, command=tuple(args.command), pushes=args.pushes,
+                           settle_s=criteria["settle_s"], seed=args.seed, frames=frames, renderer=draw)  # fmt: skip
+    metrics = summarize(results, criteria, seconds=args.seconds)
+    metrics.update({"terrain": args.terrain, "command": list(args.command), "pushes": args.pushes, "seconds": args.seconds,
+                    "effort_limits": args.effort_limits, "simulator": f"mujoco {mujoco.__version__}"})  # fmt: skip
+    print(json.dumps(metrics, indent=1))
+    if args.out:
+        Path(args.out).write_text(json.dumps(metrics, indent=1))
+    if args.video and frames:
+        import imageio.v2 as imageio
+
+        imageio.mimsave(args.video, frames, fps=int(round(walk.ctrl.policy_hz / fps_every)), codec="libx264")
+    return metrics
+
+
+if __name__ == "__main__":
+    main()
