@@ -1,0 +1,97 @@
+"""The deploy path: the standalone controller against the training env, and the shipped policy
+walking in plain MuJoCo (``python -m humanoid_rl.sim2sim``)."""
+
+from __future__ import annotations
+
+import ast
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+from torchrl.envs.utils import ExplorationType, set_exploration_type
+
+from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.deploy import RobotState, WalkController
+from humanoid_rl.evaluation.export import export_policy
+from humanoid_rl.evaluation.policy import load_policy
+
+SHIPPED = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
+PAPER_COMMAND = (0.8660254, 0.5)
+
+
+@pytest.fixture(scope="module")
+def shipped_export(tmp_path_factory):
+    out = tmp_path_factory.mktemp("exported")
+    export_policy(SHIPPED, out)
+    return out
+
+
+def _state(sim) -> RobotState:
+    f = lambda t: t[0].detach().cpu().numpy().astype(float)  # noqa: E731
+    return RobotState(
+        joint_pos=f(sim.joint_pos), joint_vel=f(sim.joint_vel), link_pos=f(sim.body_pos), link_quat=f(sim.body_quat),
+        link_lin_vel=f(sim.body_lin_vel), link_ang_vel=f(sim.body_ang_vel),
+        ground_height=float(sim.ground_height(sim.root_pos[:, :2])[0]),
+    )  # fmt: skip
+
+
+def test_the_controller_sees_and_acts_as_the_training_env(shipped_export):
+    """Over a walk of our env with the shipped policy: the controller builds the env's observation
+    from the robot's state, and its ONNX policy gives the env actor's actions for it."""
+    changes = {"command": {"fixed": list(PAPER_COMMAND), "resample_s": 0.0}, "autoreset": False}
+    policy = load_policy(SHIPPED, num_envs=1, device="cpu", env_changes=changes)
+    env, base = policy.env, policy.env.base_env
+    ctrl = WalkController(shipped_export)
+    td = env.reset()
+    ctrl.reset(base.sim.root_pos[0].numpy(), command=PAPER_COMMAND, ref_time=float(base.ref_t0[0]))
+    worst_obs, worst_action = 0.0, 0.0
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        for _ in range(90):  # 1.5 s: a stride and more
+            raw = base._observe(info=False)["observation"][0].numpy()  # before the normalization
+            obs = ctrl.observation(_state(base.sim))
+            worst_obs = max(worst_obs, float(np.abs(obs - raw).max()))
+            td = policy.actor(td)
+            action, _ = ctrl.act(raw)
+            worst_action = max(worst_action, float(np.abs(action - td["action"][0].clamp(-1, 1).numpy()).max()))
+            ctrl.step(_state(base.sim))  # advances its clock as the env's step does
+            td = env.step(td)["next"]
+    assert worst_obs < 1e-4, worst_obs
+    assert worst_action < 1e-5, worst_action
+    assert not td["info", "fallen"].any()
+
+
+def test_the_shipped_policy_walks_in_mujoco_on_flat_ground(shipped_export, tmp_path):
+    from humanoid_rl.sim2sim import main
+
+    out = tmp_path / "metrics.json"
+    metrics = main([str(shipped_export), "--terrain", "flat", "--seconds", "10", "--episodes", "1", "--out", str(out)])
+    assert json.loads(out.read_text()) == metrics
+    assert metrics["fall_rate"] == 0.0 and metrics["mean_survival_s"] == 10.0
+    assert metrics["velocity_error"] < 0.15, metrics
+    assert metrics["distance_m"] > 7.0  # about 1 m/s for 10 s
+
+
+def test_the_deploy_path_imports_nothing_of_the_training_sim():
+    code = (
+        "import sys, humanoid_rl.sim2sim, humanoid_rl.deploy; "
+        "print([m for m in sys.modules if m.split('.')[:2] in (['humanoid_rl', 'sim'], ['humanoid_rl', 'envs'], "
+        "['humanoid_rl', 'agents']) or m.split('.')[0] in ('newton', 'warp', 'torchrl')])"
+    )
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=PROJECT_ROOT).stdout
+    assert loaded.strip() == "[]", loaded
+    # the controller itself needs numpy and onnxruntime only (and the standard library)
+    tree = ast.parse((PROJECT_ROOT / "humanoid_rl" / "deploy" / "controller.py").read_text())
+    names = {a.name.split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+    names |= {n.module.split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.level == 0}
+    assert names <= {"numpy", "onnxruntime", "json", "math", "dataclasses", "pathlib", "__future__"}, names
+
+
+def test_the_controller_names_a_bad_export(tmp_path):
+    (tmp_path / "policy.json").write_text(json.dumps({"format": "something/else"}))
+    with pytest.raises(ValueError, match=r"policy.json: format is 'something/else', expected 'humanoid_rl.policy/1'"):
+        WalkController(tmp_path)
+    with pytest.raises(ValueError, match="cannot read the policy's metadata"):
+        WalkController(tmp_path / "missing")
