@@ -26,8 +26,8 @@ sim feet_r01 8192 -- sim.ground_contact=feet terrain.resolution=0.1
 sim studs_r04 8192 -- sim.ground_contact=studs
 sim feet_sub3 8192 -- sim.substeps=3
 
-sim feet_ncon48 8192 -- sim.nconmax=48 sim.njmax=128
-for name in old new new_mb2; do
+
+for name in old new; do
   case $name in old) ov="+experiment=ppo $OLD";; new) ov="+experiment=ppo";; new_mb2) ov="+experiment=ppo algo.minibatches=2";; esac
   timeout 150 python3 bench/train_throughput.py --device cuda:0 --worlds 8192 --out $OUT/rough_train_$name.json \
     --overrides $ov > /root/train_$name.log 2>&1; echo "train $name rc=$?"
