@@ -7,8 +7,10 @@ offset + action_scale x action, clamped to the joint limits (what the PD control
 offset is the clip's pose now, read from the observation's ``ref_joint_pos`` (``action_offset:
 reference``, the default), or the default pose (``default``).
 ``policy.json`` (also stored in the ONNX file's metadata under ``humanoid_rl``) holds the joint
-order, PD gains, default pose, action offset and scale, joint limits, policy rate, the observation
-layout (name -> [start, stop) in the vector, with its frames) and the normalization.
+and link order, PD gains, default pose, action offset and scale, joint limits and efforts,
+armature, sole studs, policy rate, the physics settings, the observation layout (name -> [start,
+stop) in the vector, with its frames), the normalization, and the clip's rows (``reference``), so
+that ``humanoid_rl/deploy/controller.py`` can drive a robot from this folder alone.
 
     python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --out exported/
     python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --policy-checkpoint pretrained/ppo_walk.pt
