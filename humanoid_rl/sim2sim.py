@@ -257,7 +257,12 @@ def _follow_camera(width: int, height: int):
 
     def draw(walk: MujocoWalk, frames: list) -> None:
         if "r" not in renderer_box:
-            renderer_box["r"] = mujoco.Renderer(walk.model, height=height, width=width)
+            m = walk.model
+            for g in range(m.ngeom):  # the colours and light of humanoid_rl.play's videos
+                m.geom_rgba[g] = (0.85, 0.55, 0.25, 1.0) if m.geom_bodyid[g] != 0 else (0.45, 0.5, 0.55, 1.0)
+            m.vis.headlight.ambient[:] = (0.45, 0.45, 0.45)
+            m.vis.headlight.diffuse[:] = (0.6, 0.6, 0.6)
+            renderer_box["r"] = mujoco.Renderer(m, height=height, width=width)
             cam = mujoco.MjvCamera()
             cam.distance, cam.azimuth, cam.elevation = 3.0, 135.0, -18.0
             renderer_box["cam"] = cam
