@@ -10,8 +10,10 @@ njmax: 256
 nconmax: 128
 contact_force_threshold: 1.0   # N: a body touches the ground above this contact force
 graph_capture: true
-# Which robot shapes collide with the ground: feet (the sole boxes and studs; every other shape
-# passes through, and a fall is one of them reaching the ground under it, computed from geometry),
-# studs (the sole studs alone) or all (every shape; a fall is a contact force above
-# contact_force_threshold, the path before 2026-12-16). See docs/performance.md.
-ground_contact: feet
+# Which robot shapes collide with the ground: all (every shape; a fall is a contact force above
+# contact_force_threshold on a body other than a foot), feet (the sole boxes and studs alone; every
+# other shape passes through, and a fall is one of them reaching the ground under it, computed from
+# geometry) or studs (the sole studs alone). feet with terrain.resolution=0.4 is the cheaper rough
+# ground measured in docs/performance.md ("Rough ground at lower cost"); it becomes the default
+# once a from-scratch run on it is shown to walk on a GPU.
+ground_contact: all

@@ -12,9 +12,10 @@ from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 import warp._src.context as c
 
-# the defaults (feet-only ground contact, sole studs), the studs alone, box soles, and the contact path of
-# checkpoints before 2026-12-16 (every shape on a 0.1 m heightfield), so that each config's modules are compiled
-for extra in ([], ["sim.ground_contact=studs"], ["robot.sole_spheres=null"], ["sim.ground_contact=all", "terrain.resolution=0.1"]):
+# the defaults (every shape collides, sole studs), box soles, and the cheaper rough ground (feet or studs
+# alone on the heightfield at its bump grid), so that each config's modules are compiled
+for extra in ([], ["robot.sole_spheres=null"], ["sim.ground_contact=feet", "terrain.resolution=0.4"],
+              ["sim.ground_contact=studs", "terrain.resolution=0.4"]):
     with tempfile.TemporaryDirectory() as d:
         cfg = compose_config(["+experiment=ppo", "device=cpu", "env.num_envs=4", "train.max_iterations=2",
                               "train.progress=false", "logger.backends=[csv]", "train.evaluate=false", *extra])

@@ -2,14 +2,15 @@
 # usage: bash tools/device/job_rough.sh [SECONDS]   (after slim.sh 2 + prep.sh; about 7 minutes on an H100)
 # The rough-ground levers of sim.ground_contact, terrain.resolution and sim.substeps, each in a process
 # of its own (GPU memory per row is then comparable), one after another on the same card:
-#   the simulation core (bench/sim_throughput.py, captured) for the old default (every shape on a
-#   0.1 m heightfield) and the new one at 4,096 / 8,192 / 16,384 worlds, each lever alone at 8,192;
+#   the simulation core (bench/sim_throughput.py, captured) for the default (every shape on a
+#   0.1 m heightfield) and the candidate (feet only, 0.4 m) at 4,096 / 8,192 / 16,384 worlds, each lever alone at 8,192;
 #   then training throughput (bench/train_throughput.py) at 8,192 worlds, old and new.
 # Results: $OUT/rough_sim.jsonl (one JSON object a variant), $OUT/rough_train_*.json and the logs.
 set -u
 S=${1:-3}
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
-OLD="sim.ground_contact=all terrain.resolution=0.1"
+OLD="sim.ground_contact=all terrain.resolution=0.1"   # the default config
+NEW="sim.ground_contact=feet terrain.resolution=0.4"  # the candidate
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee $OUT/card.txt
 sim() {  # NAME WORLDS... -- OVERRIDES...
   local name=$1; shift; local w=(); while [ "$1" != "--" ]; do w+=("$1"); shift; done; shift
@@ -20,15 +21,15 @@ sim() {  # NAME WORLDS... -- OVERRIDES...
     || tail -n 5 /root/sim_$name.log
 }
 sim old 4096 8192 16384 -- $OLD
-sim new 4096 8192 16384 --
+sim new 4096 8192 16384 -- $NEW
 sim all_r04 8192 -- sim.ground_contact=all terrain.resolution=0.4
 sim feet_r01 8192 -- sim.ground_contact=feet terrain.resolution=0.1
-sim studs_r04 8192 -- sim.ground_contact=studs
-sim feet_sub3 8192 -- sim.substeps=3
+sim studs_r04 8192 -- sim.ground_contact=studs terrain.resolution=0.4
+sim feet_sub3 8192 -- $NEW sim.substeps=3
 
 
 for name in old new; do
-  case $name in old) ov="+experiment=ppo $OLD";; new) ov="+experiment=ppo";; new_mb2) ov="+experiment=ppo algo.minibatches=2";; esac
+  case $name in old) ov="+experiment=ppo $OLD";; new) ov="+experiment=ppo $NEW";; new_mb2) ov="+experiment=ppo algo.minibatches=2";; esac
   timeout 150 python3 bench/train_throughput.py --device cuda:0 --worlds 8192 --out $OUT/rough_train_$name.json \
     --overrides $ov > /root/train_$name.log 2>&1; echo "train $name rc=$?"
 done
