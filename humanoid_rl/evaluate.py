@@ -2,7 +2,8 @@
 (with trace.npz, world 0's time series, and its figures joints.png and heading.png).
 
 Overrides: ``checkpoint``, ``device``, ``eval.episodes``, ``eval.seconds``, ``eval.output``,
-``eval.command=[vx,vy]``, ``eval.reset_mode``, ``eval.criteria.*`` (``conf/eval/default.yaml``).
+``eval.command=[vx,vy]``, ``eval.reset_mode``, ``eval.criteria.*`` (``conf/eval/default.yaml``);
+``eval.course=default`` runs the steering test's course of commands (``conf/course/``) instead.
 """
 
 from __future__ import annotations
@@ -28,19 +29,29 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, chan
     from humanoid_rl.evaluation import load_policy, run_walking_test, walking_test_env_changes
     from humanoid_rl.evaluation.figures import plot_walk
 
+    from humanoid_rl.evaluation.course import load_course, run_course
+
     env_changes, criteria = walking_test_env_changes(eval_cfg)
-    seconds = float(eval_cfg["seconds"])
+    course = load_course(eval_cfg["course"]) if eval_cfg.get("course") else None
+    seconds = course.seconds if course is not None else float(eval_cfg["seconds"])
+    env_changes["episode_s"] = seconds + 1.0
     policy = load_policy(
         checkpoint, num_envs=int(eval_cfg["episodes"]), device=device, env_changes=env_changes, config_changes=changes
     )
-    metrics, trace = run_walking_test(policy.env, policy.actor, seconds=seconds, criteria=criteria, seed=int(eval_cfg["seed"]))
+    seed = int(eval_cfg["seed"])
+    if course is not None:
+        speed_range = tuple(policy.env.base_env.cfg.command.speed_range)
+        metrics, trace = run_course(policy.env, policy.actor, course, speed_range=speed_range, criteria=criteria, seed=seed), None
+    else:
+        metrics, trace = run_walking_test(policy.env, policy.actor, seconds=seconds, criteria=criteria, seed=seed)
     metrics = {"checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"], **metrics}
     if changes:
         metrics["changes"] = changes  # what differed from the training config
     output.mkdir(parents=True, exist_ok=True)
     (output / "metrics.json").write_text(json.dumps(metrics, indent=1))
-    np.savez_compressed(output / "trace.npz", **trace)
-    plot_walk(trace, output, joint_names=list(policy.env.base_env.sim.joint_names))  # joints.png, heading.png
+    if trace is not None:
+        np.savez_compressed(output / "trace.npz", **trace)
+        plot_walk(trace, output, joint_names=list(policy.env.base_env.sim.joint_names))  # joints.png, heading.png
     return metrics
 
 
@@ -54,6 +65,18 @@ def main(cfg: DictConfig) -> None:
     m = evaluate(str(plain["checkpoint"]), device=str(plain["device"]), eval_cfg=plain["eval"], output=out,
                  changes=plain.get("changes") or None)  # fmt: skip
     f = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
+    if "course" in m:
+        log.info(
+            "course %s followed: %s | fall rate %.2f, survival %.1f s, velocity error %s m/s, heading error %s deg "
+            "(after %.1f s of each segment), mean settle time after a turn %s s -> %s",
+            m["course"], m["walking"], m["fall_rate"], m["mean_survival_s"], f(m["velocity_error"], ".3f"),
+            f(m["heading_error_deg"], ".1f"), m["settle_s"], f(m["mean_turn_settle_s"], ".2f"), out / "metrics.json",
+        )  # fmt: skip
+        for seg in m["segments"]:
+            log.info("  segment %d: %.2f m/s, turn %+.0f deg | velocity error %s m/s, heading error %s deg, settled after %.2f s "
+                     "(%.0f%% never)", seg["index"], seg["speed"], seg["turn_deg"], f(seg["velocity_error"], ".3f"),
+                     f(seg["heading_error_deg"], ".1f"), seg["settle_s_mean"], 100 * seg["unsettled"])  # fmt: skip
+        return
     log.info(
         "walking: %s | fall rate %.2f, survival %.1f s, velocity error %s m/s (stride-averaged %s), heading error %s deg, "
         "joint RMSE %s rad, end-effector error %s m, cost of transport %s -> %s",

@@ -6,6 +6,7 @@ seconds: 20.0
 command: [0.8660254, 0.5]   # m/s, world frame: the paper's c = [sqrt(3)/2, 1/2], 30 degrees left
 reset_mode: null         # null: as in training; reference | zero (the paper's start)
 seed: 0
+course: null             # a course of commands (conf/course/<name>.yaml, or a path): the steering test instead
 output: null             # folder for metrics.json and trace.npz; null: the Hydra run directory
 criteria:                # walking = all three hold
   max_fall_rate: 0.05

@@ -178,6 +178,19 @@ class HumanoidWalkEnv(EnvBase):
             r = lambda lo_hi: lo_hi[0] + (lo_hi[1] - lo_hi[0]) * torch.rand(n, generator=self.generator, device=self.device)  # noqa: E731
             speed, angle = r(c.speed_range), r(c.direction_range)
             new = torch.stack([speed * torch.cos(angle), speed * torch.sin(angle)], -1)
+        self._lay_command(mask, new, now_root)
+
+    def set_command(self, command: torch.Tensor, mask: torch.Tensor | None = None) -> None:
+        """Give the worlds in ``mask`` (all by default) the planar command ``command`` (N, 2) [m/s,
+        world frame] from now on; their reference path is re-laid from where it is, along it (as when
+        training re-draws a command). Evaluation drives courses of commands through this."""
+        n = self.sim.world_count
+        mask = torch.ones(n, dtype=torch.bool, device=self.device) if mask is None else mask.to(self.device)
+        now = self.ref.evaluate(self.ref_t0 + self.t)
+        self._lay_command(mask, command.to(self.device, torch.float32).expand(n, 2), now.root_pos)
+
+    def _lay_command(self, mask: torch.Tensor, new: torch.Tensor, now_root: torch.Tensor) -> None:
+        n = self.sim.world_count
         # re-lay the reference path from where it is now, along the new direction
         m = mask.view(n, 1)
         self.anchor_xy = torch.where(m, self._ref_root_xy(now_root), self.anchor_xy)

@@ -51,7 +51,7 @@ class WalkingCriteria:
     settle_s: float = 3.0  # tracking errors count after this long
 
 
-EVAL_KEYS = ("episodes", "seconds", "command", "reset_mode", "seed", "output", "criteria")
+EVAL_KEYS = ("episodes", "seconds", "command", "reset_mode", "seed", "output", "criteria", "course")
 
 
 def walking_test_env_changes(eval_cfg: dict[str, Any]) -> tuple[dict[str, Any], WalkingCriteria]:
