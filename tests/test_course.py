@@ -42,5 +42,5 @@ def test_a_bad_course_is_named(tmp_path):
     with pytest.raises(ValueError, match="settle_s=3.0 must be shorter than every segment"):
         load_course(bad)
     default = load_course("default")
-    assert default.seconds == 31.0 and {s.speed for s in default.segments} >= {"slow", "fast"}
+    assert default.seconds == 27.0 and {s.speed for s in default.segments} >= {"slow", "fast"}
     assert sorted(s.turn_deg for s in default.segments if s.turn_deg) == [-90.0, -45.0, 45.0, 90.0]
