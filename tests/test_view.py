@@ -1,0 +1,99 @@
+"""The live browser viewer, driven as a person would: a real (headless) Chromium opens the page,
+the scene must render, and a click on the page's turn button must turn the robot."""
+
+from __future__ import annotations
+
+import io
+import math
+import shutil
+import socket
+import threading
+import time
+
+import numpy as np
+import pytest
+
+from humanoid_rl import PROJECT_ROOT
+
+CHROMIUM, CHROMEDRIVER = shutil.which("chromium"), shutil.which("chromedriver")
+pytestmark = pytest.mark.skipif(
+    not (CHROMIUM and CHROMEDRIVER), reason="needs Debian's chromium and chromium-driver (.ci/run installs them)"
+)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.fixture()
+def browser():
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = CHROMIUM
+    for arg in ("--headless=new", "--no-sandbox", "--use-gl=angle", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+                "--window-size=960,640"):  # fmt: skip
+        options.add_argument(arg)
+    driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+    driver.set_page_load_timeout(60)
+    yield driver
+    driver.quit()
+
+
+@pytest.fixture()
+def viewer():
+    from humanoid_rl.view import LiveWalk, Viewer
+
+    walk = LiveWalk(PROJECT_ROOT / "pretrained" / "ppo_walk.pt")
+    v = Viewer(walk, port=_free_port())
+    thread = threading.Thread(target=v.run, daemon=True)
+    thread.start()
+    yield v
+    v.close()
+    thread.join(timeout=10)
+
+
+def _wait(condition, seconds: float) -> bool:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end:
+        if condition():
+            return True
+        time.sleep(0.2)
+    return condition()
+
+
+def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser):
+    from PIL import Image
+    from selenium.webdriver.common.by import By
+
+    browser.get(viewer.url)
+    turn_left = None
+
+    def button_ready():
+        nonlocal turn_left
+        found = [b for b in browser.find_elements(By.TAG_NAME, "button") if b.text.strip() == "Turn left 45°"]
+        turn_left = found[0] if found else None
+        return turn_left is not None
+
+    assert _wait(button_ready, 60), "the page never showed its controls"
+    time.sleep(3)  # let the scene arrive and draw
+    shot = np.asarray(Image.open(io.BytesIO(browser.get_screenshot_as_png())).convert("RGB")).astype(int)
+    # not blank: the 3D view (left of the control panel) shows the orange robot and the grey ground
+    scene = shot[:, : shot.shape[1] // 2]
+    robot = (scene[..., 0] > 170) & (scene[..., 1] > 100) & (scene[..., 1] < 175) & (scene[..., 2] < 110)
+    assert robot.sum() > 200, f"no robot in the screenshot ({robot.sum()} orange pixels)"
+    assert scene.std() > 10
+    walk = viewer.walk
+    before = walk.heading
+    assert walk.falls == 0 and abs(walk.direction - before) < math.radians(20)
+    turn_left.click()
+    assert _wait(lambda: abs(walk.direction - (before + math.radians(45))) < math.radians(25), 10), "the click set no new command"
+    target = walk.direction
+    # the robot turns towards the new command (it takes about a second on a fast machine)
+    assert _wait(lambda: abs((walk.heading - target + math.pi) % (2 * math.pi) - math.pi) < math.radians(15), 60), (
+        math.degrees(walk.heading), math.degrees(target),
+    )
+    assert walk.falls == 0
