@@ -224,10 +224,12 @@ class Viewer:
             pts = np.array([[start, start + np.r_[cmd, 0.0]], [start, start + np.r_[vel, 0.0]]], np.float32)
             self.arrows = self.server.scene.add_arrows("/arrows", points=pts, colors=np.array([COMMAND_RGB, VELOCITY_RGB], np.uint8),
                                                        shaft_radius=0.015, head_radius=0.04, head_length=0.08)  # fmt: skip
-        if self.follow.value:
+        if self.follow.value:  # from behind and to the right of the commanded direction: the arrows side-on
+            side = w.direction - math.radians(120)
+            eye = root + np.array([2.8 * math.cos(side), 2.8 * math.sin(side), 0.9])
             for client in self.server.get_clients().values():
                 client.camera.look_at = tuple(root)
-                client.camera.position = tuple(root + np.array([-2.2, -2.2, 1.2]))
+                client.camera.position = tuple(eye)
         err = math.degrees((heading - w.direction + math.pi) % (2 * math.pi) - math.pi)
         terms = " · ".join(f"{k} {v:.2f}" for k, v in w.reward_terms.items())
         pace = "keeps real time" if self.realtime >= 0.97 else f"**slower than real time: {self.realtime:.2f}x**"
