@@ -34,8 +34,8 @@ from torchrl.envs import ExcludeTransform, TransformedEnv, VecNorm
 from torchrl.record.loggers import Logger
 from tqdm import tqdm
 
-from humanoid_rl.envs import env_from_config, resolve_num_envs
 from humanoid_rl.config import dataclass_from_dict, register_dataclass, resolve_device
+from humanoid_rl.envs import env_from_config, resolve_num_envs
 
 from .checkpoint import CheckpointError, check_compatible, load_checkpoint, save_checkpoint
 from .distributed import DistInfo, all_reduce_grads, broadcast_params, init_distributed, max_over_ranks, mean_over_ranks

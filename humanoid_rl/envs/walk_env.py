@@ -32,6 +32,7 @@ from tensordict import TensorDict, TensorDictBase
 from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
+from humanoid_rl.config import register_dataclass
 from humanoid_rl.motion.gait import sole_corners_world
 from humanoid_rl.motion.kinematics import Kinematics
 from humanoid_rl.motion.reference import (
@@ -44,7 +45,6 @@ from humanoid_rl.motion.reference import (
     yaw_matrix,
 )
 from humanoid_rl.sim import HumanoidSim
-from humanoid_rl.config import register_dataclass
 
 log = logging.getLogger(__name__)
 

@@ -21,6 +21,7 @@ __all__ = [
 
 GROUND_CONTACT = ("all", "feet", "studs")  # sim.ground_contact: which robot shapes touch the ground
 
+
 @dataclass(frozen=True)
 class SimConfig:
     """Time stepping and solver settings.
