@@ -118,6 +118,21 @@ def test_command_in_the_local_frame_rotates_with_the_robot(env4):
     assert torch.allclose(info["velocity_error"], cmd.norm(dim=-1), atol=1e-4)  # standing still
 
 
+def test_commands_drawn_in_the_heading_frame_start_from_the_robots_facing_direction():
+    cfg = compose_config([*FLAT, "env.command.direction_frame=heading", "env.command.direction_range=[-0.5,0.5]"])
+    env = env_from_config(cfg, num_envs=4, device="cpu")
+    env.reset()
+    base, sim = env.base_env, env.base_env.sim
+    every = torch.ones(4, dtype=torch.bool)
+    sim.reset(every, root_quat=yaw_quat(torch.full((4,), 2.5)), random_xy=False)  # facing 143 degrees left of +x
+    base._draw_commands(every, base.ref.evaluate(base.ref_t0 + base.t).root_pos)
+    angle = torch.atan2(base.command[:, 1], base.command[:, 0])
+    off = torch.remainder(angle - 2.5 + math.pi, 2 * math.pi) - math.pi
+    assert (off.abs() <= 0.5 + 1e-5).all(), off  # within the range around its heading, not around world +x
+    with pytest.raises(ValueError, match="env.command.direction_frame must be 'world' or 'heading', got 'robot'"):
+        env_from_config(compose_config([*FLAT, "env.command.direction_frame=robot"]), num_envs=1, device="cpu")
+
+
 def test_reward_config_interpolates_and_validates():
     cfg = compose_config(["reward.w_imitation=0.3"])
     assert cfg["reward"]["w_command"] == pytest.approx(0.7)

@@ -57,14 +57,19 @@ class CommandConfig:
     """The velocity command c(t): a planar velocity in the world frame (direction and speed)."""
 
     speed_range: tuple[float, float] = (0.3, 0.5)  # m/s
-    direction_range: tuple[float, float] = (-math.pi / 3, math.pi / 3)  # rad from world +x
+    direction_range: tuple[float, float] = (-math.pi / 3, math.pi / 3)  # rad from direction_frame's x
     resample_s: float = 5.0  # re-drawn this often during training; <= 0: never
     fixed: tuple[float, float] | None = None  # evaluation: this command for every world, never re-drawn
+    # "world": directions from world +x; "heading": from the robot's facing direction when drawn, so
+    # a robot that has turned away is asked to turn back as often as further (courses of commands)
+    direction_frame: str = "world"
 
     def __post_init__(self) -> None:
         lo, hi = self.speed_range
         if not 0 <= lo <= hi:
             raise ValueError(f"env.command.speed_range must be [low, high] with 0 <= low <= high, got {list(self.speed_range)}")
+        if self.direction_frame not in ("world", "heading"):
+            raise ValueError(f"env.command.direction_frame must be 'world' or 'heading', got {self.direction_frame!r}")
 
 
 @dataclass(frozen=True)
@@ -177,6 +182,8 @@ class HumanoidWalkEnv(EnvBase):
         else:
             r = lambda lo_hi: lo_hi[0] + (lo_hi[1] - lo_hi[0]) * torch.rand(n, generator=self.generator, device=self.device)  # noqa: E731
             speed, angle = r(c.speed_range), r(c.direction_range)
+            if c.direction_frame == "heading":
+                angle = angle + heading_yaw(self.sim.root_quat)
             new = torch.stack([speed * torch.cos(angle), speed * torch.sin(angle)], -1)
         self._lay_command(mask, new, now_root)
 
