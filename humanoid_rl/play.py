@@ -16,7 +16,7 @@ import argparse
 import logging
 import sys
 
-import yaml
+from humanoid_rl.cli import parse_settings
 
 log = logging.getLogger("humanoid_rl.play")
 
@@ -31,19 +31,7 @@ def parse(argv: list[str]) -> tuple[dict, argparse.Namespace]:
     p.add_argument("settings", nargs="*", help="key=value: " + ", ".join(DEFAULTS))
     p.add_argument("--frames-dir", help="also write every frame as a PNG into this folder")
     args = p.parse_args(argv)
-    cfg = dict(DEFAULTS)
-    for item in args.settings:
-        key, sep, value = item.partition("=")
-        if not sep or key not in DEFAULTS:
-            p.error(f"unknown setting {item!r}: expected key=value with key one of {list(DEFAULTS)}")
-        cfg[key] = yaml.safe_load(value) if key not in ("checkpoint", "output", "device") else value
-    if not cfg["checkpoint"]:
-        from humanoid_rl import PROJECT_ROOT
-
-        shipped = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
-        if not shipped.is_file():
-            p.error(f"checkpoint=<run dir or .pt> is required (the default, {shipped}, is not in this checkout)")
-        cfg["checkpoint"] = str(shipped)
+    cfg = parse_settings(p, args.settings, DEFAULTS, strings=("checkpoint", "output", "device"))
     return cfg, args
 
 

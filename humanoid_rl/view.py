@@ -28,7 +28,8 @@ from pathlib import Path
 
 import numpy as np
 import torch
-import yaml
+
+from humanoid_rl.cli import parse_settings
 
 log = logging.getLogger("humanoid_rl.view")
 
@@ -270,19 +271,7 @@ def parse(argv: list[str]) -> dict:
     p = argparse.ArgumentParser(prog="python -m humanoid_rl.view", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("settings", nargs="*", help="key=value: " + ", ".join(DEFAULTS))
     args = p.parse_args(argv)
-    cfg = dict(DEFAULTS)
-    for item in args.settings:
-        key, sep, value = item.partition("=")
-        if not sep or key not in DEFAULTS:
-            p.error(f"unknown setting {item!r}: expected key=value with key one of {list(DEFAULTS)}")
-        cfg[key] = int(value) if key == "port" else (yaml.safe_load(value) if key not in ("checkpoint", "host", "device") else value)
-    if not cfg["checkpoint"]:
-        from humanoid_rl import PROJECT_ROOT
-
-        shipped = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
-        if not shipped.is_file():
-            p.error(f"checkpoint=<run dir or .pt> is required (the default, {shipped}, is not in this checkout)")
-        cfg["checkpoint"] = str(shipped)
+    cfg = parse_settings(p, args.settings, DEFAULTS, strings=("checkpoint", "host", "device"))
     return cfg
 
 
