@@ -97,3 +97,10 @@ def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser
         math.degrees(walk.heading), math.degrees(target),
     )
     assert walk.falls == 0
+    # the keyboard: W speeds the command up by 0.1 m/s
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    speed = walk.speed
+    browser.find_element(By.TAG_NAME, "body").click()
+    ActionChains(browser).send_keys("w").perform()
+    assert _wait(lambda: abs(walk.speed - (speed + 0.1)) < 1e-6, 10), (speed, walk.speed)
