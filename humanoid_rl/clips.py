@@ -44,6 +44,23 @@ def _print_report(report: dict[str, float]) -> None:
         print(f"  {key:<{width}}  {value:10.4f}")
 
 
+def _write_imported(clip, info: dict[str, float], spec: RobotSpec, out: str) -> int:
+    """Save an imported clip with its measured numbers, print them, and exit 1 if it is implausible."""
+    report = clip_report(clip, spec)
+    save_clip(clip, out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
+    print(f"wrote {out} ({clip.num_frames} rows; {int(info['clamped'])} angles clamped to the joint limits)")
+    if "root_lowered_m" in info:
+        print(f"  feet planted: stance frames {int(info['left_stance_frames'])} left, {int(info['right_stance_frames'])} "
+              f"right; root lowered {info['root_lowered_m'] * 100:.1f} cm; largest stance-foot error "
+              f"{info['max_stance_error_m'] * 1e3:.1f} mm")
+    _print_report(report)
+    problems = plausibility_problems(report)
+    for problem in problems:
+        print(f"  implausible: {problem}")
+    print("  plausible" if not problems else f"  {len(problems)} problem(s)")
+    return 1 if problems else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m humanoid_rl.clips", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
@@ -70,7 +87,8 @@ def main(argv: list[str] | None = None) -> int:
     imp.add_argument("--out", required=True)
     imp.add_argument("--robot", default="humanoid16")
     imp.add_argument("--fps", type=float, default=60.0)
-    imp.add_argument("--scale", type=float, default=None, help="horizontal length scale (default: leg-length ratio)")
+    imp.add_argument("--scale", type=float, default=None, help="root path scale (default: leg-length ratio)")
+    imp.add_argument("--no-contact", action="store_true", help="copy the angles only: no stance detection or foot lock")
     args = p.parse_args(argv)
 
     spec = _spec(args.robot)
@@ -100,11 +118,8 @@ def main(argv: list[str] | None = None) -> int:
     elif args.command == "import-deepmimic":
         from humanoid_rl.motion.deepmimic import import_deepmimic
 
-        clip, info = import_deepmimic(args.motion, spec, fps=args.fps, scale=args.scale)
-        report = clip_report(clip, spec)
-        save_clip(clip, args.out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
-        print(f"wrote {args.out} ({clip.num_frames} rows; {info['clamped']} angles clamped to the joint limits)")
-        _print_report(report)
+        clip, info = import_deepmimic(args.motion, spec, fps=args.fps, scale=args.scale, contact=not args.no_contact)
+        return _write_imported(clip, info, spec, args.out)
     elif args.command == "show":
         from humanoid_rl.motion.plot import plot_clip
 

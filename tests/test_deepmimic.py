@@ -48,7 +48,7 @@ def test_deepmimic_conventions_map_onto_our_joints(tmp_path, spec):
     # +0.5 about z swings the leg forward; an elbow flexion is positive about z.
     rot_z = lambda a: axis_angle_matrix(Z, np.asarray(a))  # noqa: E731  (DeepMimic's own frame)
     frame = _frame(left_knee=-1.0, right_hip=_wxyz(rot_z(0.5)), left_elbow=0.8)
-    clip, info = import_deepmimic(_write(tmp_path, [frame, frame]), spec)
+    clip, info = import_deepmimic(_write(tmp_path, [frame, frame]), spec, contact=False)
     j = {n: clip.joint_pos[0, i] for i, n in enumerate(clip.joint_names)}
     assert j["left_knee"] == pytest.approx(1.0, abs=1e-6) and j["left_elbow"] == pytest.approx(0.8, abs=1e-6)
     assert j["right_hip_pitch"] == pytest.approx(-0.5, abs=1e-6) and abs(j["right_hip_yaw"]) < 1e-6
@@ -87,7 +87,7 @@ def test_a_walk_survives_the_round_trip_through_deepmimic_and_stays_plausible(tm
     walk = load_clip(WALK)
     scale = 0.56 / 0.831
     path = _write(tmp_path, _to_deepmimic(walk, scale), loop="wrap")
-    clip, info = import_deepmimic(path, spec, fps=60.0)
+    clip, info = import_deepmimic(path, spec, fps=60.0, contact=False)  # the angles as copied
     assert info["clamped"] == 0 and clip.loop == "wrap" and clip.num_frames == walk.num_frames
     # 30 fps in, 60 fps out: the even rows are DeepMimic's frames, exactly; odd rows interpolate
     assert np.abs(clip.joint_pos[::2] - walk.joint_pos[::2]).max() < 1e-5

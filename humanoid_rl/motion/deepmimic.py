@@ -16,11 +16,15 @@ The retargeting, in order:
    roll or yaw); shoulder -> R = Ry(pitch) Rx(roll) Rz(.) (the twist is dropped). Chest and neck
    are dropped: our torso is one rigid body. Angles are clamped to the joint limits and the number
    of clamped values is reported.
-3. Lengths: horizontal root motion is scaled by ``scale`` (by default our hip-pitch-to-ankle
-   length, the third joint of the leg chain down to the foot, over humanoid3d's 0.831 m); the
-   root height is then set per frame so that the lowest
-   sole corner touches the ground.
+3. Lengths: the root path is scaled by ``scale`` (by default our hip-pitch-to-ankle length, the
+   third joint of the leg chain down to the foot, over humanoid3d's 0.831 m).
 4. Time: resampled by linear interpolation (slerp for the root) from the file's ``dt`` to ``fps``.
+   A ``wrap`` clip's closing frame repeats the first up to noise; the difference is spread
+   linearly over the cycle, so the loop closes without a jump.
+5. Contact (``contact=True``, the default): :func:`humanoid_rl.motion.retarget.plant_feet` re-solves
+   the legs so that stance feet stay planted. With ``contact=False`` the copied angles are kept
+   and the root height is set per frame so that the lowest sole corner touches the ground; the
+   feet then slide wherever the robot's legs differ from the source's.
 """
 
 from __future__ import annotations
@@ -34,7 +38,8 @@ from humanoid_rl.sim.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
-from .kinematics import Kinematics, quat_from_matrix, quat_to_matrix
+from .kinematics import Kinematics, axis_angle_matrix, quat_from_matrix, quat_to_matrix
+from .retarget import plant_feet
 
 __all__ = ["DEEPMIMIC_LEG_LENGTH", "import_deepmimic", "joint_matrices", "C"]
 
@@ -82,11 +87,12 @@ def joint_matrices(frames: np.ndarray) -> dict[str, np.ndarray]:
 
 
 def import_deepmimic(
-    path: str | Path, spec: RobotSpec, *, fps: float = 60.0, scale: float | None = None
-) -> tuple[Clip, dict[str, int]]:
+    path: str | Path, spec: RobotSpec, *, fps: float = 60.0, scale: float | None = None, contact: bool = True
+) -> tuple[Clip, dict[str, float]]:
     """Read a humanoid3d motion file and retarget it onto ``spec``'s robot (module docstring).
 
-    Returns the clip and ``{"clamped": number of angles clamped to the joint limits}``."""
+    Returns the clip and ``{"clamped": number of angles clamped to the joint limits}``, with what
+    :func:`~humanoid_rl.motion.retarget.plant_feet` did when ``contact`` is on."""
     path = Path(path)
     try:
         data = json.loads(path.read_text())
@@ -146,7 +152,7 @@ def import_deepmimic(
     clamped = int(((q < lo) | (q > hi)).sum())
     q = np.clip(q, lo, hi)
 
-    # 3. lengths: scale the horizontal root path, then put the lowest sole corner on the ground
+    # 3. lengths: the leg-length ratio scales the root path
     if scale is None:
         names = kin.chain_joints(spec.feet[0])
         tf0 = kin.link_transforms(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]), np.zeros((1, spec.num_joints)))
@@ -154,17 +160,28 @@ def import_deepmimic(
         leg = abs(tf0[0, kin.link_names.index(hip_child), 2, 3] - tf0[0, kin.link_names.index(spec.feet[0]), 2, 3])
         scale = leg / DEEPMIMIC_LEG_LENGTH
     root_rot = resample_rot(m["root_quat"])
-    root_quat = quat_from_matrix(root_rot)
     root_pos = resample(m["root_pos"]) * scale
-    root_pos[:, 2] = 0.0
-    lowest = sole_corners_world(kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
-    root_pos[:, 2] = -lowest
+    if loop == "wrap":  # DeepMimic's closing frame repeats the first pose up to noise: spread the mismatch over the cycle
+        ramp = np.arange(len(q)) / (len(q) - 1)
+        q = np.clip(q - ramp[:, None] * (q[-1] - q[0]), lo, hi)
+        root_pos[:, 2] -= ramp * (root_pos[-1, 2] - root_pos[0, 2])
+        drift = quat_from_matrix(root_rot[-1] @ root_rot[0].T)  # the root's turn over the cycle
+        angle = 2 * np.arctan2(np.linalg.norm(drift[:3]), drift[3])
+        if angle > 1e-9:
+            root_rot = axis_angle_matrix(drift[:3] / np.linalg.norm(drift[:3]), -angle * ramp) @ root_rot
+    root_quat = quat_from_matrix(root_rot)
     if loop == "wrap":
-        q[-1] = q[0]  # DeepMimic's closing frame repeats the first pose; make it exact
         root_quat[-1] = root_quat[0]
+    if not contact:  # each frame's lowest sole point on the ground
+        root_pos[:, 2] = 0.0
+        root_pos[:, 2] = -sole_corners_world(kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
     clip = Clip(
         robot=robot_path(spec.urdf), fps=fps, loop=loop, feet=tuple(spec.feet), joint_names=spec.joint_names,
         root_pos=root_pos, root_quat=root_quat, joint_pos=q,
         header={"source": f"DeepMimic {path.name}", "retarget_scale": f"{scale:.4f}"}, source=str(path),
     )  # fmt: skip
-    return clip, {"clamped": clamped}
+    info = {"clamped": clamped}
+    if contact:
+        clip, planted = plant_feet(clip, spec)
+        info.update(planted)
+    return clip, info

@@ -1,0 +1,277 @@
+"""Retargeting with contact: stance feet stay planted while the rest of the motion follows the source.
+
+An importer first copies the source's joint angles onto the robot (`deepmimic.py`, `bvh.py`) and
+scales the root path to the robot's leg length. Copied angles alone make the feet slide: the
+robot's legs are not the source's, so a planted source foot becomes a skating robot foot.
+:func:`plant_feet` then, in order:
+
+1. **Detects stance** per foot, on the source motion as the robot's skeleton replays it: a foot is
+   in stance where its lowest sole point is within ``height`` of the lower foot's, its sole centre
+   moves slower than ``speed`` (horizontally) and its sole is level within ``pitch_limit`` (a box
+   sole has no heel or toe to roll over: heel strike and toe-off are left to the swing). Gaps and stances shorter than ``min_stance``
+   are closed and dropped. A ``loop: wrap`` clip is unrolled over three cycles first, so a stance
+   across the seam is one stance.
+2. **Locks each stance**: the sole lies flat on the ground (height 0) at the stance's mean position,
+   facing the stance's mean heading.
+3. **Moves the swing foot along the source's path**, shifted by the lift-off lock error blended
+   smoothly into the landing lock error; over the first and last ``blend`` of a swing the sole turns
+   flat towards the lock it leaves or meets.
+4. **Solves each leg by inverse kinematics** (Gauss-Newton on the URDF kinematics, all frames at once,
+   joint limits kept) towards those targets, staying close to the copied angles where the targets
+   leave freedom. Where a stance foot cannot reach the ground with the knee straight, the whole root
+   path is lowered by the shortfall (and ``reach_margin`` more) and the legs solved again. A swing
+   sole lower than a ``clearance`` bump (0 at lift-off and landing) is lifted. The arms keep their
+   copied angles.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from humanoid_rl.sim.robot import RobotSpec
+
+from .clip import Clip
+from .gait import sole_corners_world
+from .kinematics import Kinematics, axis_angle_matrix, quat_from_matrix, quat_to_matrix
+
+__all__ = ["ContactParams", "detect_stance", "plant_feet", "stance_segments"]
+
+
+@dataclass(frozen=True)
+class ContactParams:
+    height: float = 0.02  # m: a stance sole is within this of the lower sole
+    speed: float = 0.6  # m/s: and its centre moves slower than this
+    pitch_limit: float = 0.15  # rad: and its sole is this level (heel strike and toe-off roll the foot: swing here)
+    min_stance: float = 0.1  # s: shorter stances, and shorter gaps inside one, are noise
+    clearance: float = 0.04  # m: the least sole height at mid-swing (a swing lower than this is lifted)
+    blend: float = 0.25  # fraction of a swing over which the sole turns flat at each end
+    reach_margin: float = 0.01  # m: the root goes this much lower than the stance feet need, so no stance leg is straight
+    iters: int = 40  # Gauss-Newton iterations per leg
+    pitch: float = 0.1  # weight [m] of a level sole pitch in stance (per unit of sin(pitch))
+    roll: float = 0.05  # weight [m] of a level sole roll and of the lock's heading in stance
+    stay: float = 0.003  # weight [m/rad] of staying near the copied angles, against the foot position error [m]
+
+
+def stance_segments(mask: np.ndarray) -> list[tuple[int, int]]:
+    """(start, end) frame pairs, end exclusive, of the runs of True in a 1-d mask."""
+    edges = np.diff(np.r_[0, mask.astype(np.int8), 0])
+    return list(zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist()))
+
+
+def detect_stance(
+    lowest: np.ndarray, centre_xy: np.ndarray, pitch: np.ndarray, fps: float, params: ContactParams = ContactParams()
+) -> np.ndarray:
+    """(F, 2) stance mask from each sole's lowest point height (F, 2) [m], centre (F, 2, 2) [m] and pitch (F, 2) [rad]."""
+    rel = lowest - lowest.min(axis=1, keepdims=True)
+    step = np.linalg.norm(np.diff(centre_xy, axis=0), axis=-1) * fps
+    speed = np.concatenate([step[:1], np.minimum(step[1:], step[:-1]), step[-1:]])  # the slower of the two sides
+    mask = (rel < params.height) & (speed < params.speed) & (np.abs(pitch) < params.pitch_limit)
+    n = max(1, int(round(params.min_stance * fps)))
+    for k in range(mask.shape[1]):
+        m = mask[:, k]
+        for start, end in stance_segments(~m):  # close short gaps inside a stance
+            if 0 < start and end < len(m) and end - start < n:
+                m[start:end] = True
+        for start, end in stance_segments(m):  # drop short stances
+            if end - start < n:
+                m[start:end] = False
+    return mask
+
+
+def _yaw(r: np.ndarray) -> np.ndarray:
+    return np.arctan2(r[..., 1, 0], r[..., 0, 0])
+
+
+def _smooth(u: np.ndarray) -> np.ndarray:
+    return u - np.sin(2 * np.pi * u) / (2 * np.pi)
+
+
+def _foot_targets(ankle: np.ndarray, rot: np.ndarray, mask: np.ndarray, offset: np.ndarray, blend: float):
+    """Per-frame ankle (foot link origin) targets (F, 3), sole rotations (F, 3, 3) and rotation weights (F,)
+    for one foot whose sole centre is ``offset`` in the foot frame."""
+    f = len(ankle)
+    target, target_rot, weight = ankle.copy(), rot.copy(), np.zeros(f)
+    segments = stance_segments(mask)
+    if not segments:
+        return target, target_rot, weight
+    locks = []
+    for start, end in segments:
+        yaw = _yaw(rot[start:end])
+        lock_rot = axis_angle_matrix(np.array([0.0, 0.0, 1.0]), np.arctan2(np.sin(yaw).mean(), np.cos(yaw).mean()))
+        centre = (ankle[start:end] + rot[start:end] @ offset).mean(0)
+        lock = np.r_[centre[:2], 0.0] - lock_rot @ offset  # the sole flat on the ground under its mean position
+        target[start:end], target_rot[start:end], weight[start:end] = lock, lock_rot, 1.0
+        locks.append((lock - ankle[start], lock - ankle[end - 1], lock_rot))
+    # swings: between two stances, and before the first / after the last (one-sided)
+    bounds = [(None, 0)] + [(i, i + 1) for i in range(len(segments) - 1)] + [(len(segments) - 1, None)]
+    for a, b in bounds:
+        t0 = segments[a][1] if a is not None else 0
+        t1 = segments[b][0] if b is not None else f
+        if t1 <= t0:
+            continue
+        t = np.arange(t0, t1)
+        d0 = locks[a][1] if a is not None else locks[b][0]
+        d1 = locks[b][0] if b is not None else locks[a][1]
+        s = _smooth((t - t0 + 1) / (t1 - t0 + 1))[:, None]
+        target[t] = ankle[t] + (1 - s) * d0 + s * d1
+        # the sole turns from the lock it leaves to the source's orientation, and back to the lock it meets
+        weight[t] = 1.0
+        n = max(1.0, blend * (t1 - t0))
+        for idx, frames_away in ((a, t - t0 + 1), (b, t1 - t)):
+            if idx is not None:
+                w = _smooth(np.clip(1 - frames_away / (n + 1), 0, 1))
+                target_rot[t] = _nlerp(target_rot[t], locks[idx][2], w)
+    return target, target_rot, weight
+
+
+def _envelope(x: np.ndarray, width: int) -> np.ndarray:
+    """A smooth curve over ``x`` (F,) >= 0: the largest of the bumps ``x[s] cos^2(pi (t - s) / (2 width))``."""
+    d = np.arange(-width, width + 1)
+    bump = np.cos(np.pi * d / (2 * width)) ** 2
+    padded = np.pad(x, width)
+    return np.max([padded[width + k : width + k + len(x)] * b for k, b in zip(d, bump)], axis=0)
+
+
+def _nlerp(r0: np.ndarray, r1: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Rotations (F, 3, 3) a fraction ``w`` (F,) of the way from ``r0`` (F, 3, 3) to ``r1`` (3, 3)."""
+    q0, q1 = quat_from_matrix(r0), quat_from_matrix(r1)[None]
+    q1 = np.where((q0 * q1).sum(-1, keepdims=True) < 0, -q1, q1)
+    q = q0 * (1 - w[:, None]) + q1 * w[:, None]
+    return quat_to_matrix(q / np.linalg.norm(q, axis=-1, keepdims=True))
+
+
+def _solve_leg(kin, root_pos, root_quat, q, q_stay, dofs, lo, hi, foot_idx, target, target_rot, weight, params):
+    """Gauss-Newton on ``q[:, dofs]`` (in place) towards the foot targets; returns the (F,) position error [m]."""
+
+    f, m = q.shape[0], len(dofs) + 1
+    roots = np.tile(root_pos, (m, 1)), np.tile(root_quat, (m, 1))
+    tgt, tgt_rot, w, stay = np.tile(target, (m, 1)), np.tile(target_rot, (m, 1, 1)), np.tile(weight, m)[:, None], np.tile(q_stay, (m, 1))
+
+    def residual(qq):  # (m F, J) -> (m F, R): the angles and their finite-difference neighbours in one batch
+        tf = kin.link_transforms(*roots, qq)[:, foot_idx]
+        rot = tf[:, :3, :3]
+        # the sole's pitch matters most for a flat stance; its roll and heading follow the lock loosely
+        pitch = np.einsum("fi,fi->f", rot[:, :, 0], tgt_rot[:, :, 2])[:, None]
+        roll = np.einsum("fi,fi->f", rot[:, :, 1], tgt_rot[:, :, 2])[:, None]
+        heading = np.einsum("fi,fi->f", rot[:, :, 0], tgt_rot[:, :, 1])[:, None]
+        return np.concatenate(
+            [tf[:, :3, 3] - tgt, w * params.pitch * pitch, w * params.roll * roll, w * params.roll * heading,
+             params.stay * (qq[:, dofs] - stay[:, dofs])], 1)  # fmt: skip
+
+    eps = 1e-6
+    probe = np.zeros((m, 1, q.shape[1]))
+    probe[np.arange(1, m), 0, dofs] = eps
+    for _ in range(params.iters):
+        rr = residual((q[None] + probe).reshape(m * f, -1)).reshape(m, f, -1)
+        r = rr[0]
+        jac = ((rr[1:] - r) / eps).transpose(1, 2, 0)  # (F, R, dofs)
+        jt = jac.transpose(0, 2, 1)
+        step = np.linalg.solve(jt @ jac + 1e-4 * np.eye(len(dofs)), jt @ r[..., None])[..., 0]
+        step *= np.minimum(1.0, 0.2 / np.abs(step).max(axis=1, keepdims=True).clip(1e-12))  # at most 0.2 rad a step
+        q[:, dofs] = np.clip(q[:, dofs] - step, lo, hi)
+        if np.abs(step).max() < 1e-6:
+            break
+    return np.linalg.norm(residual(np.tile(q, (m, 1)))[:f, :3], axis=1)
+
+
+def _unroll(clip: Clip) -> tuple[np.ndarray, np.ndarray, int]:
+    """For a wrapping clip: the motion (R, t) taking the first row's root to the last's, about and along
+    the ground (a cycle ends at the height it began), and the cycle length."""
+    r0, r1 = quat_to_matrix(clip.root_quat[[0, -1]])
+    rot = r1 @ r0.T
+    shift = clip.root_pos[-1] - rot @ clip.root_pos[0]
+    return rot, shift * [1.0, 1.0, 0.0], clip.num_frames - 1
+
+
+def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParams()) -> tuple[Clip, dict[str, float]]:
+    """``clip`` with its legs re-solved so stance feet stay planted (module docstring).
+
+    Returns the new clip and what was done: stance frames per foot, the root lowering [m] and the
+    largest remaining stance-foot error [m]."""
+    spec = spec.reordered(list(clip.joint_names)) if tuple(spec.joint_names) != clip.joint_names else spec
+    kin = Kinematics(spec.urdf, clip.joint_names)
+    q_src = clip.joint_pos.copy()
+    root_pos = clip.root_pos.copy()
+    if clip.loop == "wrap":
+        root_pos[-1, 2] = root_pos[0, 2]
+    corners = sole_corners_world(kin, clip.feet, root_pos, clip.root_quat, q_src)  # (F, 2, 4, 3)
+    root_pos[:, 2] -= corners[..., 2].min()  # the clip's lowest sole point on the ground
+    tf = kin.link_transforms(root_pos, clip.root_quat, q_src)
+    feet_idx = [kin.link_names.index(foot) for foot in clip.feet]
+    offsets = [kin.box_bottom_corners(foot).mean(0) for foot in clip.feet]
+    rot = tf[:, feet_idx, :3, :3]  # (F, 2, 3, 3)
+    ankle = tf[:, feet_idx, :3, 3:].squeeze(-1)  # (F, 2, 3)
+    lowest = corners[..., 2].min(-1) - corners[..., 2].min()
+
+    wrap = clip.loop == "wrap"
+    if wrap:  # three cycles, so that stances across the seam are whole
+        r_cyc, t_cyc, n = _unroll(clip)
+        cycles = [(np.einsum("ij,fkj->fki", rk, ankle[:n]) + tk, np.einsum("ij,fkjl->fkil", rk, rot[:n]))
+                  for rk, tk in ((r_cyc.T, -r_cyc.T @ t_cyc), (np.eye(3), np.zeros(3)), (r_cyc, t_cyc))]  # fmt: skip
+        ankle_e = np.concatenate([c[0] for c in cycles])
+        rot_e = np.concatenate([c[1] for c in cycles])
+        low_e = np.tile(lowest[:n], (3, 1))
+        keep = np.r_[np.arange(n, 2 * n), 2 * n]  # the middle cycle, and the closing row one cycle on
+    else:
+        ankle_e, rot_e, low_e, keep = ankle, rot, lowest, np.arange(clip.num_frames)
+    centre_e = ankle_e + np.einsum("fkij,kj->fki", rot_e, np.stack(offsets))
+    pitch_e = np.arcsin(np.clip(-rot_e[..., 2, 0], -1, 1))
+    mask_e = detect_stance(low_e, centre_e[..., :2], pitch_e, clip.fps, params)
+    mask = mask_e[keep]
+    targets = []
+    for k in range(2):
+        tgt, tgt_rot, w = _foot_targets(ankle_e[:, k], rot_e[:, k], mask_e[:, k], offsets[k], params.blend)
+        targets.append((tgt[keep], tgt_rot[keep], w[keep]))
+
+    # the least height of each sole over the ground: 0 in stance, rising to ``clearance`` at mid-swing
+    clearance_e = np.zeros(mask_e.shape)
+    for k in range(2):
+        for start, end in stance_segments(~mask_e[:, k]):
+            if 0 < start and end < len(mask_e):  # a whole swing, between two stances
+                u = (np.arange(start, end) - start + 1) / (end - start + 1)
+                clearance_e[start:end, k] = params.clearance * np.sin(np.pi * u)
+    clearance = clearance_e[keep]
+
+    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
+    chains = [[spec.joint_names.index(name) for name in kin.chain_joints(foot)] for foot in clip.feet]
+    lowered, margin = 0.0, params.reach_margin
+    for _attempt in range(10):
+        q = q_src.copy()
+        shortfall = 0.0
+        for k in range(2):
+            dofs, (tgt, tgt_rot, w) = chains[k], targets[k]
+            tgt = tgt.copy()
+            for _lift in range(4):  # a swing sole below its clearance: lift its target by as much, solve again
+                err = _solve_leg(kin, root_pos, clip.root_quat, q, q_src, dofs, lo[dofs], hi[dofs], feet_idx[k],
+                                 tgt, tgt_rot, w, params)  # fmt: skip
+                low = sole_corners_world(kin, clip.feet[k : k + 1], root_pos, clip.root_quat, q)[:, 0, :, 2].min(-1)
+                below = np.maximum(0.0, clearance[:, k] - low)
+                if below.max() < 1e-3:
+                    break
+                tgt[:, 2] += _envelope(below, max(2, int(round(0.1 * clip.fps))))
+            shortfall = max(shortfall, float(np.where(mask[:, k], err, 0.0).max()))
+        if shortfall < 2e-3:
+            if margin <= 0:
+                break
+            step, margin = margin, 0.0  # a stance leg at full stretch would kink: lower a little more
+        else:
+            step = min(shortfall, 0.01)  # a stance foot could not reach: lower the root path and solve again
+        root_pos[:, 2] -= step
+        lowered += step
+    if wrap:
+        q[-1] = q[0]
+    out = dataclasses.replace(
+        clip, root_pos=root_pos, joint_pos=q,
+        header={**clip.header, "retarget": f"contact (stance height {params.height:g} m, speed {params.speed:g} m/s, "
+                f"pitch {params.pitch_limit:g} rad)"},
+    )  # fmt: skip
+    info = {
+        "left_stance_frames": float(mask[:, 0].sum()),
+        "right_stance_frames": float(mask[:, 1].sum()),
+        "root_lowered_m": lowered,
+        "max_stance_error_m": shortfall,
+    }
+    return out, info
