@@ -5,6 +5,8 @@
     python -m humanoid_rl.clips check clips/walk.txt
     python -m humanoid_rl.clips show clips/walk.txt [--out walk.png]
     python -m humanoid_rl.clips import-deepmimic humanoid3d_walk.txt --out clips/dm_walk.txt
+    python -m humanoid_rl.clips import-bvh walk.bvh --skeleton cmu --out clips/mocap_walk.txt [--frames 0 120]
+    python -m humanoid_rl.clips export-bvh clips/walk.txt --out walk.bvh
 """
 
 from __future__ import annotations
@@ -44,7 +46,7 @@ def _print_report(report: dict[str, float]) -> None:
         print(f"  {key:<{width}}  {value:10.4f}")
 
 
-def _write_imported(clip, info: dict[str, float], spec: RobotSpec, out: str) -> int:
+def _write_imported(clip, info: dict[str, float], spec: RobotSpec, out: str, *, walking: bool = True) -> int:
     """Save an imported clip with its measured numbers, print them, and exit 1 if it is implausible."""
     report = clip_report(clip, spec)
     save_clip(clip, out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
@@ -54,7 +56,7 @@ def _write_imported(clip, info: dict[str, float], spec: RobotSpec, out: str) -> 
               f"right; root lowered {info['root_lowered_m'] * 100:.1f} cm; largest stance-foot error "
               f"{info['max_stance_error_m'] * 1e3:.1f} mm")
     _print_report(report)
-    problems = plausibility_problems(report)
+    problems = plausibility_problems(report, walking=walking)
     for problem in problems:
         print(f"  implausible: {problem}")
     print("  plausible" if not problems else f"  {len(problems)} problem(s)")
@@ -89,6 +91,21 @@ def main(argv: list[str] | None = None) -> int:
     imp.add_argument("--fps", type=float, default=60.0)
     imp.add_argument("--scale", type=float, default=None, help="root path scale (default: leg-length ratio)")
     imp.add_argument("--no-contact", action="store_true", help="copy the angles only: no stance detection or foot lock")
+    bvh = sub.add_parser("import-bvh", help="retarget a BVH motion (CMU, LAFAN1, ...) onto the robot")
+    bvh.add_argument("motion", help="BVH file")
+    bvh.add_argument("--out", required=True)
+    bvh.add_argument("--skeleton", default="cmu", help="skeleton map: a name in conf/bvh or a YAML path")
+    bvh.add_argument("--robot", default="humanoid16")
+    bvh.add_argument("--fps", type=float, default=60.0)
+    bvh.add_argument("--frames", type=int, nargs=2, metavar=("FIRST", "END"), help="take frames FIRST..END-1")
+    bvh.add_argument("--loop", choices=("none", "wrap"), default="none", help="wrap: the frames are one cycle")
+    bvh.add_argument("--scale", type=float, default=None, help="root path scale (default: leg-length ratio)")
+    bvh.add_argument("--no-contact", action="store_true", help="copy the angles only: no stance detection or foot lock")
+    exp = sub.add_parser("export-bvh", help="write a clip as BVH on a skeleton made from the robot's URDF")
+    exp.add_argument("clip")
+    exp.add_argument("--out", required=True)
+    exp.add_argument("--robot", default="humanoid16")
+    exp.add_argument("--up", choices=("y", "z"), default="y")
     args = p.parse_args(argv)
 
     spec = _spec(args.robot)
@@ -120,6 +137,24 @@ def main(argv: list[str] | None = None) -> int:
 
         clip, info = import_deepmimic(args.motion, spec, fps=args.fps, scale=args.scale, contact=not args.no_contact)
         return _write_imported(clip, info, spec, args.out)
+    elif args.command == "import-bvh":
+        from humanoid_rl.motion.bvh import import_bvh, load_skeleton_map
+
+        skel = Path(args.skeleton)
+        if not skel.suffix:
+            skel = PROJECT_ROOT / "conf" / "bvh" / f"{args.skeleton}.yaml"
+        clip, info = import_bvh(
+            args.motion, spec, load_skeleton_map(skel), fps=args.fps, loop=args.loop, scale=args.scale,
+            contact=not args.no_contact, frames=tuple(args.frames) if args.frames else None,
+        )  # fmt: skip
+        return _write_imported(clip, info, spec, args.out, walking=args.loop == "wrap")
+    elif args.command == "export-bvh":
+        from humanoid_rl.motion.bvh import export_bvh
+
+        skeleton = export_bvh(load_clip(args.clip), spec, args.out, up=args.up)
+        map_path = Path(args.out).with_suffix(".yaml")
+        map_path.write_text(yaml.safe_dump(skeleton, sort_keys=False))
+        print(f"wrote {args.out} and its skeleton map {map_path}")
     elif args.command == "show":
         from humanoid_rl.motion.plot import plot_clip
 
