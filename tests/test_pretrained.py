@@ -4,7 +4,7 @@ This is a regression check of the shipped file (it loads policy-only, its normal
 observation layout still match the env, it still walks towards the command), not the walking
 verdict: the full test (32 episodes of 20 s) and its numbers are in docs/training-notes.md. The
 bounds leave room for the policy's measured spread: over seeds 0-3 of this very test on a 2-core
-CPU machine (the policy of session 10, trained from scratch on an H100, with sole studs), 0-1 of
+CPU machine (the policy trained from scratch on an H100 on 2026-12-15, with sole studs), 0-1 of
 16 robots fell within 8 s, velocity error 0.113-0.124 m/s, heading error 7.3-8.3 degrees,
 7.5-7.9 m walked. A broken policy (wrong normalization or layout) falls within about a second and
 walks nowhere.

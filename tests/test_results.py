@@ -46,7 +46,7 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
 
 
 def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(tmp_path):
-    # two parts into one sweep directory, as across device sessions: a cell on the command line narrows the sweep
+    # two parts into one sweep directory, as across separate GPU jobs: a cell on the command line narrows the sweep
     run_train("+experiment=ablation", "algo=vpg", "reward=paper", "seed=0", *TINY, f"hydra.sweep.dir={tmp_path}")
     run_train("+experiment=ablation", "algo=ppo", "reward=alive", "seed=1", *TINY, f"hydra.sweep.dir={tmp_path}")
     assert sorted(r["run"] for r in collect_runs(tmp_path)) == ["ppo_alive_s1", "vpg_paper_s0"]

@@ -13,7 +13,7 @@ armature: 0.01         # kg m^2 per joint (reflected rotor inertia); keeps the s
 sole_spheres:          # an nx x ny grid of sphere studs under each foot's box sole, their lowest points `below` m
   grid: [2, 2]         #   under it (the box still collides; massless). MuJoCo gives a flat box on a heightfield
   radius: 0.015        #   ill-defined contact points and the robot falls; null: the box alone (checkpoints before
-  below: 0.004         #   2026-12-15). See docs/training-notes.md, 2026-12-15: the heightfield's contacts, the sole studs
+  below: 0.004         #   2026-12-15). See docs/training-notes.md, 2026-12-15: box soles on a heightfield, and the sole studs
 stiffness:             # N m / rad
   "*_hip_yaw": 80
   "*_hip_roll": 120

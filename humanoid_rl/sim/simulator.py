@@ -448,7 +448,7 @@ def _spheres_for_soles(b: newton.ModelBuilder, spec: RobotSpec) -> None:
     Why: MuJoCo collides a convex geom with a heightfield prism by prism, one contact point per
     prism, and for a flat box sole on a nearly flat prism that point is ill-defined (any point of
     the face is as deep as any other), so the sole's support wanders; a sphere's deepest point is
-    always well defined. Measured with the shipped policy in docs/training-notes.md (session 7).
+    always well defined. Measured in docs/training-notes.md (2026-12-15, box soles on a heightfield).
     """
     nx, ny, radius, below = spec.sole_spheres
     labels = [label.split("/")[-1] for label in b.body_label]
