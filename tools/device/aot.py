@@ -1,11 +1,18 @@
-"""Compile Warp's CUDA kernels (sm_90: H100, H200) ahead of time on a CPU machine, into WARP_CACHE_PATH.
-Runs a tiny CPU training of each config variant + an evaluation first so that every module (and generic overload) the
-project uses is loaded, then compiles each loaded module for arch 90."""
+"""Compile Warp's CUDA kernels ahead of time on a machine without a GPU, into WARP_CACHE_PATH.
+
+    python tools/device/aot.py [--arch 90]     (90: H100/H200, 89: L40/RTX 4090, 80: A100)
+
+Runs a tiny CPU training of each config variant and an evaluation first, so that every module (and
+generic overload) the project uses is loaded, then compiles each loaded module for the arch."""
+import argparse
 import os
 import tempfile
 import time
 from pathlib import Path
 os.environ.setdefault("WARP_CACHE_PATH", os.path.abspath(".devwheels/cache"))
+parser = argparse.ArgumentParser(description=__doc__)
+parser.add_argument("--arch", type=int, default=90, help="CUDA compute capability x 10")
+ARCH = parser.parse_args().arch
 import warp as wp
 wp.config.kernel_cache_dir = os.environ["WARP_CACHE_PATH"]
 from humanoid_rl.agents import Trainer
@@ -33,7 +40,7 @@ print(len(mods), "modules loaded on CPU", flush=True)
 t0 = time.time(); n = 0
 for m in mods:
     try:
-        wp.compile_aot_module(m, arch=90, use_ptx=False); n += 1
+        wp.compile_aot_module(m, arch=ARCH, use_ptx=False); n += 1
     except Exception as e:
         print("skip", m.name, type(e).__name__, str(e)[:200])
-print(f"compiled {n} modules for sm_90 in {time.time()-t0:.0f} s")
+print(f"compiled {n} modules for sm_{ARCH} in {time.time()-t0:.0f} s")

@@ -1,5 +1,5 @@
 #!/bin/bash
-# usage: bash tools/device/job_rough.sh [SECONDS]   (after slim.sh 2 + prep.sh; about 7 minutes on an H100)
+# usage: bash tools/device/job_rough.sh [SECONDS]   (after unpack.sh and prep.sh; about 7 minutes on an H100)
 # The rough-ground levers of sim.ground_contact, terrain.resolution and sim.substeps, each in a process
 # of its own (GPU memory per row is then comparable), one after another on the same card:
 #   the simulation core (bench/sim_throughput.py, captured) for the default (every shape on a

@@ -1,5 +1,5 @@
 #!/bin/bash
-# usage: bash tools/device/job_seeds.sh MINUTES SEED... [-- overrides...]   (after slim.sh 2 + prep.sh)
+# usage: bash tools/device/job_seeds.sh MINUTES SEED... [-- overrides...]   (after unpack.sh and prep.sh)
 # From-scratch PPO on the defaults, one seed after another on the card, each until the walking test
 # (64 episodes, every 50 iterations) first passes or MINUTES of training: the time to walk of each
 # seed. train.resume=auto: the same call on a warm machine continues a seed that ran out of time.

@@ -1,8 +1,10 @@
 #!/bin/bash
-# after slim.sh 2: Warp's ahead-of-time sm_90 kernels into /root/warpcache, import check, card.
+# usage: bash .devwheels/prep.sh   (after the last unpack.sh): Warp's ahead-of-time kernels into
+# $WARP_CACHE_PATH (/root/warpcache), an import check of what the jobs use, the card.
 set -eu
-mkdir -p /root/warpcache; [ -f .devwheels/cache.tar.xz ] && tar -C /root/warpcache -xJf .devwheels/cache.tar.xz
-export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache
+D=$(cd "$(dirname "$0")" && pwd); export WARP_CACHE_PATH=${WARP_CACHE_PATH:-/root/warpcache}
+mkdir -p "$WARP_CACHE_PATH"; [ -f "$D/cache.tar.xz" ] && tar -C "$WARP_CACHE_PATH" -xJf "$D/cache.tar.xz"
+export PYTHONPATH=${HRL_SITE:-/root/hrl-site}:$PWD
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader
 python3 -c "import warp, newton, torchrl, tensordict, hydra, hydra_plugins.hydra_joblib_launcher, humanoid_rl; warp.init(); print('ready:', warp.__version__, newton.__version__, torchrl.__version__)"
 # pyproject's runtime dependencies this machine lacks (a warning; what the jobs import is checked above)
