@@ -80,3 +80,13 @@ def test_a_stance_across_the_seam_is_one_planted_stance(spec, planted):
     head = [f for f in seam if f < 5]
     assert np.ptp(centres[head, right, :2], axis=0).max() < 2e-3
     np.testing.assert_allclose(clip.joint_pos[-1], clip.joint_pos[0])
+
+
+def test_the_shipped_mocap_clip_is_a_planted_plausible_walk(spec):
+    from humanoid_rl import PROJECT_ROOT
+
+    clip = load_clip(PROJECT_ROOT / "clips" / "deepmimic_walk.txt")
+    r = clip_report(clip, spec)
+    assert plausibility_problems(r) == [] and clip.loop == "wrap"
+    assert r["max_stance_slide_mm"] < 20 and r["lowest_sole_point_m"] >= -0.005 and r["min_joint_margin_rad"] >= 0
+    assert clip.header["retarget"].startswith("contact")
