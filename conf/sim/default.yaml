@@ -17,6 +17,3 @@ graph_capture: true
 # ground measured in docs/performance.md ("Rough ground at lower cost"); it becomes the default
 # once a from-scratch run on it is shown to walk on a GPU.
 ground_contact: all
-# Compile Warp's kernels with their backward passes: off, since nothing differentiates through the
-# physics (a cold CPU compile then takes 0.7x the time).
-adjoint_kernels: false

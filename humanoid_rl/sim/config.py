@@ -45,11 +45,6 @@ class SimConfig:
     # of these, fallen is geometric: a non-colliding shape's lowest point at or below the ground
     # under it. A config without this key (checkpoints before 2026-12-16) gets "all", the default.
     ground_contact: str = "all"
-    # Compile Warp's kernels with their adjoints (backward passes). Nothing here differentiates
-    # through the physics, so by default they are left out: a cold compile of the rough-ground
-    # simulation core on a 2-core CPU takes 103 s instead of 146 s (docs/performance.md). It is
-    # Warp's process-wide setting (wp.config.enable_backward), applied when a HumanoidSim is built.
-    adjoint_kernels: bool = False
 
     def __post_init__(self) -> None:
         if self.policy_hz <= 0 or self.substeps < 1:

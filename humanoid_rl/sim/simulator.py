@@ -70,7 +70,6 @@ class HumanoidSim:
         self.terrain_cfg = terrain or TerrainConfig()
         self.rand_cfg = randomization or RandomizationConfig()
         self.world_count = world_count
-        wp.config.enable_backward = self.cfg.adjoint_kernels  # before any of this sim's kernels compile
         wp.init()
         self.wp_device = wp.get_device(device)
         self.device = torch.device("cuda", self.wp_device.ordinal) if self.wp_device.is_cuda else torch.device("cpu")
