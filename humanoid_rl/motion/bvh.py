@@ -38,7 +38,7 @@ from humanoid_rl.sim.robot import RobotSpec
 from .clip import Clip, ClipError, robot_path
 from .kinematics import Kinematics, axis_angle_matrix, quat_from_matrix, quat_to_matrix
 from .gait import sole_corners_world
-from .retarget import plant_feet
+from .retarget import close_loop, plant_feet
 
 __all__ = ["Bvh", "BvhJoint", "export_bvh", "import_bvh", "load_skeleton_map", "parse_bvh"]
 
@@ -67,7 +67,9 @@ class Bvh:
         for i, j in enumerate(self.joints):
             if j.name == name:
                 return i
-        raise ClipError(f"{self.source}: no joint '{name}' in the BVH hierarchy (it has {[j.name for j in self.joints]})")
+        raise ClipError(
+            f"{self.source}: no joint '{name}' in the BVH hierarchy (it has {[j.name for j in self.joints]})"
+        )
 
     def global_transforms(self) -> tuple[np.ndarray, np.ndarray]:
         """(F, J, 3, 3) rotations and (F, J, 3) positions of every joint, in the file's axes and units."""
@@ -209,7 +211,9 @@ def _axes(bvh: Bvh, skeleton: dict) -> np.ndarray:
     left = _rest_position(bvh, bvh.index(j["left_hip"])) - _rest_position(bvh, bvh.index(j["right_hip"]))
     left = left - up * (left @ up)
     if np.linalg.norm(left) < 1e-9:
-        raise ClipError(f"{bvh.source}: the hips ('{j['left_hip']}', '{j['right_hip']}') do not lie side by side at rest")
+        raise ClipError(
+            f"{bvh.source}: the hips ('{j['left_hip']}', '{j['right_hip']}') do not lie side by side at rest"
+        )
     left /= np.linalg.norm(left)
     return np.stack([np.cross(left, up), left, up])  # rows: our x, y, z in the file's axes
 
@@ -243,8 +247,10 @@ def _bone(bvh: Bvh, i: int, towards: int | None) -> np.ndarray:
 def _align(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The smallest rotation taking unit vector a onto unit vector b."""
     v, c = np.cross(a, b), float(a @ b)
-    if np.linalg.norm(v) < 1e-9:
-        return np.eye(3) if c > 0 else axis_angle_matrix(np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0]), np.pi)
+    if np.linalg.norm(v) < 1e-9:  # parallel, or opposite: half a turn about any axis across a
+        if c > 0:
+            return np.eye(3)
+        return axis_angle_matrix(np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else np.array([0.0, 1.0, 0.0]), np.pi)
     return axis_angle_matrix(v / np.linalg.norm(v), np.arctan2(np.linalg.norm(v), c))
 
 
@@ -259,7 +265,8 @@ class _Robot:
 
     def __init__(self, spec: RobotSpec) -> None:
         self.kin = kin = Kinematics(spec.urdf, spec.joint_names)
-        zero = kin.link_transforms(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]), np.zeros((1, spec.num_joints)))[0]
+        origin, upright = np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]])
+        zero = kin.link_transforms(origin, upright, np.zeros((1, spec.num_joints)))[0]
         self.joint = {j.name: j for j in kin.robot.joints}
         self.link_pos = {name: zero[i, :3, 3] for i, name in enumerate(kin.link_names)}
         self.spec = spec
@@ -336,7 +343,11 @@ def import_bvh(
 
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(bvh.motion), 1))
     idx = {n: i for i, n in enumerate(spec.joint_names)}
-    axes = {j.name: np.asarray(j.axis, dtype=np.float64) / np.linalg.norm(j.axis) for j in robot.kin.robot.joints if j.name in idx}
+    axes = {
+        j.name: np.asarray(j.axis, dtype=np.float64) / np.linalg.norm(j.axis)
+        for j in robot.kin.robot.joints
+        if j.name in idx
+    }
     for side in ("left", "right"):
         for group in GROUPS:
             parent = "root" if PARENT_GROUP[group] == "root" else f"{side}_{PARENT_GROUP[group]}"
@@ -349,7 +360,10 @@ def import_bvh(
                 for n in names:
                     q[:, idx[n]] = values[n.rsplit("_", 1)[1]]
             elif group == "shoulder":  # R = Ry(pitch) Rx(roll) Rz(twist, dropped)
-                values = {"pitch": np.arctan2(local[:, 0, 2], local[:, 2, 2]), "roll": np.arcsin(np.clip(-local[:, 1, 2], -1, 1))}
+                values = {
+                    "pitch": np.arctan2(local[:, 0, 2], local[:, 2, 2]),
+                    "roll": np.arcsin(np.clip(-local[:, 1, 2], -1, 1)),
+                }
                 for n in names:
                     q[:, idx[n]] = values[n.rsplit("_", 1)[1]]
             else:
@@ -361,10 +375,9 @@ def import_bvh(
 
     # lengths: our hip-pitch-to-ankle length over the source's hip-knee-ankle
     if scale is None:
-        src_leg = np.linalg.norm(bvh.joints[src["left_knee"]].offset) + np.linalg.norm(bvh.joints[src["left_ankle"]].offset)
-        ours_leg = np.linalg.norm(robot.link_pos[robot.link("left", "hip")] - robot.link_pos[robot.link("left", "knee")])
-        ours_leg += np.linalg.norm(robot.link_pos[robot.link("left", "knee")] - robot.link_pos[robot.link("left", "ankle")])
-        scale = ours_leg / src_leg
+        src_leg = sum(np.linalg.norm(bvh.joints[src[f"left_{g}"]].offset) for g in ("knee", "ankle"))
+        pos = [robot.link_pos[robot.link("left", g)] for g in ("hip", "knee", "ankle")]
+        scale = (np.linalg.norm(pos[0] - pos[1]) + np.linalg.norm(pos[1] - pos[2])) / src_leg
     root_pos = g_pos[:, src["root"]] @ c.T * scale
     root_rot = glob["root"]
 
@@ -379,11 +392,8 @@ def import_bvh(
     q1 = np.where((q0 * q1).sum(-1, keepdims=True) < 0, -q1, q1)
     root_quat = q0 * (1 - w) + q1 * w
     root_quat /= np.linalg.norm(root_quat, axis=-1, keepdims=True)
-    if loop == "wrap":
-        ramp = np.linspace(0.0, 1.0, len(q))
-        q = np.clip(q - ramp[:, None] * (q[-1] - q[0]), lo, hi)
-        root_pos[:, 2] -= ramp * (root_pos[-1, 2] - root_pos[0, 2])
-        root_quat[-1] = root_quat[0]
+    if loop == "wrap":  # the slice's last frame repeats its first up to noise
+        q, root_pos, root_quat = close_loop(q, root_pos, quat_to_matrix(root_quat), lo, hi)
     if not contact:  # each frame's lowest sole point on the ground
         root_pos[:, 2] = 0.0
         root_pos[:, 2] = -sole_corners_world(robot.kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
@@ -455,7 +465,11 @@ def export_bvh(clip: Clip, spec: RobotSpec, path: str | Path, *, up: str = "y", 
         lines.append(f"{pad}{{")
         o = offset(key, parent)
         lines.append(f"{pad}  OFFSET {o[0]:.6f} {o[1]:.6f} {o[2]:.6f}")
-        chans = "Xposition Yposition Zposition Zrotation Xrotation Yrotation" if parent is None else "Zrotation Xrotation Yrotation"
+        chans = (
+            "Xposition Yposition Zposition Zrotation Xrotation Yrotation"
+            if parent is None
+            else "Zrotation Xrotation Yrotation"
+        )
         lines.append(f"{pad}  CHANNELS {6 if parent is None else 3} {chans}")
         kids = [k for k, p, _ in order if p == key]
         depth += 1
@@ -466,7 +480,9 @@ def export_bvh(clip: Clip, spec: RobotSpec, path: str | Path, *, up: str = "y", 
             hand = robot.bone(side, group)
             tip = np.array([0.1, 0.0, 0.0]) if hand is None else rest[key] @ hand * 0.1
             e = c.T @ tip * units
-            lines.extend([f"{pad}  End Site", f"{pad}  {{", f"{pad}    OFFSET {e[0]:.6f} {e[1]:.6f} {e[2]:.6f}", f"{pad}  }}"])
+            lines.extend(
+                [f"{pad}  End Site", f"{pad}  {{", f"{pad}    OFFSET {e[0]:.6f} {e[1]:.6f} {e[2]:.6f}", f"{pad}  }}"]
+            )
         depth -= 1
         lines.append(f"{pad}}}")
 

@@ -38,8 +38,8 @@ from humanoid_rl.sim.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
-from .kinematics import Kinematics, axis_angle_matrix, quat_from_matrix, quat_to_matrix
-from .retarget import plant_feet
+from .kinematics import Kinematics, quat_from_matrix, quat_to_matrix
+from .retarget import close_loop, plant_feet
 
 __all__ = ["DEEPMIMIC_LEG_LENGTH", "import_deepmimic", "joint_matrices", "C"]
 
@@ -161,17 +161,10 @@ def import_deepmimic(
         scale = leg / DEEPMIMIC_LEG_LENGTH
     root_rot = resample_rot(m["root_quat"])
     root_pos = resample(m["root_pos"]) * scale
-    if loop == "wrap":  # DeepMimic's closing frame repeats the first pose up to noise: spread the mismatch over the cycle
-        ramp = np.arange(len(q)) / (len(q) - 1)
-        q = np.clip(q - ramp[:, None] * (q[-1] - q[0]), lo, hi)
-        root_pos[:, 2] -= ramp * (root_pos[-1, 2] - root_pos[0, 2])
-        drift = quat_from_matrix(root_rot[-1] @ root_rot[0].T)  # the root's turn over the cycle
-        angle = 2 * np.arctan2(np.linalg.norm(drift[:3]), drift[3])
-        if angle > 1e-9:
-            root_rot = axis_angle_matrix(drift[:3] / np.linalg.norm(drift[:3]), -angle * ramp) @ root_rot
-    root_quat = quat_from_matrix(root_rot)
-    if loop == "wrap":
-        root_quat[-1] = root_quat[0]
+    if loop == "wrap":  # DeepMimic's closing frame repeats the first pose up to noise
+        q, root_pos, root_quat = close_loop(q, root_pos, root_rot, lo, hi)
+    else:
+        root_quat = quat_from_matrix(root_rot)
     if not contact:  # each frame's lowest sole point on the ground
         root_pos[:, 2] = 0.0
         root_pos[:, 2] = -sole_corners_world(kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))

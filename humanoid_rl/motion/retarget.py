@@ -8,9 +8,9 @@ robot's legs are not the source's, so a planted source foot becomes a skating ro
 1. **Detects stance** per foot, on the source motion as the robot's skeleton replays it: a foot is
    in stance where its lowest sole point is within ``height`` of the lower foot's, its sole centre
    moves slower than ``speed`` (horizontally) and its sole is level within ``pitch_limit`` (a box
-   sole has no heel or toe to roll over: heel strike and toe-off are left to the swing). Gaps and stances shorter than ``min_stance``
-   are closed and dropped. A ``loop: wrap`` clip is unrolled over three cycles first, so a stance
-   across the seam is one stance.
+   sole has no heel or toe to roll over: heel strike and toe-off are left to the swing). Gaps and
+   stances shorter than ``min_stance`` are closed and dropped. A ``loop: wrap`` clip is unrolled
+   over three cycles first, so a stance across the seam is one stance.
 2. **Locks each stance**: the sole lies flat on the ground (height 0) at the stance's mean position,
    facing the stance's mean heading.
 3. **Moves the swing foot along the source's path**, shifted by the lift-off lock error blended
@@ -37,22 +37,41 @@ from .clip import Clip
 from .gait import sole_corners_world
 from .kinematics import Kinematics, axis_angle_matrix, quat_from_matrix, quat_to_matrix
 
-__all__ = ["ContactParams", "detect_stance", "plant_feet", "stance_segments"]
+__all__ = ["ContactParams", "close_loop", "detect_stance", "plant_feet", "stance_segments"]
 
 
 @dataclass(frozen=True)
 class ContactParams:
     height: float = 0.02  # m: a stance sole is within this of the lower sole
     speed: float = 0.6  # m/s: and its centre moves slower than this
-    pitch_limit: float = 0.15  # rad: and its sole is this level (heel strike and toe-off roll the foot: swing here)
+    pitch_limit: float = 0.15  # rad: and its sole this level (heel strike and toe-off belong to the swing)
     min_stance: float = 0.1  # s: shorter stances, and shorter gaps inside one, are noise
     clearance: float = 0.04  # m: the least sole height at mid-swing (a swing lower than this is lifted)
     blend: float = 0.25  # fraction of a swing over which the sole turns flat at each end
-    reach_margin: float = 0.01  # m: the root goes this much lower than the stance feet need, so no stance leg is straight
+    reach_margin: float = 0.01  # m: the root goes this much lower than the stance feet need (no straight stance leg)
     iters: int = 40  # Gauss-Newton iterations per leg
     pitch: float = 0.1  # weight [m] of a level sole pitch in stance (per unit of sin(pitch))
     roll: float = 0.05  # weight [m] of a level sole roll and of the lock's heading in stance
     stay: float = 0.003  # weight [m/rad] of staying near the copied angles, against the foot position error [m]
+
+
+def close_loop(
+    q: np.ndarray, root_pos: np.ndarray, root_rot: np.ndarray, lo: np.ndarray, hi: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A recorded cycle whose last frame repeats the first only up to noise, made to close exactly:
+    the joint angles' and the root height's mismatch and the root's turn over the cycle are taken
+    out linearly in time, so the loop has no jump. Returns (q, root_pos, root_quat x y z w)."""
+    ramp = np.linspace(0.0, 1.0, len(q))
+    q = np.clip(q - ramp[:, None] * (q[-1] - q[0]), lo, hi)
+    root_pos = root_pos.copy()
+    root_pos[:, 2] -= ramp * (root_pos[-1, 2] - root_pos[0, 2])
+    drift = quat_from_matrix(root_rot[-1] @ root_rot[0].T)
+    angle = 2 * np.arctan2(np.linalg.norm(drift[:3]), drift[3])
+    if angle > 1e-9:
+        root_rot = axis_angle_matrix(drift[:3] / np.linalg.norm(drift[:3]), -angle * ramp) @ root_rot
+    root_quat = quat_from_matrix(root_rot)
+    root_quat[-1] = root_quat[0]
+    return q, root_pos, root_quat
 
 
 def stance_segments(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -64,7 +83,8 @@ def stance_segments(mask: np.ndarray) -> list[tuple[int, int]]:
 def detect_stance(
     lowest: np.ndarray, centre_xy: np.ndarray, pitch: np.ndarray, fps: float, params: ContactParams = ContactParams()
 ) -> np.ndarray:
-    """(F, 2) stance mask from each sole's lowest point height (F, 2) [m], centre (F, 2, 2) [m] and pitch (F, 2) [rad]."""
+    """(F, 2) stance mask from each sole's lowest point height (F, 2) [m], its centre (F, 2, 2) [m] and
+    its pitch (F, 2) [rad]."""
     rel = lowest - lowest.min(axis=1, keepdims=True)
     step = np.linalg.norm(np.diff(centre_xy, axis=0), axis=-1) * fps
     speed = np.concatenate([step[:1], np.minimum(step[1:], step[:-1]), step[-1:]])  # the slower of the two sides
@@ -145,10 +165,10 @@ def _nlerp(r0: np.ndarray, r1: np.ndarray, w: np.ndarray) -> np.ndarray:
 
 def _solve_leg(kin, root_pos, root_quat, q, q_stay, dofs, lo, hi, foot_idx, target, target_rot, weight, params):
     """Gauss-Newton on ``q[:, dofs]`` (in place) towards the foot targets; returns the (F,) position error [m]."""
-
     f, m = q.shape[0], len(dofs) + 1
     roots = np.tile(root_pos, (m, 1)), np.tile(root_quat, (m, 1))
-    tgt, tgt_rot, w, stay = np.tile(target, (m, 1)), np.tile(target_rot, (m, 1, 1)), np.tile(weight, m)[:, None], np.tile(q_stay, (m, 1))
+    tgt, tgt_rot = np.tile(target, (m, 1)), np.tile(target_rot, (m, 1, 1))
+    w, stay = np.tile(weight, m)[:, None], np.tile(q_stay, (m, 1))
 
     def residual(qq):  # (m F, J) -> (m F, R): the angles and their finite-difference neighbours in one batch
         tf = kin.link_transforms(*roots, qq)[:, foot_idx]
@@ -237,8 +257,8 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
 
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     chains = [[spec.joint_names.index(name) for name in kin.chain_joints(foot)] for foot in clip.feet]
-    lowered, margin = 0.0, params.reach_margin
-    for _attempt in range(10):
+    lowered, margin, attempts = 0.0, params.reach_margin, 10
+    for attempt in range(attempts):
         q = q_src.copy()
         shortfall = 0.0
         for k in range(2):
@@ -259,6 +279,8 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
             step, margin = margin, 0.0  # a stance leg at full stretch would kink: lower a little more
         else:
             step = min(shortfall, 0.01)  # a stance foot could not reach: lower the root path and solve again
+        if attempt == attempts - 1:
+            break  # keep the root the legs were solved for; max_stance_error_m says what is left
         root_pos[:, 2] -= step
         lowered += step
     if wrap:

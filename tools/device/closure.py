@@ -37,9 +37,7 @@ def closure(root: str, env: dict[str, str], have: set[str], skip: set[str]) -> d
             out[key] = dist.version
         for line in dist.requires or []:
             req = Requirement(line)
-            marker_ok = any(
-                req.marker is None or req.marker.evaluate({**env, "extra": e}) for e in (extras or {""})
-            )
+            marker_ok = any(req.marker is None or req.marker.evaluate({**env, "extra": e}) for e in (extras or {""}))
             if marker_ok:
                 todo.append((req.name, frozenset(req.extras)))
     return out
