@@ -36,7 +36,7 @@ import yaml
 from humanoid_rl.sim.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
-from .kinematics import Kinematics, axis_angle_matrix, quat_from_matrix, quat_to_matrix
+from .kinematics import Kinematics, axis_angle_matrix, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
 from .gait import sole_corners_world
 from .retarget import close_loop, plant_feet
 
@@ -354,21 +354,15 @@ def import_bvh(
             local = np.swapaxes(glob[parent], -1, -2) @ glob[f"{side}_{group}"]
             names = robot.names(side, group)
             if group == "hip":  # R = Rz(yaw) Rx(roll) Ry(pitch)
-                roll = np.arcsin(np.clip(local[:, 2, 1], -1, 1))
-                values = {"yaw": np.arctan2(-local[:, 0, 1], local[:, 1, 1]), "roll": roll,
-                          "pitch": np.arctan2(-local[:, 2, 0], local[:, 2, 2])}  # fmt: skip
-                for n in names:
-                    q[:, idx[n]] = values[n.rsplit("_", 1)[1]]
+                yaw, roll, pitch = euler_zxy(local)
+                values = {"yaw": yaw, "roll": roll, "pitch": pitch}
             elif group == "shoulder":  # R = Ry(pitch) Rx(roll) Rz(twist, dropped)
-                values = {
-                    "pitch": np.arctan2(local[:, 0, 2], local[:, 2, 2]),
-                    "roll": np.arcsin(np.clip(-local[:, 1, 2], -1, 1)),
-                }
-                for n in names:
-                    q[:, idx[n]] = values[n.rsplit("_", 1)[1]]
-            else:
-                for n in names:
-                    q[:, idx[n]] = _twist(local, axes[n])
+                pitch, roll, _ = euler_yxz(local)
+                values = {"pitch": pitch, "roll": roll}
+            else:  # knee, ankle, elbow: the twist about the joint's own axis
+                values = {n.rsplit("_", 1)[1]: _twist(local, axes[n]) for n in names}
+            for n in names:
+                q[:, idx[n]] = values[n.rsplit("_", 1)[1]]
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     clamped = int(((q < lo) | (q > hi)).sum())
     q = np.clip(q, lo, hi)
@@ -492,10 +486,7 @@ def export_bvh(clip: Clip, spec: RobotSpec, path: str | Path, *, up: str = "y", 
         row = list(c.T @ tf[f, link[kin.root], :3, 3] * units)
         for key, parent, _ in order:
             local = glob[key][f] if parent is None else glob[parent][f].T @ glob[key][f]
-            r = c.T @ local @ c  # in the file's axes; R = Rz(a) Rx(b) Ry(g)
-            b = np.arcsin(np.clip(r[2, 1], -1, 1))
-            a, g = np.arctan2(-r[0, 1], r[1, 1]), np.arctan2(-r[2, 0], r[2, 2])
-            row += list(np.degrees([a, b, g]))
+            row += list(np.degrees(euler_zxy(c.T @ local @ c)))  # in the file's axes, its Z X Y channels
         rows.append(" ".join(f"{v:.6f}" for v in row))
     lines += ["MOTION", f"Frames: {clip.num_frames}", f"Frame Time: {1.0 / clip.fps:.8f}", *rows]
     Path(path).write_text("\n".join(lines) + "\n")

@@ -38,7 +38,7 @@ from humanoid_rl.sim.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
-from .kinematics import Kinematics, quat_from_matrix, quat_to_matrix
+from .kinematics import Kinematics, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
 from .retarget import close_loop, plant_feet
 
 __all__ = ["DEEPMIMIC_LEG_LENGTH", "import_deepmimic", "joint_matrices", "C"]
@@ -58,18 +58,6 @@ LAYOUT = (
 def _wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
     q = q / np.linalg.norm(q, axis=-1, keepdims=True)
     return quat_to_matrix(q[..., [1, 2, 3, 0]])
-
-
-def _zxy(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """R = Rz(a) Rx(b) Ry(c) -> (a, b, c)."""
-    b = np.arcsin(np.clip(r[..., 2, 1], -1, 1))
-    return np.arctan2(-r[..., 0, 1], r[..., 1, 1]), b, np.arctan2(-r[..., 2, 0], r[..., 2, 2])
-
-
-def _yxz(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """R = Ry(a) Rx(b) Rz(c) -> (a, b, c)."""
-    b = np.arcsin(np.clip(-r[..., 1, 2], -1, 1))
-    return np.arctan2(r[..., 0, 2], r[..., 2, 2]), b, np.arctan2(r[..., 1, 0], r[..., 1, 1])
 
 
 def joint_matrices(frames: np.ndarray) -> dict[str, np.ndarray]:
@@ -136,7 +124,7 @@ def import_deepmimic(
 
     dm_z = C @ np.array([0.0, 0.0, 1.0])
     for side in ("left", "right"):
-        yaw, roll, pitch = _zxy(resample_rot(m[f"{side}_hip"]))
+        yaw, roll, pitch = euler_zxy(resample_rot(m[f"{side}_hip"]))
         put(f"{side}_hip_yaw", yaw)
         put(f"{side}_hip_roll", roll)
         put(f"{side}_hip_pitch", pitch)
@@ -144,8 +132,8 @@ def import_deepmimic(
             name = f"{side}_{ours}"
             if name in axes:
                 put(name, resample(m[f"{side}_{dm}"]) * float(dm_z @ (np.asarray(axes[name]) / np.linalg.norm(axes[name]))))
-        put(f"{side}_ankle_pitch", _yxz(resample_rot(m[f"{side}_ankle"]))[0])
-        s_pitch, s_roll, _ = _yxz(resample_rot(m[f"{side}_shoulder"]))
+        put(f"{side}_ankle_pitch", euler_yxz(resample_rot(m[f"{side}_ankle"]))[0])
+        s_pitch, s_roll, _ = euler_yxz(resample_rot(m[f"{side}_shoulder"]))
         put(f"{side}_shoulder_pitch", s_pitch)
         put(f"{side}_shoulder_roll", s_roll)
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)

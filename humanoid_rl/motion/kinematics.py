@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import yourdfpy
 
-__all__ = ["Kinematics", "axis_angle_matrix", "quat_from_matrix", "quat_to_matrix"]
+__all__ = ["Kinematics", "axis_angle_matrix", "euler_yxz", "euler_zxy", "quat_from_matrix", "quat_to_matrix"]
 
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
@@ -49,6 +49,18 @@ def axis_angle_matrix(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
     k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
     s, c = np.sin(angle)[..., None, None], np.cos(angle)[..., None, None]
     return np.eye(3) + s * k + (1 - c) * (k @ k)
+
+
+def euler_zxy(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(..., 3, 3) R = Rz(a) Rx(b) Ry(c) -> (a, b, c): the hip's yaw, roll, pitch order."""
+    b = np.arcsin(np.clip(r[..., 2, 1], -1, 1))
+    return np.arctan2(-r[..., 0, 1], r[..., 1, 1]), b, np.arctan2(-r[..., 2, 0], r[..., 2, 2])
+
+
+def euler_yxz(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(..., 3, 3) R = Ry(a) Rx(b) Rz(c) -> (a, b, c): the shoulder's pitch, roll order (and a twist)."""
+    b = np.arcsin(np.clip(-r[..., 1, 2], -1, 1))
+    return np.arctan2(r[..., 0, 2], r[..., 2, 2]), b, np.arctan2(r[..., 1, 0], r[..., 1, 1])
 
 
 @dataclass(frozen=True)
