@@ -22,7 +22,9 @@ set -eu
 PY=3.12; PLATFORMS="manylinux_2_28_x86_64 manylinux_2_27_x86_64 manylinux_2_17_x86_64 manylinux2014_x86_64"
 PART=64M; ARCH=90; OUTD=.devwheels
 HAVE="torch numpy scipy lxml pyyaml matplotlib tensorboard onnx absl-py etils"  # a stock CUDA torch image
-SKIP="viser onnxruntime onnxscript imageio-ffmpeg"                                # training and benchmarks don't import these
+# what training, evaluation and the benchmarks don't import: the viewer, the ONNX runtime, video
+# encoding, and trimesh's optional extras (ray tracing, OpenGL, booleans, convex decomposition, 2-D paths)
+SKIP="viser onnxruntime onnxscript imageio-ffmpeg embreex pyopengl glfw manifold3d vhacdx pycollada shapely rtree mapbox-earcut svg-path"
 while [ $# -gt 0 ]; do
   case $1 in
     --python) PY=$2;; --platform) PLATFORMS=$2;; --part-size) PART=$2;; --arch) ARCH=$2;;
@@ -32,8 +34,10 @@ while [ $# -gt 0 ]; do
 done
 HERE=$(cd "$(dirname "$0")" && pwd)
 bytes=$(numfmt --from=iec "$PART") || { echo "stage.sh: --part-size '$PART' is not a size like 64M" >&2; exit 2; }
-piece=$((bytes - 2 * 1024 * 1024))   # a part leaves room for the scripts that travel with it
-[ "$piece" -gt 0 ] || { echo "stage.sh: --part-size must be over 2M" >&2; exit 2; }
+# a part travels with the project's files (the checkout) and the scripts: it leaves room for them
+tree=$(git ls-files -z | xargs -0 cat 2>/dev/null | wc -c)
+piece=$((bytes - tree - 2 * 1024 * 1024))
+[ "$piece" -gt 0 ] || { echo "stage.sh: --part-size $PART leaves no room beside the project's $tree bytes" >&2; exit 2; }
 mkdir -p .git/info; grep -qxF "/$OUTD/" .git/info/exclude 2>/dev/null || echo "/$OUTD/" >> .git/info/exclude
 rm -rf "$OUTD"; mkdir -p "$OUTD/dl" "$OUTD/site"
 
@@ -50,6 +54,10 @@ done < "$OUTD/requirements.txt"
 echo "$(wc -l < "$OUTD/requirements.txt") distributions: $OUTD/requirements.txt"
 (cd "$OUTD/dl" && for w in *.whl; do unzip -q -o "$w" -d ../site; done)
 rm -rf "$OUTD/dl" "$OUTD/site/warp/bin/warp-clang.so"   # Warp's CPU compiler: the target runs CUDA kernels
+# nor do the jobs import the packages' own test suites and examples, MuJoCo's experimental viewers,
+# or the benchmark scripts torchrl installs beside itself
+(cd "$OUTD/site" && rm -rf warp/tests warp/examples newton/tests newton/examples mujoco/experimental \
+  benchmarks sota-implementations sota-check)
 tar -C "$OUTD/site" -cf - . | xz -T0 -6 > "$OUTD/site.tar.xz"; rm -rf "$OUTD/site"
 (cd "$OUTD" && sha256sum site.tar.xz > site.sha256 && split -b "$piece" -d -a 2 site.tar.xz site.part. && rm site.tar.xz)
 n=0; for f in "$OUTD"/site.part.*; do n=$((n + 1)); mkdir -p "$OUTD/s$n"; mv "$f" "$OUTD/s$n/"; done
