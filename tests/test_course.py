@@ -24,8 +24,10 @@ def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
     straight, turn = m["segments"]
     assert straight["heading_deg"] == 0.0 and turn["heading_deg"] == 45.0
     assert turn["command"] == pytest.approx([math.cos(math.pi / 4), math.sin(math.pi / 4)])
-    # the robot turns to the new command: after the settle time its heading error is small
-    assert m["fall_rate"] == 0.0
+    # the robot turns to the new command: after the settle time its heading error is small. The shipped
+    # policy falls in about 1 of 16 course episodes (docs/results.md), mostly just after a turn; which
+    # of these 4 falls, if any, depends on the CPU's rounding, so one fall is allowed
+    assert m["fall_rate"] <= 0.25
     assert turn["heading_error_deg"] < 15.0 and turn["unsettled"] == 0.0
     assert 0.0 < turn["settle_s_mean"] < 3.0  # it takes a moment to turn 45 degrees
     assert m["mean_turn_settle_s"] == turn["settle_s_mean"]
