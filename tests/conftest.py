@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import dataclasses
+import logging
 import os
+import sys
 
 import pytest
 import torch
@@ -61,3 +63,26 @@ def flat_sim(spec) -> HumanoidSim:
 
 def zero_gains(spec: RobotSpec) -> RobotSpec:
     return dataclasses.replace(spec, stiffness=(0.0,) * spec.num_joints, damping=(0.0,) * spec.num_joints)
+
+
+def run_entry_point(main, *args: str) -> None:
+    """Run a Hydra entry point (``humanoid_rl.train.main``, ``humanoid_rl.evaluate.main``) in this
+    process as ``python -m`` runs it, with these command-line arguments: the same argument parsing,
+    config composition, sweeps and launchers, without a new interpreter's 15 s of imports. A failed
+    job exits (SystemExit), as on the command line. The logging handlers Hydra installs (console and
+    the run's log file) are closed and removed afterwards."""
+    from hydra.core.global_hydra import GlobalHydra
+
+    root = logging.getLogger()
+    handlers, level, argv = root.handlers[:], root.level, sys.argv
+    sys.argv = [main.__module__, *args]
+    try:
+        main()
+    finally:
+        sys.argv = argv
+        for h in root.handlers:
+            if h not in handlers:
+                h.close()
+        root.handlers[:] = handlers
+        root.setLevel(level)
+        GlobalHydra.instance().clear()

@@ -4,16 +4,15 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from conftest import run_entry_point
 
-from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 from humanoid_rl.evaluate import evaluate
+from humanoid_rl.evaluate import main as evaluate_main
 
 TINY = [
     "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false", "terrain=flat",
@@ -106,12 +105,10 @@ def test_evaluate_applies_config_changes_and_names_a_wrong_key(tiny_run, tmp_pat
 
 
 def test_evaluate_cli_takes_the_documented_overrides(tiny_run, tmp_path):
-    cmd = [
-        sys.executable, "-m", "humanoid_rl.evaluate", f"checkpoint={tiny_run}", "device=cpu", "eval.episodes=2",
-        "eval.seconds=1.0", f"eval.output={tmp_path}", "+changes.randomization.push.enabled=false",
-    ]  # fmt: skip
-    res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
-    assert res.returncode == 0, res.stderr[-3000:]
+    run_entry_point(
+        evaluate_main, f"checkpoint={tiny_run}", "device=cpu", "eval.episodes=2", "eval.seconds=1.0",
+        f"eval.output={tmp_path}", "+changes.randomization.push.enabled=false",
+    )  # fmt: skip
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert m["episodes"] == 2 and m["seconds"] == 1.0
     assert m["changes"] == {"randomization": {"push": {"enabled": False}}}

@@ -1,17 +1,18 @@
-"""The ablation command, the line search's table, and the results notebook, on tiny CPU runs."""
+"""The ablation command and its table, and the results notebook, on tiny CPU runs (the line search's
+table is tested with its sweep in test_train.py)."""
 
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 
 import nbformat
 import pytest
+from conftest import run_entry_point
 from nbclient import NotebookClient
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.results import _stat, collect_runs
+from humanoid_rl.train import main as train_main
 
 TINY = [
     "device=cpu", "env.num_envs=2", "train.steps_per_env=4", "train.progress=false", "terrain=flat",
@@ -20,23 +21,25 @@ TINY = [
 ]  # fmt: skip
 
 
-def run_train(*args: str) -> None:
-    res = subprocess.run([sys.executable, "-m", "humanoid_rl.train", *args], cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=900)
-    assert res.returncode == 0, res.stderr[-3000:]
-
-
 @pytest.fixture(scope="module")
 def ablation(tmp_path_factory):
+    """One seed of the ablation (4 jobs), run a part at a time into one sweep directory, as across
+    separate GPU jobs: a cell on the command line narrows the sweep, and each part rewrites the
+    table over every job there."""
     sweep = tmp_path_factory.mktemp("ablation")
-    run_train("+experiment=ablation", "seed=0", *TINY, f"hydra.sweep.dir={sweep}")  # one seed: 4 jobs
-    return sweep
+    run_entry_point(train_main, "+experiment=ablation", "algo=ppo", "seed=0", *TINY, f"hydra.sweep.dir={sweep}")
+    first_part = (sweep / "results.md").read_text()
+    run_entry_point(train_main, "+experiment=ablation", "algo=vpg", "seed=0", *TINY, f"hydra.sweep.dir={sweep}")
+    return sweep, first_part
 
 
+@pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
 def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
-    rows = collect_runs(ablation)
+    sweep, _ = ablation
+    rows = collect_runs(sweep)
     assert sorted((r["algo"], r["reward"]) for r in rows) == [("ppo", "alive"), ("ppo", "paper"), ("vpg", "alive"), ("vpg", "paper")]
     assert all(r["metrics"] is not None and r["iterations"] == 2 for r in rows)  # each job ran the walking test
-    table = (ablation / "results.md").read_text()
+    table = (sweep / "results.md").read_text()
     assert "## Ablation (paper Table 2)" in table
     assert "| velocity error [m/s] | stride-averaged velocity error [m/s] | heading error [deg] |" in table
     for cell in ("| PPO | r (eq. 11) | 1 |", "| PPO | r' (eq. 15) | 1 |", "| VPG | r (eq. 11) | 1 |", "| VPG | r' (eq. 15) | 1 |"):
@@ -45,14 +48,12 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     assert sorted(r["run"] for r in rows) == ["ppo_alive_s0", "ppo_paper_s0", "vpg_alive_s0", "vpg_paper_s0"]
 
 
-def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(tmp_path):
-    # two parts into one sweep directory, as across separate GPU jobs: a cell on the command line narrows the sweep
-    run_train("+experiment=ablation", "algo=vpg", "reward=paper", "seed=0", *TINY, f"hydra.sweep.dir={tmp_path}")
-    run_train("+experiment=ablation", "algo=ppo", "reward=alive", "seed=1", *TINY, f"hydra.sweep.dir={tmp_path}")
-    assert sorted(r["run"] for r in collect_runs(tmp_path)) == ["ppo_alive_s1", "vpg_paper_s0"]
-    table = (tmp_path / "results.md").read_text()  # written by the second part, over both
-    assert "| PPO | r' (eq. 15) | 1 |" in table and "| VPG | r (eq. 11) | 1 |" in table
-    assert "| PPO | r (eq. 11)" not in table and "| VPG | r' (eq. 15)" not in table
+@pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
+def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(ablation):
+    sweep, first_part = ablation  # the first part's table holds its own cells only; the second's holds both parts
+    assert "| PPO | r (eq. 11) | 1 |" in first_part and "| PPO | r' (eq. 15) | 1 |" in first_part
+    assert "| VPG |" not in first_part
+    assert "| PPO | r (eq. 11) | 1 |" in (sweep / "results.md").read_text()
 
 
 def test_runs_come_in_job_order_and_partial_statistics_say_so(tmp_path):
@@ -64,21 +65,16 @@ def test_runs_come_in_job_order_and_partial_statistics_say_so(tmp_path):
     assert _stat([2.0, 2.0]) == "2 ± 0" and _stat([None, float("nan")]) == "n/a"
 
 
-def test_line_search_table_and_plot(tmp_path):
-    run_train("+experiment=ppo_line_search", "reward.w_imitation=0.2,0.8", *TINY, f"hydra.sweep.dir={tmp_path}")
-    table = (tmp_path / "results.md").read_text()
-    assert "## Line search over w_I" in table and "| 0.2 | 0.8 | 1 |" in table and "| 0.8 | 0.2 | 1 |" in table
-    assert (tmp_path / "w_imitation.png").stat().st_size > 5_000
-
-
+@pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
 def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
     import jupytext
 
     paired = jupytext.read(PROJECT_ROOT / "notebooks" / "results.py")
     nb = nbformat.read(PROJECT_ROOT / "notebooks" / "results.ipynb", as_version=4)
     assert [c.source for c in paired.cells] == [c.source for c in nb.cells]  # the pair is in sync
-    monkeypatch.setenv("HRL_RUN_DIR", str(next(ablation.glob("*/csv")).parent))
-    monkeypatch.setenv("HRL_SWEEP_DIR", str(ablation))
+    sweep, _ = ablation
+    monkeypatch.setenv("HRL_RUN_DIR", str(next(sweep.glob("*/csv")).parent))
+    monkeypatch.setenv("HRL_SWEEP_DIR", str(sweep))
     NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(PROJECT_ROOT)}}).execute()
     text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []))
     assert "4 runs in" in text

@@ -7,20 +7,20 @@ import logging
 import math
 import os
 import socket
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import torch
 import torch.multiprocessing as mp
 import yaml
+from conftest import run_entry_point
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import CheckpointError, Trainer, load_checkpoint
 from humanoid_rl.agents.checkpoint import check_compatible, save_checkpoint
 from humanoid_rl.agents.trainer import TRAIN_INFO_KEYS
 from humanoid_rl.config import compose_config
+from humanoid_rl.train import main as train_main
 
 EXPERIMENTS = {"ppo": ("ppo", "paper"), "vpg": ("vpg", "paper"), "ppo_alive": ("ppo", "alive"), "vpg_alive": ("vpg", "alive")}
 
@@ -325,13 +325,11 @@ def test_a_run_continued_from_its_last_checkpoint_alone_is_tested_on_it(ppo_run,
     (tmp_path / "checkpoints").mkdir()
     (tmp_path / "checkpoints" / "last.pt").write_bytes((run / "checkpoints" / "last.pt").read_bytes())
     it = load_checkpoint(tmp_path)["iteration"]
-    cmd = [
-        sys.executable, "-m", "humanoid_rl.train", "+experiment=ppo", *TINY, f"train.max_iterations={it}", "train.evaluate=true",
-        "eval.episodes=2", "eval.seconds=1.0", f"hydra.run.dir={tmp_path}", "train.resume=auto",
-    ]  # fmt: skip
-    res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
-    assert res.returncode == 0, res.stderr[-3000:]
-    assert "the walking test takes last.pt" in res.stdout + res.stderr
+    run_entry_point(
+        train_main, "+experiment=ppo", *TINY, f"train.max_iterations={it}", "train.evaluate=true", "eval.episodes=2",
+        "eval.seconds=1.0", f"hydra.run.dir={tmp_path}", "train.resume=auto",
+    )  # fmt: skip
+    assert "the walking test takes last.pt" in (tmp_path / "train.log").read_text()
     metrics = yaml.safe_load((tmp_path / "eval" / "metrics.json").read_text())
     assert metrics["checkpoint"].endswith("last.pt") and metrics["iteration"] == it
 
@@ -342,18 +340,16 @@ def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_p
     critic warm-up, the first test passes: logged under walk/, kept as the time to walk in the
     log and the checkpoint, saved as walking.pt. Loose criteria on 4 short episodes: this checks
     the mechanism (a wrong observation normalization would fall everywhere), not the policy."""
-    cmd = [
-        sys.executable, "-m", "humanoid_rl.train", "+experiment=ppo", "device=cpu", "env.num_envs=4", "train.steps_per_env=8",
-        "train.progress=false", "algo.minibatches=2", "algo.epochs=1", "train.max_iterations=2", "train.walk_test_every=1",
+    run_entry_point(
+        train_main, "+experiment=ppo", "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false",
+        "algo.minibatches=2", "algo.epochs=1", "train.max_iterations=2", "train.walk_test_every=1",
         f"train.init_policy={PROJECT_ROOT / 'pretrained' / 'ppo_walk.pt'}", "train.critic_warmup=2", "eval.episodes=4",
         "eval.seconds=4.0", "eval.criteria.max_fall_rate=0.5", "eval.criteria.max_velocity_error=0.5",
         "eval.criteria.max_heading_error_deg=30", f"hydra.run.dir={tmp_path}",
-    ]  # fmt: skip
-    res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
-    out = res.stdout + res.stderr
-    assert res.returncode == 0, out[-3000:]
-    assert "walking test at iteration 1: WALKING" in out and "walking test at iteration 2: WALKING" in out, out[-3000:]
-    assert "time to walk: the walking test was first passed at iteration 1, 32 frames" in out
+    )  # fmt: skip
+    log = (tmp_path / "train.log").read_text()
+    assert "walking test at iteration 1: WALKING" in log and "walking test at iteration 2: WALKING" in log, log[-3000:]
+    assert "time to walk: the walking test was first passed at iteration 1, 32 frames" in log
     rows = (tmp_path / "csv" / "scalars" / "walk" / "passed.csv").read_text().split()
     assert [r.split(",")[:2] for r in rows] == [["1", "1.0"], ["2", "1.0"]]
     fall = [float(r.split(",")[1]) for r in (tmp_path / "csv" / "scalars" / "walk" / "fall_rate.csv").read_text().split()]
@@ -457,24 +453,31 @@ def test_the_critic_phase_loss_equals_the_loss_modules_critic_entry(experiment, 
     assert any(g.abs().sum() > 0 for g in grads[0])
 
 
-def test_multirun_sweep_runs_one_job_per_value_and_resumes_each_with_resume_auto(tmp_path):
-    def sweep(*extra):
-        cmd = [
-            sys.executable, "-m", "humanoid_rl.train", "--multirun", "+experiment=ppo", "reward.w_imitation=0.2,0.8",
-            *TINY, "hydra/launcher=joblib", "hydra.launcher.n_jobs=2", f"hydra.sweep.dir={tmp_path}", *extra,
-        ]  # fmt: skip
-        res = subprocess.run(cmd, cwd=PROJECT_ROOT, capture_output=True, text=True, timeout=600)
-        assert res.returncode == 0, res.stderr[-3000:]
+def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_table_and_plot(tmp_path):
+    """The w_I line search as users run it: a Hydra multirun over reward.w_imitation, two jobs at a
+    time through the joblib launcher. Run again with train.resume=auto, each job goes on where it
+    stopped (here one job after the other, in this process); after each run results.md and the plot
+    sum up the jobs' walking tests."""
 
-    sweep("train.max_iterations=1", "train.resume=auto")  # no checkpoints yet: auto starts each job
+    def sweep(*extra):
+        run_entry_point(
+            train_main, "+experiment=ppo_line_search", "reward.w_imitation=0.2,0.8", *TINY, "eval.episodes=2",
+            "eval.seconds=3.5", f"hydra.sweep.dir={tmp_path}", "train.resume=auto", *extra,
+        )  # fmt: skip
+
+    sweep("train.max_iterations=1", "hydra.launcher.n_jobs=2")  # no checkpoints yet: auto starts each job, two processes
     runs = sorted(p for p in tmp_path.iterdir() if p.is_dir() and (p / "config.yaml").exists())
     assert len(runs) == 2
     weights = sorted((c["reward"]["w_imitation"], c["reward"]["w_command"]) for c in (yaml.safe_load((r / "config.yaml").read_text()) for r in runs))
     assert weights == [(0.2, pytest.approx(0.8)), (0.8, pytest.approx(0.2))]
     assert all(load_checkpoint(r)["iteration"] == 1 for r in runs)
-    sweep("train.max_iterations=2", "train.resume=auto")  # the same sweep again goes on where each job stopped
+    (tmp_path / "w_imitation.png").unlink()
+    sweep("train.max_iterations=2", "hydra.launcher.n_jobs=1")  # the same sweep again goes on where each job stopped
     assert all(load_checkpoint(r)["iteration"] == 2 for r in runs)
     assert all((r / "config_resumed_at_1.yaml").is_file() for r in runs)
+    table = (tmp_path / "results.md").read_text()
+    assert "## Line search over w_I" in table and "| 0.2 | 0.8 | 1 |" in table and "| 0.8 | 0.2 | 1 |" in table
+    assert (tmp_path / "w_imitation.png").stat().st_size > 5_000  # written anew by the second run
 
 
 def _ddp_worker(rank: int, world_size: int, port: int, out: str) -> None:
