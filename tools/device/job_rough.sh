@@ -3,7 +3,8 @@
 # The rough-ground levers of sim.ground_contact, terrain.resolution and sim.substeps, each in a process
 # of its own (GPU memory per row is then comparable), one after another on the same card:
 #   the simulation core (bench/sim_throughput.py, captured) for the default (every shape on a
-#   0.1 m heightfield) and the candidate (feet only, 0.4 m) at 4,096 / 8,192 / 16,384 worlds, each lever alone at 8,192;
+#   0.1 m heightfield) and the candidate (feet only, 0.4 m) at 4,096 / 8,192 / 16,384 worlds, each of
+#   the two levers alone at 8,192 (ROUGH_EXTRA=1: also the studs alone, and 3 substeps);
 #   then training throughput (bench/train_throughput.py) at 8,192 worlds, old and new.
 # Results: $OUT/rough_sim.jsonl (one JSON object a variant), $OUT/rough_train_*.json and the logs.
 set -u
@@ -24,8 +25,10 @@ sim old 4096 8192 16384 -- $OLD
 sim new 4096 8192 16384 -- $NEW
 sim all_r04 8192 -- sim.ground_contact=all terrain.resolution=0.4
 sim feet_r01 8192 -- sim.ground_contact=feet terrain.resolution=0.1
-sim studs_r04 8192 -- sim.ground_contact=studs terrain.resolution=0.4
-sim feet_sub3 8192 -- $NEW sim.substeps=3
+if [ "${ROUGH_EXTRA:-0}" = 1 ]; then  # two more levers: the studs alone, 3 substeps
+  sim studs_r04 8192 -- sim.ground_contact=studs terrain.resolution=0.4
+  sim feet_sub3 8192 -- $NEW sim.substeps=3
+fi
 
 
 for name in old new; do
