@@ -33,8 +33,19 @@ def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
     assert m["mean_turn_settle_s"] == turn["settle_s_mean"]
 
 
+def test_a_stop_counts_its_speed_and_no_heading(tmp_path):
+    course = tmp_path / "stop.yaml"
+    course.write_text("settle_s: 1.0\nsegments:\n  - {seconds: 2, speed: 1.0}\n  - {seconds: 2, speed: 0}\n")
+    m = evaluate(str(SHIPPED), device="cpu", eval_cfg={**EVAL, "episodes": 2, "course": str(course)}, output=tmp_path / "out")
+    walk, stop = m["segments"]
+    assert stop["command"] == [0.0, 0.0] and stop["heading_error_deg"] is None
+    assert stop["velocity_error"] is not None and stop["velocity_error"] > 0.1  # this policy walks on at its clip's speed
+    assert walk["heading_error_deg"] is not None
+    assert m["heading_error_deg"] == pytest.approx(walk["heading_error_deg"])  # the walking segment's alone
+
+
 def test_a_bad_course_is_named(tmp_path):
-    with pytest.raises(ValueError, match=r"no course 'nowhere'.*courses in .*\['default', 'short'\]"):
+    with pytest.raises(ValueError, match=r"no course 'nowhere'.*courses in .*\['default', 'short', 'stop_and_go'\]"):
         load_course("nowhere")
     bad = tmp_path / "bad.yaml"
     bad.write_text("segments:\n  - {seconds: 2, speed: 1.0}\n  - {seconds: 2, speed: quick}\n")

@@ -12,7 +12,7 @@ from torchrl.envs.utils import check_env_specs
 
 from humanoid_rl.config import compose_config
 from humanoid_rl.envs import env_from_config, make_env
-from humanoid_rl.motion.reference import yaw_quat
+from humanoid_rl.motion.reference import heading_yaw, yaw_quat
 from humanoid_rl.rewards import RewardConfig
 
 FLAT = ["terrain=flat", "randomization=none"]
@@ -125,7 +125,7 @@ def test_commands_drawn_in_the_heading_frame_start_from_the_robots_facing_direct
     base, sim = env.base_env, env.base_env.sim
     every = torch.ones(4, dtype=torch.bool)
     sim.reset(every, root_quat=yaw_quat(torch.full((4,), 2.5)), random_xy=False)  # facing 143 degrees left of +x
-    base._draw_commands(every, base.ref.evaluate(base.ref_t0 + base.t).root_pos)
+    base._draw_commands(every, base._reference_now().root_pos)
     angle = torch.atan2(base.command[:, 1], base.command[:, 0])
     off = torch.remainder(angle - 2.5 + math.pi, 2 * math.pi) - math.pi
     assert (off.abs() <= 0.5 + 1e-5).all(), off  # within the range around its heading, not around world +x
@@ -162,9 +162,43 @@ def test_reference_path_follows_the_command_direction():
     start = td["info", "ref_root_pos"][:, :2].clone()
     base.t += 1.0  # the reference one second on (the robot stays where it is)
     moved = base._observe()["info", "ref_root_pos"][:, :2] - start
-    clip_speed = float(base.ref.stride[0] / base.ref.period)  # m/s, the default clip's
+    clip_speed = float(base.ref.refs[0].stride[0] / base.ref.period)  # m/s, the default clip's
     assert clip_speed > 0.3
     assert torch.allclose(moved, clip_speed * torch.tensor([0.8660254, 0.5]).expand(2, 2), atol=0.01)
+
+
+def test_a_family_of_clips_follows_the_commanded_speed_and_switches_at_the_same_phase():
+    """clip=family: each world follows the clip nearest its command's speed; a new speed nearer
+    another clip's goes over to it at the same phase, with the reference root where it was."""
+    cfg = compose_config([*FLAT, "clip=family", "env.command.resample_s=0"])
+    env = env_from_config(cfg, num_envs=4, device="cpu")
+    base = env.base_env
+    env.reset()
+    assert base.ref.size == 4 and base.ref.speeds.tolist() == pytest.approx([0.0, 0.4, 0.7, 1.0])
+    assert torch.equal(base.clip_index, base.ref.select(base.command))  # each episode's command picks its clip
+    for _ in range(20):
+        env.rand_step()
+    before, xy = base._reference_now(), base._observe()["info", "ref_root_pos"][:, :2]
+    base.set_command(torch.tensor([[0.0, 0.72], [0.41, 0.0], [1.1, 0.0], [0.0, 0.0]]))
+    assert base.clip_index.tolist() == [2, 1, 3, 0]
+    after = base._reference_now()
+    torch.testing.assert_close(after.phase, before.phase, atol=1e-5, rtol=0)  # the same point of the stride
+    torch.testing.assert_close(base._observe()["info", "ref_root_pos"][:, :2], xy, atol=1e-5, rtol=0)  # no jump
+    base.t += 1.0  # one second on: the reference walks at the new clip's speed (the stand stays)
+    moved = (base._observe()["info", "ref_root_pos"][:, :2] - xy).norm(dim=-1)
+    speeds = torch.tensor([float(r.stride[0] / r.period) for r in base.ref.refs])[base.clip_index]
+    torch.testing.assert_close(moved, speeds, atol=0.03, rtol=0)
+    # standing (speed 0) keeps the robot's heading as the reference's, not world +x
+    yaw = heading_yaw(base.sim.root_quat[3:4])
+    assert base.anchor_yaw[3].item() == pytest.approx(yaw.item(), abs=1e-6)
+    # env.command.stand_fraction: that fraction of the drawn commands stands still, on the stand clip
+    env = env_from_config(compose_config([*FLAT, "clip=family", "clip.stand_fraction=1.0"]), num_envs=4, device="cpu")
+    env.reset()
+    assert env.base_env.command.abs().max() == 0 and env.base_env.clip_index.tolist() == [0, 0, 0, 0]
+    assert compose_config([*FLAT, "clip=family"])["env"]["command"]["stand_fraction"] == 0.1
+    assert compose_config(FLAT)["env"]["command"]["stand_fraction"] == 0.0
+    with pytest.raises(ValueError, match=r"clip.family must be a list of \{path, speed\} entries"):
+        env_from_config(compose_config([*FLAT, "clip=family", "clip.family=[{path: clips/walk.txt}]"]), num_envs=1, device="cpu")
 
 
 @pytest.mark.parametrize("offset", ["reference", "default"])

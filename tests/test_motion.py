@@ -20,6 +20,7 @@ from humanoid_rl.motion import (
     save_clip,
 )
 from humanoid_rl.motion.reference import (
+    ReferenceFamily,
     ReferenceMotion,
     heading_quat,
     heading_yaw,
@@ -166,6 +167,31 @@ def test_evaluation_is_batched_on_the_device_and_in_the_simulators_order(walk, f
     assert f.joint_pos.device.type == flat_sim.device.type
     with pytest.raises(ValueError, match="not in"):
         ReferenceMotion(walk, link_names=["pelvis", "tail"])
+
+
+def test_a_family_evaluates_each_world_in_its_own_clip(walk):
+    fast = load_clip(WALK_FAST)
+    slow_ref, fast_ref, stand_ref = ReferenceMotion(walk), ReferenceMotion(fast), ReferenceMotion(load_clip(STAND))
+    family = ReferenceFamily([stand_ref, slow_ref, fast_ref], [0.0, 0.4, 1.0])
+    command = torch.tensor([[0.05, 0.0], [0.0, 0.45], [0.6, 0.6], [-2.0, 0.0]])
+    index = family.select(command)
+    assert index.tolist() == [0, 1, 2, 2]  # nearest speed: 0.05 -> stand, 0.45 -> 0.4, 0.85 -> 1.0, 2.0 -> 1.0
+    assert family.period_of(index).tolist() == pytest.approx([stand_ref.period, 1.0, 0.7, 0.7])
+    t = torch.tensor([0.3, 2.37, 1.91, 0.05])  # several cycles on: the root strides on in each clip
+    got = family.evaluate(t, index)
+    for w, ref in enumerate((stand_ref, slow_ref, fast_ref, fast_ref)):
+        want = ref.evaluate(t[w : w + 1])
+        for name in ("phase", "joint_pos", "joint_vel", "root_pos", "root_quat", "root_lin_vel", "link_pos"):
+            torch.testing.assert_close(getattr(got, name)[w : w + 1], getattr(want, name), msg=lambda m: f"world {w} {name}: {m}")
+    one = ReferenceFamily([slow_ref], [0.0])  # a single clip: every world, whatever its command
+    assert one.select(command).tolist() == [0, 0, 0, 0] and one.period == slow_ref.period
+    assert torch.equal(one.evaluate(t, one.select(command)).joint_pos, slow_ref.evaluate(t).joint_pos)
+    with pytest.raises(ValueError, match="speeds must be distinct, >= 0 and in increasing order"):
+        ReferenceFamily([fast_ref, slow_ref], [1.0, 0.4])
+    with pytest.raises(ValueError, match="one speed per clip"):
+        ReferenceFamily([slow_ref, fast_ref], [0.4])
+    with pytest.raises(ValueError, match="cannot be exported for the deploy controller yet"):
+        family.frames()
 
 
 def test_heading_frame():

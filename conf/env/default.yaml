@@ -9,5 +9,6 @@ command:
   speed_range: ${clip.command_speed}   # m/s, [low, high]; by default the speeds the clip is made for
   direction_range: [-1.0472, 1.0472]   # rad from direction_frame's x (+-60 degrees)
   direction_frame: world       # world: from world +x; heading: from the robot's facing direction when drawn
+  stand_fraction: ${oc.select:clip.stand_fraction,0.0}   # training: this fraction of the commands is 0 m/s (a family with a stand)
   resample_s: 5.0              # training: re-drawn this often (<= 0: never)
   fixed: null                  # evaluation: [0.8660254, 0.5], the paper's c = [sqrt(3)/2, 1/2]

@@ -8,14 +8,14 @@ from torchrl.envs import TransformedEnv
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.motion import load_clip
-from humanoid_rl.motion.reference import ReferenceMotion
+from humanoid_rl.motion.reference import ReferenceFamily, ReferenceMotion
 from humanoid_rl.rewards import RewardConfig, WalkReward
 from humanoid_rl.config import dataclass_from_dict, resolve_device
 from humanoid_rl.sim import sim_from_config
 
 from .walk_env import CommandConfig, EnvConfig, HumanoidWalkEnv
 
-__all__ = ["CommandConfig", "EnvConfig", "HumanoidWalkEnv", "env_from_config", "make_env", "resolve_num_envs"]
+__all__ = ["CommandConfig", "EnvConfig", "HumanoidWalkEnv", "env_from_config", "make_env", "reference_from_config", "resolve_num_envs"]
 
 AUTO_NUM_ENVS = {"cuda": 8192, "cpu": 64}  # what ``env.num_envs: auto`` means where it runs (docs/performance.md)
 
@@ -29,6 +29,31 @@ def resolve_num_envs(num_envs: int | str, device: str) -> int:
     return num_envs
 
 
+def reference_from_config(clip_cfg: dict, sim) -> ReferenceMotion | ReferenceFamily:
+    """The reference of config section ``clip``: one clip (``path``), or a family of clips at
+    several speeds (``family``: a list of ``{path, speed}``), each world following the one nearest
+    its command's speed (``conf/clip/family.yaml``)."""
+    unknown = sorted(set(clip_cfg) - {"path", "family", "command_speed", "stand_fraction"})
+    if unknown:
+        raise ValueError(
+            f"unknown key(s) {unknown} in config section 'clip'; known keys: ['command_speed', 'family', 'path', 'stand_fraction']"
+        )
+    if ("path" in clip_cfg) == ("family" in clip_cfg):
+        raise ValueError("config section 'clip' needs either 'path' (a clip file) or 'family' (a list of {path, speed}); see clips/README.md")
+
+    def load(path) -> ReferenceMotion:
+        clip = load_clip(path if str(path).startswith("/") else PROJECT_ROOT / path)
+        return ReferenceMotion(clip, device=sim.device, joint_names=sim.joint_names, link_names=sim.body_names)
+
+    if "path" in clip_cfg:
+        return load(clip_cfg["path"])
+    family = clip_cfg["family"]
+    bad = [m for m in family or [] if not isinstance(m, dict) or set(m) != {"path", "speed"}]
+    if not family or bad:
+        raise ValueError(f"clip.family must be a list of {{path, speed}} entries, got {bad or family!r}")
+    return ReferenceFamily([load(m["path"]) for m in family], [float(m["speed"]) for m in family])
+
+
 def env_from_config(cfg: dict, *, num_envs: int | None = None, device: str | None = None) -> TransformedEnv:
     """The fully transformed env from a plain config mapping (see ``conf/config.yaml``);
     ``num_envs`` defaults to the config's ``env.num_envs``."""
@@ -37,15 +62,7 @@ def env_from_config(cfg: dict, *, num_envs: int | None = None, device: str | Non
     device = resolve_device(device or cfg.get("device", "auto"))
     num_envs = resolve_num_envs(cfg_num_envs if num_envs is None else num_envs, device)
     sim = sim_from_config(cfg, world_count=num_envs, device=device)
-    clip_cfg = cfg.get("clip") or {}
-    unknown = sorted(set(clip_cfg) - {"path", "command_speed"})
-    if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in config section 'clip'; known keys: ['command_speed', 'path']")
-    if "path" not in clip_cfg:
-        raise ValueError("config section 'clip' needs 'path' (a clip file, see clips/README.md)")
-    path = clip_cfg["path"]
-    clip = load_clip(path if str(path).startswith("/") else PROJECT_ROOT / path)
-    ref = ReferenceMotion(clip, device=sim.device, joint_names=sim.joint_names, link_names=sim.body_names)
+    ref = reference_from_config(cfg.get("clip") or {}, sim)
     env = HumanoidWalkEnv(sim, ref, dataclass_from_dict(EnvConfig, env_cfg, where="env"), seed=int(cfg.get("seed", 0)))
     return TransformedEnv(env, WalkReward(RewardConfig.from_dict(cfg["reward"])))
 

@@ -36,6 +36,7 @@ from humanoid_rl.config import register_dataclass
 from humanoid_rl.motion.gait import sole_corners_world
 from humanoid_rl.motion.kinematics import Kinematics
 from humanoid_rl.motion.reference import (
+    ReferenceFamily,
     ReferenceFrame,
     ReferenceMotion,
     heading_yaw,
@@ -63,8 +64,13 @@ class CommandConfig:
     # "world": directions from world +x; "heading": from the robot's facing direction when drawn, so
     # a robot that has turned away is asked to turn back as often as further (courses of commands)
     direction_frame: str = "world"
+    # training: this fraction of the drawn commands is 0 m/s, standing still (with a family of clips
+    # that holds a stand, conf/clip/family.yaml)
+    stand_fraction: float = 0.0
 
     def __post_init__(self) -> None:
+        if not 0.0 <= self.stand_fraction <= 1.0:
+            raise ValueError(f"env.command.stand_fraction must be in [0, 1], got {self.stand_fraction!r}")
         lo, hi = self.speed_range
         if not 0 <= lo <= hi:
             raise ValueError(f"env.command.speed_range must be [low, high] with 0 <= low <= high, got {list(self.speed_range)}")
@@ -101,8 +107,12 @@ class HumanoidWalkEnv(EnvBase):
     """``batch_size=[N]`` worlds; action: 16 PD targets in [-1, 1] around the clip's pose now
     (``action_offset: reference``) or the default pose (``default``), x ``robot.action_scale`` rad."""
 
-    def __init__(self, sim: HumanoidSim, reference: ReferenceMotion, cfg: EnvConfig | None = None, *, seed: int = 0):
+    def __init__(
+        self, sim: HumanoidSim, reference: ReferenceMotion | ReferenceFamily, cfg: EnvConfig | None = None, *, seed: int = 0
+    ):
         super().__init__(device=sim.device, batch_size=torch.Size([sim.world_count]))
+        if isinstance(reference, ReferenceMotion):  # one clip: every world follows it
+            reference = ReferenceFamily([reference], [0.0])
         self.sim, self.ref, self.cfg = sim, reference, cfg or EnvConfig()
         if reference.joint_names != sim.joint_names or reference.link_names != sim.body_names:
             raise ValueError("the reference must be built in the simulator's joint and body order")
@@ -123,6 +133,7 @@ class HumanoidWalkEnv(EnvBase):
         self.t = torch.zeros(n, device=dev)  # s since reset
         self.episode_limit = torch.full((n,), float(self.cfg.episode_s), device=dev)  # truncation time [s]
         self.ref_t0 = torch.zeros(n, device=dev)  # clip time at reset
+        self.clip_index = torch.zeros(n, dtype=torch.long, device=dev)  # the family's clip each world follows
         self.command = torch.zeros(n, 2, device=dev)  # world frame [m/s]
         self.since_command = torch.zeros(n, device=dev)
         self.anchor_xy = torch.zeros(n, 2, device=dev)  # where the reference path was laid from
@@ -174,18 +185,22 @@ class HumanoidWalkEnv(EnvBase):
         self.done_spec = Composite(done=flag(), terminated=flag(), truncated=flag(), shape=(n,), device=dev)
 
     # ------------------------------------------------------------------ commands and the reference path
-    def _draw_commands(self, mask: torch.Tensor, now_root: torch.Tensor) -> None:
-        """New commands where ``mask``; ``now_root`` (N, 3) is the clip's root at the current time."""
+    def _new_commands(self) -> torch.Tensor:
+        """(N, 2) commands [m/s, world frame]: the fixed one, or drawn from env.command's ranges."""
         n, c = self.sim.world_count, self.cfg.command
         if c.fixed is not None:
-            new = self._fixed_command
-        else:
-            r = lambda lo_hi: lo_hi[0] + (lo_hi[1] - lo_hi[0]) * torch.rand(n, generator=self.generator, device=self.device)  # noqa: E731
-            speed, angle = r(c.speed_range), r(c.direction_range)
-            if c.direction_frame == "heading":
-                angle = angle + heading_yaw(self.sim.root_quat)
-            new = torch.stack([speed * torch.cos(angle), speed * torch.sin(angle)], -1)
-        self._lay_command(mask, new, now_root)
+            return self._fixed_command
+        r = lambda lo_hi: lo_hi[0] + (lo_hi[1] - lo_hi[0]) * torch.rand(n, generator=self.generator, device=self.device)  # noqa: E731
+        speed, angle = r(c.speed_range), r(c.direction_range)
+        if c.stand_fraction > 0:
+            speed = torch.where(r((0.0, 1.0)) < c.stand_fraction, torch.zeros_like(speed), speed)
+        if c.direction_frame == "heading":
+            angle = angle + heading_yaw(self.sim.root_quat)
+        return torch.stack([speed * torch.cos(angle), speed * torch.sin(angle)], -1)
+
+    def _draw_commands(self, mask: torch.Tensor, now_root: torch.Tensor) -> None:
+        """New commands where ``mask``; ``now_root`` (N, 3) is the clip's root at the current time."""
+        self._lay_command(mask, self._new_commands(), now_root)
 
     def set_command(self, command: torch.Tensor, mask: torch.Tensor | None = None) -> None:
         """Give the worlds in ``mask`` (all by default) the planar command ``command`` (N, 2) [m/s,
@@ -193,16 +208,31 @@ class HumanoidWalkEnv(EnvBase):
         training re-draws a command). Evaluation drives courses of commands through this."""
         n = self.sim.world_count
         mask = torch.ones(n, dtype=torch.bool, device=self.device) if mask is None else mask.to(self.device)
-        now = self.ref.evaluate(self.ref_t0 + self.t)
-        self._lay_command(mask, command.to(self.device, torch.float32).expand(n, 2), now.root_pos)
+        self._lay_command(mask, command.to(self.device, torch.float32).expand(n, 2), self._reference_now().root_pos)
+
+    def _reference_now(self) -> ReferenceFrame:
+        return self.ref.evaluate(self.ref_t0 + self.t, self.clip_index)
 
     def _lay_command(self, mask: torch.Tensor, new: torch.Tensor, now_root: torch.Tensor) -> None:
+        """Command ``new`` (N, 2) where ``mask``; ``now_root`` (N, 3) is the clip's root now. The
+        reference path is re-laid from where it is now, along the new direction. With a family of
+        clips, a world whose new speed is nearer another clip's goes over to that clip at the same
+        phase of its cycle (the caller evaluates the reference anew)."""
         n = self.sim.world_count
-        # re-lay the reference path from where it is now, along the new direction
         m = mask.view(n, 1)
         self.anchor_xy = torch.where(m, self._ref_root_xy(now_root), self.anchor_xy)
+        if self.ref.size > 1:
+            index = torch.where(mask, self.ref.select(new), self.clip_index)
+            tau = self.ref_t0 + self.t
+            phase = self.ref.phase(tau, self.clip_index)
+            self.ref_t0 = torch.where(index != self.clip_index, phase * self.ref.period_of(index) - self.t, self.ref_t0)
+            self.clip_index = index
+            now_root = self._reference_now().root_pos
         self.anchor_root = torch.where(m, now_root, self.anchor_root)
-        self.anchor_yaw = torch.where(mask, torch.atan2(new[:, 1], new[:, 0]), self.anchor_yaw)
+        # a standing command (speed 0) has no direction: the reference keeps the robot's heading
+        speed = new.norm(dim=-1)
+        yaw = torch.where(speed > 1e-6, torch.atan2(new[:, 1], new[:, 0]), heading_yaw(self.sim.root_quat))
+        self.anchor_yaw = torch.where(mask, yaw, self.anchor_yaw)
         self.anchor_rot = yaw_matrix(self.anchor_yaw)
         self.command = torch.where(m, new, self.command)
         self.since_command = torch.where(mask, torch.zeros_like(self.since_command), self.since_command)
@@ -221,7 +251,7 @@ class HumanoidWalkEnv(EnvBase):
         of the state before its resets and the observation of the state after them)."""
         sim, n = self.sim, self.sim.world_count
         root_pos = sim.root_pos
-        now = self.ref.evaluate(self.ref_t0 + self.t) if now is None else now
+        now = self._reference_now() if now is None else now
         yaw = heading_yaw(sim.root_quat)
         rot, ref_rot = yaw_matrix(yaw), yaw_matrix(heading_yaw(now.root_quat))
         ref_z = now.root_pos[:, 2] + sim.ground_height(root_pos[:, :2])
@@ -251,8 +281,8 @@ class HumanoidWalkEnv(EnvBase):
         body_lin = rotate_inv(f.rot, sim.body_lin_vel)
         body_ang = rotate_inv(f.rot, sim.body_ang_vel)
         tau = self.ref_t0 + self.t
-        ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1))
         k = self._offsets.numel()
+        ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1), self.clip_index.repeat_interleave(k))
         ref_q = ahead.joint_pos.view(n, k, -1)
         # reference root ahead, in the robot's heading frame relative to its base
         d = ahead.root_pos.view(n, k, 3) - now.root_pos[:, None]
@@ -315,9 +345,12 @@ class HumanoidWalkEnv(EnvBase):
         """Reset the worlds in ``mask`` (N,) and their episode state; returns the reference now."""
         n, dev, sim = self.sim.world_count, self.device, self.sim
         self.invalid_resets += (mask & sim.invalid).sum()
+        u = torch.rand(n, generator=self.generator, device=dev) if self.cfg.reset_mode == "reference" else None
+        command = self._new_commands()  # the new episode's command picks its clip (in a family)
+        self.clip_index = torch.where(mask, self.ref.select(command), self.clip_index)
         if self.cfg.reset_mode == "reference":
-            t0 = torch.rand(n, generator=self.generator, device=dev) * self.ref.period
-            start = self.ref.evaluate(t0)
+            t0 = u * self.ref.period_of(self.clip_index)
+            start = self.ref.evaluate(t0, self.clip_index)
             sim.reset(
                 mask, joint_pos=start.joint_pos, joint_vel=start.joint_vel,
                 root_pos=torch.cat([torch.zeros(n, 2, device=dev), start.root_pos[:, 2:]], -1),
@@ -331,10 +364,10 @@ class HumanoidWalkEnv(EnvBase):
         self.episode_limit = torch.where(mask, torch.full_like(self.t, self.cfg.episode_s), self.episode_limit)
         self.ref_t0 = torch.where(mask, t0, self.ref_t0)
         # the reference path starts under the robot's new base
-        now = self.ref.evaluate(self.ref_t0 + self.t)
+        now = self._reference_now()
         self.anchor_xy = torch.where(mask[:, None], sim.root_pos[:, :2], self.anchor_xy)
         self.anchor_root = torch.where(mask[:, None], now.root_pos, self.anchor_root)
-        self._draw_commands(mask, now.root_pos)  # lays the path from the anchor along the new command
+        self._lay_command(mask, command, now.root_pos)  # lays the path from the anchor along the new command
         return now
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
@@ -345,10 +378,12 @@ class HumanoidWalkEnv(EnvBase):
         sim.step()
         self.t = self.t + self.dt
         self.since_command = self.since_command + self.dt
-        now = self.ref.evaluate(self.ref_t0 + self.t)
+        now = self._reference_now()
         c = self.cfg.command
         if c.fixed is None and c.resample_s > 0:
             self._draw_commands(self.since_command >= c.resample_s, now.root_pos)
+            if self.ref.size > 1:  # some worlds may have gone over to another clip
+                now = self._reference_now()
         out = self._observe(now, observation=not self.cfg.autoreset)
         terminated = (sim.fallen | sim.invalid).view(n, 1)
         truncated = (self.t >= self.episode_limit).view(n, 1) & ~terminated

@@ -2,7 +2,8 @@
 
 A course (``conf/course/<name>.yaml``) is a list of segments, each held for ``seconds``: a speed
 (m/s, or ``slow`` / ``fast`` for the lowest and highest training speed, ``env.command.speed_range``)
-and a turn (degrees, left > 0) of the commanded direction relative to the previous segment's. The
+and a turn (degrees, left > 0) of the commanded direction relative to the previous segment's
+(a speed of 0 is a stop: it keeps the direction for the next segment, and counts no heading). The
 first segment's direction is the robot's start heading (world +x). Every world runs the course once
 with the deterministic policy under the training randomization; a world that falls stays fallen.
 
@@ -105,7 +106,7 @@ def run_course(
     start_xy = base.sim.root_pos[:, :2].clone()
     up = torch.ones(n, dtype=torch.bool, device=dev)
     survival = torch.full((n,), course.seconds, device=dev)
-    vel_all, head_all, count_all = (torch.zeros((), device=dev) for _ in range(3))
+    vel_all, head_all, count_all, head_count_all = (torch.zeros((), device=dev) for _ in range(4))
     heading, t, segments = 0.0, 0.0, []
     max_head = math.radians(criteria.max_heading_error_deg)
     with set_exploration_type(ExplorationType.DETERMINISTIC):
@@ -116,6 +117,7 @@ def run_course(
             base.set_command(command.expand(n, 2))
             steps, settle = int(round(seg.seconds / dt)), int(round(course.settle_s / dt))
             settled_at = torch.full((n,), seg.seconds, device=dev)
+            standing = speed == 0.0  # a stop has no direction: only its velocity error (the speed) counts
             vel, head, cnt = (torch.zeros(n, device=dev) for _ in range(3))
             for i in range(steps):
                 td = env.step(actor(td))
@@ -123,23 +125,24 @@ def run_course(
                 fell = info["fallen"] | info["invalid"]
                 survival = torch.where(up & fell, torch.full_like(survival, t + i * dt), survival)
                 up = up & ~fell
-                on_track = (info["heading_error"].abs() <= max_head) & (info["velocity_error"] <= criteria.max_velocity_error)
+                on_track = (standing | (info["heading_error"].abs() <= max_head)) & (info["velocity_error"] <= criteria.max_velocity_error)
                 first = up & on_track & (settled_at >= seg.seconds)
                 settled_at = torch.where(first, torch.full_like(settled_at, (i + 1) * dt), settled_at)
                 if i >= settle:
                     w = up.float()
                     vel += w * info["velocity_error"]
-                    head += w * info["heading_error"].abs()
+                    head += 0.0 if standing else w * info["heading_error"].abs()
                     cnt += w
                 td = step_mdp(td)
             t += seg.seconds
             vel_all, head_all, count_all = vel_all + vel.sum(), head_all + head.sum(), count_all + cnt.sum()
+            head_count_all = head_count_all + (0.0 if standing else cnt.sum())
             alive = up.float().sum().clamp_min(1.0)
             segments.append({
                 "index": k, "seconds": seg.seconds, "speed": speed, "turn_deg": seg.turn_deg,
                 "heading_deg": math.degrees(heading), "command": command.tolist(),
                 "velocity_error": (vel.sum() / cnt.sum()).item() if cnt.sum() > 0 else None,
-                "heading_error_deg": math.degrees((head.sum() / cnt.sum()).item()) if cnt.sum() > 0 else None,
+                "heading_error_deg": math.degrees((head.sum() / cnt.sum()).item()) if cnt.sum() > 0 and not standing else None,
                 "settle_s_mean": (settled_at * up).sum().item() / alive.item(),
                 "unsettled": ((settled_at >= seg.seconds) & up).float().sum().item() / alive.item(),
                 "fallen_by_end": (~up).float().mean().item(),
@@ -151,7 +154,7 @@ def run_course(
         "fall_rate": (survival < course.seconds).float().mean().item(),
         "mean_survival_s": survival.mean().item(),
         "velocity_error": (vel_all / count_all).item() if count_all > 0 else None,
-        "heading_error_deg": math.degrees((head_all / count_all).item()) if count_all > 0 else None,
+        "heading_error_deg": math.degrees((head_all / head_count_all).item()) if head_count_all > 0 else None,
         "mean_turn_settle_s": sum(turns) / len(turns) if turns else None,
         "mean_distance_m": distance.mean().item(),
         "settle_s": course.settle_s, "criteria": asdict(criteria), "segments": segments,
@@ -159,6 +162,6 @@ def run_course(
     metrics["walking"] = bool(
         metrics["fall_rate"] <= criteria.max_fall_rate
         and metrics["velocity_error"] is not None and metrics["velocity_error"] <= criteria.max_velocity_error
-        and metrics["heading_error_deg"] <= criteria.max_heading_error_deg
+        and (metrics["heading_error_deg"] is None or metrics["heading_error_deg"] <= criteria.max_heading_error_deg)
     )  # fmt: skip
     return metrics

@@ -126,7 +126,7 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
         "policy_hz": 1.0 / base.dt,
         "observation_layout": {k: [v.start, v.stop] for k, v in base.observation_layout.items()},
         "observation_frames": "heading frame of the base (x along its facing direction, z up); see humanoid_rl/envs/walk_env.py",
-        "target_frames": list(base.cfg.target_frames), "clip": policy.config["clip"]["path"],
+        "target_frames": list(base.cfg.target_frames), "clip": policy.config["clip"].get("path"),
         "obs_loc": loc.tolist(), "obs_scale": scale.tolist(),
         "reference": base.ref.frames(),  # the clip's rows (joint_names order), so a controller needs no clip file
         "physics": {

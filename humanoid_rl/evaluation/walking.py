@@ -90,7 +90,7 @@ def run_walking_test(
     jsq_sum, ee_sum, imit_n, work = z(), z(), z(), z()
     last_xy = start_xy.clone()
     # planar base positions of the last K steps (one clip period), oldest first at slot (i + 1) % K
-    cycle = max(1, int(round(base.ref.period / dt)))
+    cycle = max(1, int(round(float(base.ref.period_of(base.clip_index[:1])[0]) / dt)))  # of the clip the command picked
     ring = start_xy.unsqueeze(0).repeat(cycle, 1, 1)  # slot 0 holds the start, "step -1"
     cyc_sum, cyc_n = z(), z()
     keys = ("joint_pos", "joint_torque", "heading", "command_heading", "base_vel_xy", "command", "root_pos")

@@ -8,6 +8,7 @@ clip repeats with the root advancing one stride per cycle.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,7 @@ from .clip import Clip
 from .kinematics import Kinematics, quat_to_matrix
 
 __all__ = [
+    "ReferenceFamily",
     "ReferenceFrame",
     "ReferenceMotion",
     "heading_quat",
@@ -228,6 +230,94 @@ class ReferenceMotion:
         c = self._cols
         return ReferenceFrame(
             phase=self.phase(t),
+            joint_pos=row[:, c["joint_pos"]],
+            joint_vel=row[:, c["joint_vel"]],
+            root_pos=row[:, c["root_pos"]],
+            root_quat=torch.nn.functional.normalize(row[:, c["root_quat"]], dim=-1),
+            root_lin_vel=row[:, c["root_lin_vel"]],
+            root_ang_vel=row[:, c["root_ang_vel"]],
+            link_pos=row[:, c["link_pos"]].view(-1, self._link_count, 3),
+        )
+
+
+class ReferenceFamily:
+    """Looping clips of one robot at several walking speeds (a stand at 0 m/s among them), for a
+    reference that follows the command's speed: each world follows the clip whose speed is nearest
+    its command's (:meth:`select`), at its own time in that clip. A single clip is a family of one,
+    and then every world follows it. :meth:`evaluate` takes the times and each world's clip index."""
+
+    def __init__(self, refs: Sequence[ReferenceMotion], speeds: Sequence[float]) -> None:
+        if not refs or len(refs) != len(speeds):
+            raise ValueError(f"a reference family needs one speed per clip, got {len(refs)} clips and {len(speeds)} speeds")
+        first = refs[0]
+        for r in refs[1:]:
+            if (r.joint_names, r.link_names, r.dt) != (first.joint_names, first.link_names, first.dt):
+                raise ValueError(f"{r.clip.source}: a family's clips need one robot and frame rate ({first.clip.source} differs)")
+        if len(refs) > 1 and not all(r.loop for r in refs):
+            raise ValueError(f"a family of clips needs looping clips (loop: wrap): {[r.clip.source for r in refs if not r.loop]}")
+        if sorted(speeds) != list(speeds) or len(set(speeds)) != len(speeds) or speeds[0] < 0:
+            raise ValueError(f"a family's speeds must be distinct, >= 0 and in increasing order, got {list(speeds)}")
+        self.refs, self.size = tuple(refs), len(refs)
+        self.device, self.dt, self.loop = first.device, first.dt, first.loop
+        self.joint_names, self.link_names = first.joint_names, first.link_names
+        f = max(r.num_frames for r in refs)
+        pad = lambda x: torch.cat([x, x[-1:].expand(f - len(x), -1)]) if len(x) < f else x  # noqa: E731
+        self._table = torch.stack([pad(r._table) for r in refs])  # (K, F, C); rows past a clip's end are never read
+        self._successor = torch.stack([pad(r._successor) for r in refs])
+        self._stride_row = torch.stack([r._stride_row for r in refs])  # (K, C)
+        self._periods = torch.tensor([r.period for r in refs], dtype=torch.float32, device=self.device)
+        self._frames = torch.tensor([r.num_frames for r in refs], device=self.device)
+        self.speeds = torch.tensor(list(speeds), dtype=torch.float32, device=self.device)
+        self._cols, self._link_count = first._cols, first._link_count
+
+    @property
+    def period(self) -> float:
+        """The cycle [s] of a family of one (what the walking test averages the velocity over)."""
+        if self.size != 1:
+            raise ValueError("a family of clips has one period per clip: use period_of(index)")
+        return self.refs[0].period
+
+    def frames(self) -> dict[str, object]:
+        """The rows of a family of one, for a controller outside torch (:meth:`ReferenceMotion.frames`)."""
+        if self.size != 1:
+            raise ValueError(
+                f"a policy trained on a family of {self.size} clips cannot be exported for the deploy controller yet: "
+                "its reference follows the command's speed, and policy.json carries one clip"
+            )
+        return self.refs[0].frames()
+
+    def select(self, command: torch.Tensor) -> torch.Tensor:
+        """(N, 2) planar commands -> (N,) index of the clip whose speed is nearest each one's."""
+        if self.size == 1:
+            return torch.zeros(command.shape[0], dtype=torch.long, device=self.device)
+        return torch.argmin((self.speeds - command.norm(dim=-1, keepdim=True)).abs(), dim=-1)
+
+    def period_of(self, index: torch.Tensor) -> torch.Tensor:
+        """(N,) clip indices -> (N,) their cycles [s]."""
+        return self._periods[index]
+
+    def phase(self, t: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
+        """(N,) seconds in clips ``index`` -> (N,) phase in [0, 1) of their cycles."""
+        period = self._periods[index]
+        return torch.remainder(t / period, 1.0) if self.loop else torch.clamp(t / period, 0.0, 1.0)
+
+    def evaluate(self, t: torch.Tensor, index: torch.Tensor) -> ReferenceFrame:
+        """The reference at times ``t`` (N,) [s] since the first row of each world's clip ``index`` (N,)."""
+        t = t.to(self.device, torch.float32)
+        period = self._periods[index]
+        if self.loop:
+            cycles = torch.floor(t / period)
+            local = t - cycles * period
+        else:
+            cycles = torch.zeros_like(t)
+            local = torch.minimum(t.clamp(min=0.0), period)
+        x = local / self.dt
+        i0 = torch.minimum(torch.floor(x).long().clamp(min=0), self._frames[index] - 1)
+        w = (x - i0).clamp(0.0, 1.0).unsqueeze(-1)
+        row = torch.lerp(self._table[index, i0], self._successor[index, i0], w) + cycles.unsqueeze(-1) * self._stride_row[index]
+        c = self._cols
+        return ReferenceFrame(
+            phase=self.phase(t, index),
             joint_pos=row[:, c["joint_pos"]],
             joint_vel=row[:, c["joint_vel"]],
             root_pos=row[:, c["root_pos"]],
