@@ -71,6 +71,10 @@ def test_committed_clips_are_the_generators_output(spec, walk):
 
     fast, fresh = load_clip(WALK_FAST), generate_walk(spec, GaitParams(**FAST_PARAMS))
     assert np.allclose(fast.joint_pos, fresh.joint_pos, atol=2e-6) and np.allclose(fast.root_pos, fresh.root_pos, atol=2e-6)
+    mid = GaitParams(speed=0.7, period=0.85, clearance=0.055, duty=0.575, pelvis_height=0.7125)  # conf/clip/family.yaml's
+    walk_mid, fresh = load_clip(PROJECT_ROOT / "clips" / "walk_mid.txt"), generate_walk(spec, mid)
+    assert np.allclose(walk_mid.joint_pos, fresh.joint_pos, atol=2e-6) and np.allclose(walk_mid.root_pos, fresh.root_pos, atol=2e-6)
+    assert plausibility_problems(clip_report(walk_mid, spec)) == []
 
 
 def test_fast_walk_is_plausible_at_the_test_speed(spec):
