@@ -175,7 +175,7 @@ def test_a_family_of_clips_follows_the_commanded_speed_and_switches_at_the_same_
     base = env.base_env
     env.reset()
     assert base.ref.size == 4 and base.ref.speeds.tolist() == pytest.approx([0.0, 0.4, 0.7, 1.0])
-    assert torch.equal(base.clip_index, base.ref.select(base.command))  # each episode's command picks its clip
+    assert torch.equal(base.clip_index, base.ref.select(base.command.norm(dim=-1)))  # each episode's command picks its clip
     for _ in range(20):
         env.rand_step()
     before, xy = base._reference_now(), base._observe()["info", "ref_root_pos"][:, :2]

@@ -178,7 +178,7 @@ def test_a_family_evaluates_each_world_in_its_own_clip(walk):
     slow_ref, fast_ref, stand_ref = ReferenceMotion(walk), ReferenceMotion(fast), ReferenceMotion(load_clip(STAND))
     family = ReferenceFamily([stand_ref, slow_ref, fast_ref], [0.0, 0.4, 1.0])
     command = torch.tensor([[0.05, 0.0], [0.0, 0.45], [0.6, 0.6], [-2.0, 0.0]])
-    index = family.select(command)
+    index = family.select(command.norm(dim=-1))
     assert index.tolist() == [0, 1, 2, 2]  # nearest speed: 0.05 -> stand, 0.45 -> 0.4, 0.85 -> 1.0, 2.0 -> 1.0
     assert family.period_of(index).tolist() == pytest.approx([stand_ref.period, 1.0, 0.7, 0.7])
     t = torch.tensor([0.3, 2.37, 1.91, 0.05])  # several cycles on: the root strides on in each clip
@@ -188,8 +188,8 @@ def test_a_family_evaluates_each_world_in_its_own_clip(walk):
         for name in ("phase", "joint_pos", "joint_vel", "root_pos", "root_quat", "root_lin_vel", "link_pos"):
             torch.testing.assert_close(getattr(got, name)[w : w + 1], getattr(want, name), msg=lambda m: f"world {w} {name}: {m}")
     one = ReferenceFamily([slow_ref], [0.0])  # a single clip: every world, whatever its command
-    assert one.select(command).tolist() == [0, 0, 0, 0] and one.period == slow_ref.period
-    assert torch.equal(one.evaluate(t, one.select(command)).joint_pos, slow_ref.evaluate(t).joint_pos)
+    assert one.select(command.norm(dim=-1)).tolist() == [0, 0, 0, 0] and one.period == slow_ref.period
+    assert torch.equal(one.evaluate(t, one.select(command.norm(dim=-1))).joint_pos, slow_ref.evaluate(t).joint_pos)
     with pytest.raises(ValueError, match="speeds must be distinct, >= 0 and in increasing order"):
         ReferenceFamily([fast_ref, slow_ref], [1.0, 0.4])
     with pytest.raises(ValueError, match="one speed per clip"):

@@ -453,7 +453,6 @@ def test_the_critic_phase_loss_equals_the_loss_modules_critic_entry(experiment, 
     assert any(g.abs().sum() > 0 for g in grads[0])
 
 
-@pytest.mark.xdist_group("starts_processes")  # these two start two processes each: one after the other
 def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_table_and_plot(tmp_path):
     """The w_I line search as users run it: a Hydra multirun over reward.w_imitation, two jobs at a
     time through the joblib launcher. Run again with train.resume=auto, each job goes on where it
@@ -494,7 +493,6 @@ def _ddp_worker(rank: int, world_size: int, port: int, out: str) -> None:
     torch.distributed.destroy_process_group()
 
 
-@pytest.mark.xdist_group("starts_processes")  # these two start two processes each: one after the other
 def test_two_gloo_ranks_end_with_identical_parameters(tmp_path):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

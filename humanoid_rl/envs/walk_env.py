@@ -185,22 +185,30 @@ class HumanoidWalkEnv(EnvBase):
         self.done_spec = Composite(done=flag(), terminated=flag(), truncated=flag(), shape=(n,), device=dev)
 
     # ------------------------------------------------------------------ commands and the reference path
-    def _new_commands(self) -> torch.Tensor:
-        """(N, 2) commands [m/s, world frame]: the fixed one, or drawn from env.command's ranges."""
+    def _draw(self) -> tuple[torch.Tensor, torch.Tensor] | None:
+        """Speeds (N,) [m/s] and directions (N,) [rad from direction_frame's x] drawn from
+        env.command's ranges; None for a fixed command."""
         n, c = self.sim.world_count, self.cfg.command
         if c.fixed is not None:
-            return self._fixed_command
+            return None
         r = lambda lo_hi: lo_hi[0] + (lo_hi[1] - lo_hi[0]) * torch.rand(n, generator=self.generator, device=self.device)  # noqa: E731
         speed, angle = r(c.speed_range), r(c.direction_range)
         if c.stand_fraction > 0:
             speed = torch.where(r((0.0, 1.0)) < c.stand_fraction, torch.zeros_like(speed), speed)
-        if c.direction_frame == "heading":
+        return speed, angle
+
+    def _commands(self, drawn: tuple[torch.Tensor, torch.Tensor] | None) -> torch.Tensor:
+        """(N, 2) commands [m/s, world frame] of :meth:`_draw`'s draws, from the robots' headings now."""
+        if drawn is None:
+            return self._fixed_command
+        speed, angle = drawn
+        if self.cfg.command.direction_frame == "heading":
             angle = angle + heading_yaw(self.sim.root_quat)
         return torch.stack([speed * torch.cos(angle), speed * torch.sin(angle)], -1)
 
     def _draw_commands(self, mask: torch.Tensor, now_root: torch.Tensor) -> None:
         """New commands where ``mask``; ``now_root`` (N, 3) is the clip's root at the current time."""
-        self._lay_command(mask, self._new_commands(), now_root)
+        self._lay_command(mask, self._commands(self._draw()), now_root)
 
     def set_command(self, command: torch.Tensor, mask: torch.Tensor | None = None) -> None:
         """Give the worlds in ``mask`` (all by default) the planar command ``command`` (N, 2) [m/s,
@@ -222,7 +230,7 @@ class HumanoidWalkEnv(EnvBase):
         m = mask.view(n, 1)
         self.anchor_xy = torch.where(m, self._ref_root_xy(now_root), self.anchor_xy)
         if self.ref.size > 1:
-            index = torch.where(mask, self.ref.select(new), self.clip_index)
+            index = torch.where(mask, self.ref.select(new.norm(dim=-1)), self.clip_index)
             tau = self.ref_t0 + self.t
             phase = self.ref.phase(tau, self.clip_index)
             self.ref_t0 = torch.where(index != self.clip_index, phase * self.ref.period_of(index) - self.t, self.ref_t0)
@@ -346,8 +354,9 @@ class HumanoidWalkEnv(EnvBase):
         n, dev, sim = self.sim.world_count, self.device, self.sim
         self.invalid_resets += (mask & sim.invalid).sum()
         u = torch.rand(n, generator=self.generator, device=dev) if self.cfg.reset_mode == "reference" else None
-        command = self._new_commands()  # the new episode's command picks its clip (in a family)
-        self.clip_index = torch.where(mask, self.ref.select(command), self.clip_index)
+        drawn = self._draw()  # the new episode's command speed picks its clip (in a family)
+        speed = drawn[0] if drawn is not None else self._fixed_command.norm(dim=-1)
+        self.clip_index = torch.where(mask, self.ref.select(speed), self.clip_index)
         if self.cfg.reset_mode == "reference":
             t0 = u * self.ref.period_of(self.clip_index)
             start = self.ref.evaluate(t0, self.clip_index)
@@ -367,7 +376,8 @@ class HumanoidWalkEnv(EnvBase):
         now = self._reference_now()
         self.anchor_xy = torch.where(mask[:, None], sim.root_pos[:, :2], self.anchor_xy)
         self.anchor_root = torch.where(mask[:, None], now.root_pos, self.anchor_root)
-        self._lay_command(mask, command, now.root_pos)  # lays the path from the anchor along the new command
+        # the command, in a heading-frame direction from the new pose; the path from the anchor along it
+        self._lay_command(mask, self._commands(drawn), now.root_pos)
         return now
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:

@@ -286,11 +286,11 @@ class ReferenceFamily:
             )
         return self.refs[0].frames()
 
-    def select(self, command: torch.Tensor) -> torch.Tensor:
-        """(N, 2) planar commands -> (N,) index of the clip whose speed is nearest each one's."""
+    def select(self, speed: torch.Tensor) -> torch.Tensor:
+        """(N,) commanded speeds [m/s] -> (N,) index of the clip whose speed is nearest each one."""
         if self.size == 1:
-            return torch.zeros(command.shape[0], dtype=torch.long, device=self.device)
-        return torch.argmin((self.speeds - command.norm(dim=-1, keepdim=True)).abs(), dim=-1)
+            return torch.zeros(speed.shape[0], dtype=torch.long, device=self.device)
+        return torch.argmin((self.speeds - speed.unsqueeze(-1)).abs(), dim=-1)
 
     def period_of(self, index: torch.Tensor) -> torch.Tensor:
         """(N,) clip indices -> (N,) their cycles [s]."""
