@@ -227,17 +227,7 @@ class ReferenceMotion:
         i0 = torch.clamp(torch.floor(x).long(), 0, self.num_frames - 1)
         w = (x - i0).clamp(0.0, 1.0).unsqueeze(-1)
         row = torch.lerp(self._table[i0], self._successor[i0], w) + cycles.unsqueeze(-1) * self._stride_row
-        c = self._cols
-        return ReferenceFrame(
-            phase=self.phase(t),
-            joint_pos=row[:, c["joint_pos"]],
-            joint_vel=row[:, c["joint_vel"]],
-            root_pos=row[:, c["root_pos"]],
-            root_quat=torch.nn.functional.normalize(row[:, c["root_quat"]], dim=-1),
-            root_lin_vel=row[:, c["root_lin_vel"]],
-            root_ang_vel=row[:, c["root_ang_vel"]],
-            link_pos=row[:, c["link_pos"]].view(-1, self._link_count, 3),
-        )
+        return _frame(row, self._cols, self._link_count, self.phase(t))
 
 
 class ReferenceFamily:
@@ -298,11 +288,15 @@ class ReferenceFamily:
 
     def phase(self, t: torch.Tensor, index: torch.Tensor) -> torch.Tensor:
         """(N,) seconds in clips ``index`` -> (N,) phase in [0, 1) of their cycles."""
+        if self.size == 1:
+            return self.refs[0].phase(t)
         period = self._periods[index]
         return torch.remainder(t / period, 1.0) if self.loop else torch.clamp(t / period, 0.0, 1.0)
 
     def evaluate(self, t: torch.Tensor, index: torch.Tensor) -> ReferenceFrame:
         """The reference at times ``t`` (N,) [s] since the first row of each world's clip ``index`` (N,)."""
+        if self.size == 1:  # every world in the one clip: no per-world gathers (the env's default, every step)
+            return self.refs[0].evaluate(t)
         t = t.to(self.device, torch.float32)
         period = self._periods[index]
         if self.loop:
@@ -315,17 +309,21 @@ class ReferenceFamily:
         i0 = torch.minimum(torch.floor(x).long().clamp(min=0), self._frames[index] - 1)
         w = (x - i0).clamp(0.0, 1.0).unsqueeze(-1)
         row = torch.lerp(self._table[index, i0], self._successor[index, i0], w) + cycles.unsqueeze(-1) * self._stride_row[index]
-        c = self._cols
-        return ReferenceFrame(
-            phase=self.phase(t, index),
-            joint_pos=row[:, c["joint_pos"]],
-            joint_vel=row[:, c["joint_vel"]],
-            root_pos=row[:, c["root_pos"]],
-            root_quat=torch.nn.functional.normalize(row[:, c["root_quat"]], dim=-1),
-            root_lin_vel=row[:, c["root_lin_vel"]],
-            root_ang_vel=row[:, c["root_ang_vel"]],
-            link_pos=row[:, c["link_pos"]].view(-1, self._link_count, 3),
-        )
+        return _frame(row, self._cols, self._link_count, self.phase(t, index))
+
+
+def _frame(row: torch.Tensor, cols: dict[str, slice], link_count: int, phase: torch.Tensor) -> ReferenceFrame:
+    """The :class:`ReferenceFrame` of interpolated table rows (N, C)."""
+    return ReferenceFrame(
+        phase=phase,
+        joint_pos=row[:, cols["joint_pos"]],
+        joint_vel=row[:, cols["joint_vel"]],
+        root_pos=row[:, cols["root_pos"]],
+        root_quat=torch.nn.functional.normalize(row[:, cols["root_quat"]], dim=-1),
+        root_lin_vel=row[:, cols["root_lin_vel"]],
+        root_ang_vel=row[:, cols["root_ang_vel"]],
+        link_pos=row[:, cols["link_pos"]].view(-1, link_count, 3),
+    )
 
 
 def _wrap_gradient(x: np.ndarray, closing: np.ndarray, dt: float) -> np.ndarray:
