@@ -173,8 +173,9 @@ class MujocoWalk:
 
     # ------------------------------------------------------------------ episodes
     def reset(self, *, command: tuple[float, float], phase: float, xy: tuple[float, float] = (0.0, 0.0)) -> None:
-        """The robot on the clip's pose at ``phase`` (reference-state initialisation, as in training)."""
-        m, d, ref = self.model, self.data, self.ctrl.reference
+        """The robot on the clip's pose at ``phase`` (reference-state initialisation, as in training);
+        of a family of clips, the one ``command`` starts on."""
+        m, d, ref = self.model, self.data, self.ctrl.reference_for(command)
         mujoco.mj_resetData(m, d)
         t0 = phase * ref.period
         now = ref.evaluate(t0)

@@ -194,8 +194,10 @@ def test_a_family_evaluates_each_world_in_its_own_clip(walk):
         ReferenceFamily([fast_ref, slow_ref], [1.0, 0.4])
     with pytest.raises(ValueError, match="one speed per clip"):
         ReferenceFamily([slow_ref, fast_ref], [0.4])
-    with pytest.raises(ValueError, match="cannot be exported for the deploy controller yet"):
-        family.frames()
+    rows = family.frames()["family"]  # what an export carries: each clip's rows with its speed
+    assert [r["speed"] for r in rows] == [0.0, 0.4, 1.0]
+    assert rows[2]["period"] == fast_ref.period and rows[2]["joint_pos"] == fast_ref.frames()["joint_pos"]
+    assert one.frames() == slow_ref.frames()  # a family of one exports as its clip
 
 
 def test_heading_frame():

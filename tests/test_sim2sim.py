@@ -14,9 +14,11 @@ import torch
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.agents.checkpoint import load_checkpoint, save_checkpoint
 from humanoid_rl.deploy import RobotState, WalkController
 from humanoid_rl.evaluation.export import export_policy
 from humanoid_rl.evaluation.policy import load_policy
+from humanoid_rl.motion.reference import heading_yaw
 
 SHIPPED = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
 PAPER_COMMAND = (0.8660254, 0.5)
@@ -63,6 +65,50 @@ def test_the_controller_sees_and_acts_as_the_training_env(shipped_export):
     assert not td["info", "fallen"].any()
 
 
+FAMILY = [
+    {"path": "clips/stand.txt", "speed": 0.0}, {"path": "clips/walk.txt", "speed": 0.4},
+    {"path": "clips/walk_mid.txt", "speed": 0.7}, {"path": "clips/walk_fast.txt", "speed": 1.0},
+]  # fmt: skip
+
+
+def test_the_controller_follows_a_family_of_clips_as_the_env_does(tmp_path):
+    """A policy whose reference is a family of clips (``clip=family``): its export carries every
+    clip with its speed, and along a course that walks, stands, and walks at two other speeds, the
+    controller follows the same clip as the env and builds the env's observation."""
+    ckpt = load_checkpoint(SHIPPED)
+    for key in ("path", "format"):
+        ckpt.pop(key)
+    ckpt["config"]["clip"] = {"family": FAMILY}  # the shipped actor, on a family's reference
+    save_checkpoint(tmp_path / "family.pt", ckpt)
+    export_policy(tmp_path / "family.pt", tmp_path / "exported")
+    meta = json.loads((tmp_path / "exported" / "policy.json").read_text())
+    assert meta["format"] == "humanoid_rl.policy/2"
+    assert [c["speed"] for c in meta["reference"]["family"]] == [0.0, 0.4, 0.7, 1.0]
+    assert meta["clip"] == [m["path"] for m in FAMILY]
+
+    course = [(0.4, 0.0), (0.0, 0.0), (0.6, 0.35), (1.0, 0.0)]  # clips 1, 0 (stand), 2, 3
+    changes = {"command": {"fixed": list(course[0]), "resample_s": 0.0}, "autoreset": False}
+    policy = load_policy(tmp_path / "family.pt", num_envs=1, device="cpu", env_changes=changes)
+    env, base = policy.env, policy.env.base_env
+    ctrl = WalkController(tmp_path / "exported")
+    td = env.reset()
+    ctrl.reset(base.sim.root_pos[0].numpy(), command=course[0], ref_time=float(base.ref_t0[0]))
+    clips, worst = [], 0.0
+    with torch.no_grad(), set_exploration_type(ExplorationType.DETERMINISTIC):
+        for command in course:
+            base.set_command(torch.tensor(command))
+            ctrl.set_command(command, base_yaw=float(heading_yaw(base.sim.root_quat)[0]))
+            clips.append((ctrl.clip, int(base.clip_index[0])))
+            for _ in range(20):
+                raw = base._observe(info=False)["observation"][0].numpy()
+                worst = max(worst, float(np.abs(ctrl.observation(_state(base.sim)) - raw).max()))
+                td = policy.actor(td)
+                ctrl.step(_state(base.sim))
+                td = env.step(td)["next"]
+    assert clips == [(1, 1), (0, 0), (2, 2), (3, 3)]
+    assert worst < 1e-4, worst
+
+
 def test_the_shipped_policy_walks_in_mujoco_on_flat_ground(shipped_export, tmp_path):
     from humanoid_rl.sim2sim import main
 
@@ -91,7 +137,7 @@ def test_the_deploy_path_imports_nothing_of_the_training_sim():
 
 def test_the_controller_names_a_bad_export(tmp_path):
     (tmp_path / "policy.json").write_text(json.dumps({"format": "something/else"}))
-    with pytest.raises(ValueError, match=r"policy.json: format is 'something/else', expected 'humanoid_rl.policy/1'"):
+    with pytest.raises(ValueError, match=r"policy.json: format is 'something/else', expected one of \['humanoid_rl.policy/1', 'humanoid_rl.policy/2'\]"):
         WalkController(tmp_path)
     with pytest.raises(ValueError, match="cannot read the policy's metadata"):
         WalkController(tmp_path / "missing")

@@ -16,6 +16,11 @@ estimator and forward kinematics). The observation is built exactly as the train
 along its facing direction, z up), the clip's joint angles now and ahead, the clip's root on a path
 laid from where the robot was when the command was given, along the command, its velocity, the
 command and the phase. ``policy.json["reference"]`` carries the clip's frames, so no clip file is needed.
+
+A policy trained on a family of clips at several speeds (``clip=family``) exports each clip with its
+speed (``reference: {"family": [...]}``); the controller then follows the clip nearest the command's
+speed and, when a new command's speed is nearer another clip's, goes over to that clip at the same
+phase of the cycle, as the env does.
 """
 
 from __future__ import annotations
@@ -27,9 +32,10 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Reference", "RobotState", "WalkController"]
+__all__ = ["Reference", "RobotState", "WalkController", "references"]
 
-FORMAT = "humanoid_rl.policy/1"
+FORMAT = "humanoid_rl.policy/2"
+FORMATS = ("humanoid_rl.policy/1", FORMAT)  # /2: the reference may be a family of clips
 
 
 @dataclass
@@ -107,6 +113,14 @@ class Reference:
         return out
 
 
+def references(spec: dict) -> tuple[tuple[Reference, ...], tuple[float, ...] | None]:
+    """``policy.json["reference"]`` -> its clips and their speeds [m/s] (None for a single clip)."""
+    if "family" not in spec:
+        return (Reference(spec),), None
+    clips = spec["family"]
+    return tuple(Reference(c) for c in clips), tuple(float(c["speed"]) for c in clips)
+
+
 class WalkController:
     """The exported policy with its observation: state in, PD targets out, one call per policy step."""
 
@@ -119,8 +133,8 @@ class WalkController:
             meta = json.loads(meta_path.read_text())
         except (OSError, json.JSONDecodeError) as e:
             raise ValueError(f"{meta_path}: cannot read the policy's metadata ({e})") from e
-        if meta.get("format") != FORMAT:
-            raise ValueError(f"{meta_path}: format is {meta.get('format')!r}, expected {FORMAT!r}")
+        if meta.get("format") not in FORMATS:
+            raise ValueError(f"{meta_path}: format is {meta.get('format')!r}, expected one of {list(FORMATS)}")
         if "reference" not in meta or "link_names" not in meta:
             raise ValueError(f"{meta_path}: no 'reference' / 'link_names'; re-export the policy with this version")
         self.meta = meta
@@ -133,29 +147,64 @@ class WalkController:
         self.layout = {k: slice(*v) for k, v in meta["observation_layout"].items()}
         self.obs_dim = max(s.stop for s in self.layout.values())
         self.offsets = np.asarray(meta["target_frames"], float) * self.dt
-        self.reference = Reference(meta["reference"])
+        try:
+            self.clips, self.speeds = references(meta["reference"])
+        except (KeyError, TypeError, ValueError) as e:
+            raise ValueError(f"{meta_path}: 'reference' is not a clip or a family of clips ({type(e).__name__}: {e})") from e
+        self.clip = 0  # the clip followed now (of a family: the one nearest the command's speed)
         self.session = ort.InferenceSession(str(export_dir / "policy.onnx"), providers=providers or ["CPUExecutionProvider"])
         self.t = 0.0
         self.ref_t0 = 0.0
         self.command = np.zeros(2)
+        self.base_yaw = 0.0  # the robot's heading at the last observation (a stand command keeps it)
         self._anchor_xy, self._anchor_root, self._anchor_rot = np.zeros(2), np.zeros(3), np.eye(3)
 
+    @property
+    def reference(self) -> Reference:
+        """The clip followed now."""
+        return self.clips[self.clip]
+
+    def reference_for(self, command: tuple[float, float]) -> Reference:
+        """The clip a command starts on: of a family, the one whose speed is nearest the command's."""
+        return self.clips[self._select(command)]
+
+    def _select(self, command: tuple[float, float]) -> int:
+        if self.speeds is None:
+            return 0
+        speed = float(np.hypot(*np.asarray(command, float).reshape(2)))
+        return int(np.argmin(np.abs(np.asarray(self.speeds) - speed)))
+
     # ------------------------------------------------------------------ the reference path
-    def reset(self, base_pos: np.ndarray, *, command: tuple[float, float], ref_time: float = 0.0) -> None:
-        """Start an episode: the clip at ``ref_time`` [s], its root path laid from ``base_pos`` (x, y)."""
+    def reset(self, base_pos: np.ndarray, *, command: tuple[float, float], ref_time: float = 0.0,
+              base_yaw: float | None = None) -> None:  # fmt: skip
+        """Start an episode: the clip of ``command`` (:meth:`reference_for`) at ``ref_time`` [s], its
+        root path laid from ``base_pos`` (x, y); ``base_yaw`` [rad]: the robot's heading (by default
+        the clip's there, as a robot started on the clip's pose has)."""
         self.t, self.ref_t0 = 0.0, float(ref_time)
+        self.clip = self._select(command)
         now = self.reference.evaluate(self.ref_t0)
+        self.base_yaw = _yaw(now["root_quat"]) if base_yaw is None else float(base_yaw)
         self._anchor_xy = np.asarray(base_pos, float)[:2].copy()
         self._anchor_root = now["root_pos"].copy()
         self.set_command(command)
 
-    def set_command(self, command: tuple[float, float]) -> None:
-        """A new planar velocity command [m/s], world frame; the path is re-laid from where it is now."""
+    def set_command(self, command: tuple[float, float], *, base_yaw: float | None = None) -> None:
+        """A new planar velocity command [m/s], world frame; the path is re-laid from where it is now.
+        A 0 m/s command (stand still) keeps the robot's heading: ``base_yaw`` [rad], or by default
+        the heading at the last :meth:`observation`."""
+        if base_yaw is not None:
+            self.base_yaw = float(base_yaw)
         now = self.reference.evaluate(self.ref_t0 + self.t)
         self._anchor_xy = self._ref_root_xy(now["root_pos"])
+        clip = self._select(command)
+        if clip != self.clip:  # over to the family's clip nearer the new speed, at the same phase
+            self.ref_t0 = now["phase"] * self.clips[clip].period - self.t
+            self.clip = clip
+            now = self.reference.evaluate(self.ref_t0 + self.t)
         self._anchor_root = now["root_pos"].copy()
         self.command = np.asarray(command, float).reshape(2).copy()
-        self._anchor_rot = _yaw_matrix(math.atan2(self.command[1], self.command[0]))
+        moving = float(np.hypot(*self.command)) > 1e-6
+        self._anchor_rot = _yaw_matrix(math.atan2(self.command[1], self.command[0]) if moving else self.base_yaw)
 
     def _ref_root_xy(self, clip_root: np.ndarray) -> np.ndarray:
         d = clip_root - self._anchor_root
@@ -166,7 +215,8 @@ class WalkController:
     def observation(self, s: RobotState) -> np.ndarray:
         """The env's observation vector for state ``s`` at the controller's current time."""
         base = s.link_pos[self.base_index]
-        rot = _yaw_matrix(_yaw(s.link_quat[self.base_index]))
+        self.base_yaw = _yaw(s.link_quat[self.base_index])
+        rot = _yaw_matrix(self.base_yaw)
         inv = rot.T
         now = self.reference.evaluate(self.ref_t0 + self.t)
         ref_rot = _yaw_matrix(_yaw(now["root_quat"]))

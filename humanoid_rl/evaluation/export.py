@@ -9,7 +9,8 @@ reference``, the default), or the default pose (``default``).
 ``policy.json`` (also stored in the ONNX file's metadata under ``humanoid_rl``) holds the joint
 and link order, PD gains, default pose, action offset and scale, joint limits and efforts,
 armature, sole studs, policy rate, the physics settings, the observation layout (name -> [start,
-stop) in the vector, with its frames), the normalization, and the clip's rows (``reference``), so
+stop) in the vector, with its frames), the normalization, and the clip's rows (``reference``; a
+policy trained on a family of clips, ``clip=family``, carries each clip's rows and speed), so
 that ``humanoid_rl/deploy/controller.py`` can drive a robot from this folder alone.
 
     python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --out exported/
@@ -112,7 +113,7 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
     else:
         targets = f"rad: observation[{offset.start}:{offset.stop}] (the clip's joint angles now) + action_scale * action, within limits"
     return {
-        "format": "humanoid_rl.policy/1",
+        "format": "humanoid_rl.policy/2",
         "checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"],
         "robot": robot.name, "urdf": str(robot.urdf), "joint_names": list(sim.joint_names),
         "link_names": list(sim.body_names), "base_link": robot.base_link, "feet": list(robot.feet),
@@ -126,15 +127,22 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
         "policy_hz": 1.0 / base.dt,
         "observation_layout": {k: [v.start, v.stop] for k, v in base.observation_layout.items()},
         "observation_frames": "heading frame of the base (x along its facing direction, z up); see humanoid_rl/envs/walk_env.py",
-        "target_frames": list(base.cfg.target_frames), "clip": policy.config["clip"].get("path"),
+        "target_frames": list(base.cfg.target_frames), "clip": _clip_paths(policy.config["clip"]),
         "obs_loc": loc.tolist(), "obs_scale": scale.tolist(),
-        "reference": base.ref.frames(),  # the clip's rows (joint_names order), so a controller needs no clip file
+        "reference": base.ref.frames(),  # the clip's rows (joint_names order; of a family, each clip's), so a controller needs no clip file
         "physics": {
             "substeps": sim.cfg.substeps, "iterations": sim.cfg.iterations, "ls_iterations": sim.cfg.ls_iterations,
             "friction": sim.terrain_cfg.friction, "terrain": dict(policy.config.get("terrain") or {}),
         },
         "outputs": {"action": "[-1, 1] per joint", "joint_targets": targets},
     }  # fmt: skip
+
+
+def _clip_paths(clip_cfg: dict) -> str | list[str] | None:
+    """The clip file, or each file of a family."""
+    if "family" in clip_cfg:
+        return [m["path"] for m in clip_cfg["family"]]
+    return clip_cfg.get("path")
 
 
 def main() -> None:

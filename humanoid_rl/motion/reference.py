@@ -257,7 +257,8 @@ class ReferenceFamily:
         self._stride_row = torch.stack([r._stride_row for r in refs])  # (K, C)
         self._periods = torch.tensor([r.period for r in refs], dtype=torch.float32, device=self.device)
         self._frames = torch.tensor([r.num_frames for r in refs], device=self.device)
-        self.speeds = torch.tensor(list(speeds), dtype=torch.float32, device=self.device)
+        self.speed_values = tuple(float(s) for s in speeds)  # [m/s], as given
+        self.speeds = torch.tensor(self.speed_values, dtype=torch.float32, device=self.device)
         self._cols, self._link_count = first._cols, first._link_count
 
     @property
@@ -268,13 +269,12 @@ class ReferenceFamily:
         return self.refs[0].period
 
     def frames(self) -> dict[str, object]:
-        """The rows of a family of one, for a controller outside torch (:meth:`ReferenceMotion.frames`)."""
-        if self.size != 1:
-            raise ValueError(
-                f"a policy trained on a family of {self.size} clips cannot be exported for the deploy controller yet: "
-                "its reference follows the command's speed, and policy.json carries one clip"
-            )
-        return self.refs[0].frames()
+        """The rows for a controller outside torch (``policy.json``'s ``reference``): a family of one
+        gives its clip's (:meth:`ReferenceMotion.frames`), a larger family ``{"family": [...]}``,
+        each clip's rows with its ``speed``."""
+        if self.size == 1:
+            return self.refs[0].frames()
+        return {"family": [{"speed": float(s), **r.frames()} for r, s in zip(self.refs, self.speed_values, strict=True)]}
 
     def select(self, speed: torch.Tensor) -> torch.Tensor:
         """(N,) commanded speeds [m/s] -> (N,) index of the clip whose speed is nearest each one."""
