@@ -1,68 +1,100 @@
-"""Shared fixtures: the robot spec and small CPU simulations (kernels compile once into Warp's cache)."""
+"""Shared fixtures and hooks. This file imports no simulation at the top: pytest-xdist's controller
+process loads it too, and runs no test. The simulation helpers are in ``sims.py``."""
 
 from __future__ import annotations
 
-import dataclasses
+import fcntl
 import logging
 import os
 import sys
 
 import pytest
-import torch
-import warp as wp
-import yaml
-
-from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.sim import (
-    FrictionRandomization,
-    HumanoidSim,
-    MassRandomization,
-    PushRandomization,
-    RandomizationConfig,
-    RobotSpec,
-    TerrainConfig,
-)
-
-wp.config.log_level = wp.LOG_WARNING
 
 # The suite runs on the CPU Warp device; HUMANOID_RL_TEST_DEVICE=cuda:0 runs it on a GPU instead.
 DEVICE = os.environ.get("HUMANOID_RL_TEST_DEVICE", "cpu")
-if DEVICE != "cpu":
-    torch.set_default_device(DEVICE)
 
-ROBOT_YAML = PROJECT_ROOT / "conf" / "robot" / "humanoid16.yaml"
+# The largest of Warp's modules that building the default env compiles (a cold build on a 2-core
+# CPU logs each with its time: 30 s for the first, 85 s for the twelve, one after another).
+SLOW_WARP_MODULES = (
+    "newton._src.solvers.mujoco.kernels", "newton._src.sim.articulation", "mujoco_warp._src.forward",
+    "mujoco_warp._src.smooth", "mujoco_warp._src.set_const", "mujoco_warp._src.derivative", "mujoco_warp._src.passive",
+    "newton._src.geometry.bvh", "mujoco_warp._src.solver", "newton._src.sensors.sensor_contact",
+    "mujoco_warp._src.support", "mujoco_warp._src.constraint",
+)  # fmt: skip
 
-NO_RANDOMIZATION = RandomizationConfig(
-    friction=FrictionRandomization(enabled=False),
-    mass=MassRandomization(enabled=False),
-    push=PushRandomization(enabled=False),
-)
+
+def pytest_configure(config) -> None:
+    if DEVICE != "cpu":
+        import torch
+
+        torch.set_default_device(DEVICE)
+
+
+@pytest.fixture(scope="session", autouse=True)
+def warp_kernels() -> None:
+    """Warp quiet, and :data:`SLOW_WARP_MODULES` loaded before the first test. On an empty kernel
+    cache the first worker compiles them on every core at once, while the others wait for its lock
+    and then load them from the cache; otherwise each worker would compile all of them itself, one
+    after another, at the same time as the others."""
+    import warp as wp
+    from warp._src.context import user_modules
+
+    import humanoid_rl.envs  # noqa: F401  (imports the modules)
+
+    wp.config.log_level = wp.LOG_WARNING
+    wp.init()
+    modules = [user_modules[name] for name in SLOW_WARP_MODULES if name in user_modules]
+    with open(os.path.join(wp.config.kernel_cache_dir, "humanoid_rl_tests.lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        try:
+            wp.force_load(device=DEVICE, modules=modules, max_workers=os.cpu_count() or 1)
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
 
 
 @pytest.fixture(scope="session")
 def robot_dict() -> dict:
+    import yaml
+
+    from sims import ROBOT_YAML
+
     return yaml.safe_load(ROBOT_YAML.read_text())
 
 
 @pytest.fixture(scope="session")
-def spec(robot_dict) -> RobotSpec:
+def spec(robot_dict):
+    from sims import ROBOT_YAML
+    from humanoid_rl.sim import RobotSpec
+
     return RobotSpec.from_dict(robot_dict, source=str(ROBOT_YAML))
 
 
-def make_sim(spec: RobotSpec, world_count: int = 4, *, terrain: str = "flat", randomization=NO_RANDOMIZATION, **kw):
-    return HumanoidSim(
-        spec, world_count=world_count, device=DEVICE, terrain=TerrainConfig(kind=terrain), randomization=randomization, **kw
-    )
-
-
 @pytest.fixture(scope="session")
-def flat_sim(spec) -> HumanoidSim:
+def flat_sim(spec):
     """Four worlds on flat ground without randomization; tests reset the worlds they use."""
+    from sims import make_sim
+
     return make_sim(spec, 4)
 
 
-def zero_gains(spec: RobotSpec) -> RobotSpec:
-    return dataclasses.replace(spec, stiffness=(0.0,) * spec.num_joints, damping=(0.0,) * spec.num_joints)
+@pytest.fixture(scope="session")
+def compiled_kernels() -> None:
+    """Steps the default training env (rough randomized ground, as the tests' small trainings use) in
+    this process, so that Warp's kernel cache holds its kernels before a test starts processes of its
+    own: on an empty cache each new process would compile the same kernels at the same time."""
+    from humanoid_rl.envs import make_env
+
+    env = make_env(num_envs=4, device=DEVICE)
+    env.rollout(2)
+    env.close()
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    """The longest tests (marker ``duration``, seconds on two cores) start first, so that the
+    pytest-xdist workers finish together: a worker holds its next few tests, and a long one among
+    a worker's last would keep the run going after the other has finished."""
+    seconds = lambda item: item.get_closest_marker("duration").args[0] if item.get_closest_marker("duration") else 0  # noqa: E731
+    items.sort(key=lambda item: -seconds(item))
 
 
 def run_entry_point(main, *args: str) -> None:
@@ -86,3 +118,4 @@ def run_entry_point(main, *args: str) -> None:
         root.handlers[:] = handlers
         root.setLevel(level)
         GlobalHydra.instance().clear()
+

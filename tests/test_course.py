@@ -15,6 +15,7 @@ SHIPPED = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
 EVAL = {"episodes": 4, "seconds": 20.0, "command": [1.0, 0.0], "reset_mode": None, "seed": 0, "output": None, "course": "short"}
 
 
+@pytest.mark.duration(15)
 def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
     m = evaluate(str(SHIPPED), device="cpu", eval_cfg=dict(EVAL), output=tmp_path)
     assert json.loads((tmp_path / "metrics.json").read_text()) == json.loads(json.dumps(m))

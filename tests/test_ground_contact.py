@@ -12,7 +12,7 @@ import torch
 
 from humanoid_rl.sim import HumanoidSim, SimConfig, TerrainConfig
 
-from conftest import DEVICE, NO_RANDOMIZATION, zero_gains
+from sims import DEVICE, NO_RANDOMIZATION, zero_gains
 
 COARSE = TerrainConfig(kind="rough", resolution=0.4)  # the heightfield at its bump grid
 

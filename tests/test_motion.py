@@ -34,7 +34,7 @@ from humanoid_rl.motion.reference import (
     yaw_matrix,
 )
 
-from conftest import make_sim
+from sims import make_sim
 
 WALK = PROJECT_ROOT / "clips" / "walk.txt"
 WALK_FAST = PROJECT_ROOT / "clips" / "walk_fast.txt"

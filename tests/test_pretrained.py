@@ -12,6 +12,8 @@ walks nowhere.
 
 from __future__ import annotations
 
+import pytest
+
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import load_checkpoint
 from humanoid_rl.evaluate import evaluate
@@ -28,6 +30,7 @@ def test_the_shipped_policy_is_small_and_policy_only():
     assert ckpt["config"]["robot"]["sole_spheres"] is not None  # trained with the studs, tested with them
 
 
+@pytest.mark.duration(35)
 def test_the_shipped_policy_walks_towards_the_command_in_short_episodes(tmp_path):
     eval_cfg = {
         "episodes": 16, "seconds": 8.0, "command": [0.8660254, 0.5], "reset_mode": None, "seed": 0, "output": None,

@@ -34,6 +34,7 @@ def ablation(tmp_path_factory):
 
 
 @pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
+@pytest.mark.duration(45)
 def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     sweep, _ = ablation
     rows = collect_runs(sweep)
@@ -49,6 +50,7 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
 
 
 @pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
+@pytest.mark.duration(45)
 def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(ablation):
     sweep, first_part = ablation  # the first part's table holds its own cells only; the second's holds both parts
     assert "| PPO | r (eq. 11) | 1 |" in first_part and "| PPO | r' (eq. 15) | 1 |" in first_part
@@ -66,6 +68,7 @@ def test_runs_come_in_job_order_and_partial_statistics_say_so(tmp_path):
 
 
 @pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
+@pytest.mark.duration(45)
 def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
     import jupytext
 

@@ -14,7 +14,7 @@ from humanoid_rl.sim import FrictionRandomization, MassRandomization, Randomizat
 from humanoid_rl.sim.simulator import _spheres_for_soles
 from humanoid_rl.sim.terrain import rough_heights
 
-from conftest import NO_RANDOMIZATION, make_sim, zero_gains
+from sims import NO_RANDOMIZATION, make_sim, zero_gains
 
 ALL = torch.ones(4, dtype=torch.bool)
 

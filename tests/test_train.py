@@ -145,6 +145,7 @@ def test_the_collector_can_run_a_compiled_policy(tmp_path):
         Trainer(tiny_cfg("+experiment=ppo", "train.cudagraph_policy=true"), tmp_path / "cg")
 
 
+@pytest.mark.duration(40)
 def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path):
     """train.compile_update: the losses and the KL go through torch.compile; same values and
     gradients as eager on one minibatch (policy moved off the collecting one, so the KL is not 0),
@@ -334,6 +335,7 @@ def test_a_run_continued_from_its_last_checkpoint_alone_is_tested_on_it(ppo_run,
     assert metrics["checkpoint"].endswith("last.pt") and metrics["iteration"] == it
 
 
+@pytest.mark.duration(25)
 def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_path):
     """train.walk_test_every through the entry point: the current actor takes the walking test
     (eval.*) every N iterations. Started from the shipped policy with the actor held during the
@@ -453,7 +455,8 @@ def test_the_critic_phase_loss_equals_the_loss_modules_critic_entry(experiment, 
     assert any(g.abs().sum() > 0 for g in grads[0])
 
 
-def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_table_and_plot(tmp_path):
+@pytest.mark.duration(80)
+def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_table_and_plot(tmp_path, compiled_kernels):
     """The w_I line search as users run it: a Hydra multirun over reward.w_imitation, two jobs at a
     time through the joblib launcher. Run again with train.resume=auto, each job goes on where it
     stopped (here one job after the other, in this process); after each run results.md and the plot
@@ -493,7 +496,8 @@ def _ddp_worker(rank: int, world_size: int, port: int, out: str) -> None:
     torch.distributed.destroy_process_group()
 
 
-def test_two_gloo_ranks_end_with_identical_parameters(tmp_path):
+@pytest.mark.duration(50)
+def test_two_gloo_ranks_end_with_identical_parameters(tmp_path, compiled_kernels):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
