@@ -3,12 +3,16 @@ process loads it too, and runs no test. The simulation helpers are in ``sims.py`
 
 from __future__ import annotations
 
-import fcntl
 import logging
 import os
 import sys
 
 import pytest
+
+try:
+    import fcntl  # the lock of warp_kernels (Linux, macOS); without it each worker compiles on its own
+except ImportError:
+    fcntl = None
 
 # The suite runs on the CPU Warp device; HUMANOID_RL_TEST_DEVICE=cuda:0 runs it on a GPU instead.
 DEVICE = os.environ.get("HUMANOID_RL_TEST_DEVICE", "cpu")
@@ -37,19 +41,16 @@ def warp_kernels() -> None:
     and then load them from the cache; otherwise each worker would compile all of them itself, one
     after another, at the same time as the others."""
     import warp as wp
-    from warp._src.context import user_modules
 
     import humanoid_rl.envs  # noqa: F401  (imports the modules)
 
     wp.config.log_level = wp.LOG_WARNING
     wp.init()
-    modules = [user_modules[name] for name in SLOW_WARP_MODULES if name in user_modules]
+    modules = [wp.get_module(name) for name in SLOW_WARP_MODULES if name in sys.modules]
     with open(os.path.join(wp.config.kernel_cache_dir, "humanoid_rl_tests.lock"), "w") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        try:
-            wp.force_load(device=DEVICE, modules=modules, max_workers=os.cpu_count() or 1)
-        finally:
-            fcntl.flock(lock, fcntl.LOCK_UN)
+        if fcntl is not None:
+            fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes
+        wp.force_load(device=DEVICE, modules=modules, max_workers=os.cpu_count() or 1)
 
 
 @pytest.fixture(scope="session")
