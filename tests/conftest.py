@@ -18,7 +18,7 @@ except ImportError:
 DEVICE = os.environ.get("HUMANOID_RL_TEST_DEVICE", "cpu")
 
 # The largest of Warp's modules that building the default env compiles (a cold build on a 2-core
-# CPU logs each with its time: 30 s for the first, 85 s for the twelve, one after another).
+# CPU logs each with its time: 30 s for the first, 85 s for the twelve, one after another; 2026-12-18).
 SLOW_WARP_MODULES = (
     "newton._src.solvers.mujoco.kernels", "newton._src.sim.articulation", "mujoco_warp._src.forward",
     "mujoco_warp._src.smooth", "mujoco_warp._src.set_const", "mujoco_warp._src.derivative", "mujoco_warp._src.passive",
@@ -119,4 +119,3 @@ def run_entry_point(main, *args: str) -> None:
         root.handlers[:] = handlers
         root.setLevel(level)
         GlobalHydra.instance().clear()
-
