@@ -290,7 +290,8 @@ class HumanoidWalkEnv(EnvBase):
         body_ang = rotate_inv(f.rot, sim.body_ang_vel)
         tau = self.ref_t0 + self.t
         k = self._offsets.numel()
-        ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1), self.clip_index.repeat_interleave(k))
+        index = self.clip_index.repeat_interleave(k) if self.ref.size > 1 else self.clip_index  # one clip: not read
+        ahead = self.ref.evaluate((tau[:, None] + self._offsets).reshape(-1), index)
         ref_q = ahead.joint_pos.view(n, k, -1)
         # reference root ahead, in the robot's heading frame relative to its base
         d = ahead.root_pos.view(n, k, 3) - now.root_pos[:, None]

@@ -274,7 +274,7 @@ class ReferenceFamily:
         each clip's rows with its ``speed``."""
         if self.size == 1:
             return self.refs[0].frames()
-        return {"family": [{"speed": float(s), **r.frames()} for r, s in zip(self.refs, self.speed_values, strict=True)]}
+        return {"family": [{"speed": s, **r.frames()} for r, s in zip(self.refs, self.speed_values, strict=True)]}
 
     def select(self, speed: torch.Tensor) -> torch.Tensor:
         """(N,) commanded speeds [m/s] -> (N,) index of the clip whose speed is nearest each one."""
@@ -290,8 +290,7 @@ class ReferenceFamily:
         """(N,) seconds in clips ``index`` -> (N,) phase in [0, 1) of their cycles."""
         if self.size == 1:
             return self.refs[0].phase(t)
-        period = self._periods[index]
-        return torch.remainder(t / period, 1.0) if self.loop else torch.clamp(t / period, 0.0, 1.0)
+        return torch.remainder(t / self._periods[index], 1.0)  # a larger family loops
 
     def evaluate(self, t: torch.Tensor, index: torch.Tensor) -> ReferenceFrame:
         """The reference at times ``t`` (N,) [s] since the first row of each world's clip ``index`` (N,)."""
@@ -299,13 +298,8 @@ class ReferenceFamily:
             return self.refs[0].evaluate(t)
         t = t.to(self.device, torch.float32)
         period = self._periods[index]
-        if self.loop:
-            cycles = torch.floor(t / period)
-            local = t - cycles * period
-        else:
-            cycles = torch.zeros_like(t)
-            local = torch.minimum(t.clamp(min=0.0), period)
-        x = local / self.dt
+        cycles = torch.floor(t / period)  # a larger family loops
+        x = (t - cycles * period) / self.dt
         i0 = torch.minimum(torch.floor(x).long().clamp(min=0), self._frames[index] - 1)
         w = (x - i0).clamp(0.0, 1.0).unsqueeze(-1)
         row = torch.lerp(self._table[index, i0], self._successor[index, i0], w) + cycles.unsqueeze(-1) * self._stride_row[index]
