@@ -13,6 +13,7 @@ Sweeps configured with the :class:`WriteResults` Hydra callback (``+experiment=a
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import os
@@ -25,7 +26,7 @@ import yaml
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
-__all__ = ["WriteResults", "ablation_table", "collect_runs", "line_search_table", "write_results"]
+__all__ = ["WriteResults", "ablation_table", "collect_runs", "line_search_table", "not_yet_run", "planned_runs", "write_results"]
 
 COLUMNS = (
     ("walking", "walking"), ("fall_rate", "fall rate"), ("mean_survival_s", "survival [s]"),
@@ -49,6 +50,7 @@ def collect_runs(sweep_dir: str | Path) -> list[dict[str, Any]]:
         row: dict[str, Any] = {
             "run": run.name, "algo": cfg["algo"]["name"], "reward": cfg["reward"]["kind"],
             "w_imitation": cfg["reward"].get("w_imitation"), "seed": cfg.get("seed"),
+            "experiment": cfg.get("experiment_name"),
         }  # fmt: skip
         try:
             scalars = read_scalars(run)
@@ -63,6 +65,45 @@ def collect_runs(sweep_dir: str | Path) -> list[dict[str, Any]]:
     return rows
 
 
+# A swept config key and the row field that records it.
+SWEPT_FIELDS = {"algo": "algo", "reward": "reward", "seed": "seed", "reward.w_imitation": "w_imitation"}
+
+
+def planned_runs(experiment: str | None) -> list[dict[str, Any]]:
+    """The runs ``conf/experiment/<experiment>.yaml`` sweeps over, each as the row fields it sets
+    (``{"algo": "ppo", "reward": "alive", "seed": 2}``); [] for an experiment that is not a sweep."""
+    from humanoid_rl.config import CONFIG_DIR
+
+    path = CONFIG_DIR / "experiment" / f"{experiment}.yaml"
+    if experiment is None or not path.is_file():
+        return []
+    params = ((yaml.safe_load(path.read_text()) or {}).get("hydra") or {}).get("sweeper", {}).get("params") or {}
+    axes = {SWEPT_FIELDS[k]: [yaml.safe_load(v) for v in str(vals).split(",")] for k, vals in params.items() if k in SWEPT_FIELDS}
+    return [dict(zip(axes, combo, strict=True)) for combo in itertools.product(*axes.values())] if axes else []
+
+
+def not_yet_run(rows: list[dict]) -> list[dict[str, Any]]:
+    """The planned runs of the rows' experiment that no job directory holds (a sweep run a part at a
+    time). [] where the rows are not all of one planned sweep (a sweep over values of one's own)."""
+    experiments = {r.get("experiment") for r in rows}
+    plan = planned_runs(experiments.pop()) if len(experiments) == 1 else []
+
+    def same(a: Any, b: Any) -> bool:
+        return a is not None and b is not None and (math.isclose(a, b) if isinstance(a, float) or isinstance(b, float) else a == b)
+
+    def runs(p: dict, r: dict) -> bool:
+        return all(same(r[k], v) for k, v in p.items())
+
+    if not plan or not all(any(runs(p, r) for p in plan) for r in rows):
+        return []
+    return [p for p in plan if not any(runs(p, r) for r in rows)]
+
+
+def _overrides(run: dict[str, Any]) -> str:
+    keys = {field: key for key, field in SWEPT_FIELDS.items()}
+    return " ".join(f"{keys[k]}={v}" for k, v in run.items())
+
+
 def _stat(values: list) -> str:
     """Mean ± std of the values that exist; "(n of m)" where some runs have none (e.g. every episode fell too soon)."""
     vals = [float(v) for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
@@ -75,6 +116,8 @@ def _stat(values: list) -> str:
 def _cells(rows: list[dict]) -> list[str]:
     evaluated = [r["metrics"] for r in rows if r["metrics"] is not None]
     out = [str(len(rows)), _stat([r["return_best"] for r in rows])]
+    if not rows:
+        return out + ["not yet run"] * len(COLUMNS)
     if not evaluated:
         return out + ["not evaluated"] * len(COLUMNS)
     walking = sum(bool(m["walking"]) for m in evaluated)
@@ -88,9 +131,12 @@ def _table(header: list[str], body: list[list[str]]) -> str:
     return "\n".join(lines + ["| " + " | ".join(row) + " |" for row in body])
 
 
-def ablation_table(rows: list[dict]) -> str:
-    """{algorithm} x {reward} cells, mean ± std over seeds (paper Table 2, measured)."""
+def ablation_table(rows: list[dict], planned: list[dict] = ()) -> str:
+    """{algorithm} x {reward} cells, mean ± std over seeds (paper Table 2, measured); a planned cell
+    with no run yet stands as one with 0 seeds."""
     groups: dict[tuple, list] = defaultdict(list)
+    for p in planned:
+        groups.setdefault((p["algo"], p["reward"]), [])
     for r in rows:
         groups[(r["algo"], r["reward"])].append(r)
     names = {"paper": "r (eq. 11)", "alive": "r' (eq. 15)"}
@@ -101,9 +147,12 @@ def ablation_table(rows: list[dict]) -> str:
     return _table(header, body)
 
 
-def line_search_table(rows: list[dict]) -> str:
-    """Return and walking test against w_I (w_C = 1 - w_I), for the runs on the paper's reward."""
+def line_search_table(rows: list[dict], planned: list[dict] = ()) -> str:
+    """Return and walking test against w_I (w_C = 1 - w_I), for the runs on the paper's reward; a
+    planned w_I with no run yet stands as one with 0 seeds."""
     groups: dict[float, list] = defaultdict(list)
+    for p in planned:
+        groups.setdefault(float(p["w_imitation"]), [])
     for r in rows:
         if r["reward"] == "paper" and r["w_imitation"] is not None:
             groups[float(r["w_imitation"])].append(r)
@@ -117,13 +166,16 @@ def write_results(sweep_dir: str | Path) -> Path:
     rows = collect_runs(sweep_dir)
     if not rows:
         raise FileNotFoundError(f"{sweep_dir}: no job directories with a config.yaml")
-    parts = [f"# Results of {sweep_dir}", "", f"{len(rows)} runs. Walking test: `humanoid_rl/evaluation/walking.py`."]
-    cells = {(r["algo"], r["reward"]) for r in rows}
+    missing = not_yet_run(rows)
+    planned = f" of {len(rows) + len(missing)} planned" if missing else ""
+    parts = [f"# Results of {sweep_dir}", "", f"{len(rows)} runs{planned}. Walking test: `humanoid_rl/evaluation/walking.py`."]
+    cells = {(r["algo"], r["reward"]) for r in [*rows, *missing] if "algo" in r and "reward" in r}
     if len(cells) > 1:
-        parts += ["", "## Ablation (paper Table 2)", "", ablation_table(rows)]
-    weights = {r["w_imitation"] for r in rows if r["reward"] == "paper"}
+        parts += ["", "## Ablation (paper Table 2)", "", ablation_table(rows, [m for m in missing if "algo" in m and "reward" in m])]
+    planned_w = [m for m in missing if "w_imitation" in m and m.get("reward", "paper") == "paper"]
+    weights = {r["w_imitation"] for r in [*rows, *planned_w] if r.get("reward", "paper") == "paper"}
     if len(weights) > 1:
-        parts += ["", "## Line search over w_I", "", line_search_table(rows), "", "![w_I](w_imitation.png)"]
+        parts += ["", "## Line search over w_I", "", line_search_table(rows, planned_w), "", "![w_I](w_imitation.png)"]
         _plot_line_search(rows, sweep_dir / "w_imitation.png")
 
     def test(r: dict, key: str) -> str:
@@ -135,6 +187,9 @@ def write_results(sweep_dir: str | Path) -> Path:
           _stat([r["return_best"]]), "n/a" if r["metrics"] is None else str(r["metrics"]["walking"]),
           test(r, "fall_rate"), test(r, "mean_survival_s")] for r in rows],
     )]  # fmt: skip
+    if missing:
+        parts += ["", "## Not yet run", "", "The experiment's sweep plans these runs too; none of them has a job directory here:", ""]
+        parts += [f"- `{_overrides(m)}`" for m in missing]
     out = sweep_dir / "results.md"
     tmp = out.with_name(f"results.md.{os.getpid()}.tmp")  # sweeps run side by side may finish together:
     tmp.write_text("\n".join(parts) + "\n")             # each replaces the table whole, none sees a torn one

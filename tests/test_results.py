@@ -11,7 +11,7 @@ from conftest import run_entry_point
 from nbclient import NotebookClient
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.results import _stat, collect_runs
+from humanoid_rl.results import _stat, collect_runs, not_yet_run, planned_runs
 from humanoid_rl.train import main as train_main
 
 TINY = [
@@ -47,6 +47,11 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
         assert cell in table, cell
     assert "no (0/1)" in table  # two tiny iterations walk nowhere, and the table says so
     assert sorted(r["run"] for r in rows) == ["ppo_alive_s0", "ppo_paper_s0", "vpg_alive_s0", "vpg_paper_s0"]
+    # seeds 1 and 2 of the experiment's plan have no job yet: the table says which, as overrides to run them by
+    assert "4 runs of 12 planned." in table
+    missing = table.split("## Not yet run", 1)[1]
+    expected = [f"- `algo={a} reward={r} seed={s}`" for a in ("ppo", "vpg") for r in ("paper", "alive") for s in (1, 2)]
+    assert [line for line in missing.splitlines() if line.startswith("- ")] == expected
 
 
 @pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
@@ -54,7 +59,8 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
 def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(ablation):
     sweep, first_part = ablation  # the first part's table holds its own cells only; the second's holds both parts
     assert "| PPO | r (eq. 11) | 1 |" in first_part and "| PPO | r' (eq. 15) | 1 |" in first_part
-    assert "| VPG |" not in first_part
+    assert "| VPG | r (eq. 11) | 0 | n/a | not yet run |" in first_part  # the plan's other cells stand, empty
+    assert "2 runs of 12 planned." in first_part
     assert "| PPO | r (eq. 11) | 1 |" in (sweep / "results.md").read_text()
 
 
@@ -65,6 +71,17 @@ def test_runs_come_in_job_order_and_partial_statistics_say_so(tmp_path):
     assert [r["run"] for r in collect_runs(tmp_path)] == ["0", "1", "2", "10", "11"]  # not 0, 1, 10, 11, 2
     assert _stat([1.0, None, 3.0]) == "2 ± 1 (2 of 3)"  # a mean over the runs that have a value, and how many
     assert _stat([2.0, 2.0]) == "2 ± 0" and _stat([None, float("nan")]) == "n/a"
+
+
+def test_a_line_search_run_in_part_lists_the_planned_values_not_yet_run():
+    def row(w: float, experiment: str = "ppo_line_search") -> dict:
+        return {"algo": "ppo", "reward": "paper", "seed": 0, "w_imitation": w, "experiment": experiment}
+
+    assert [p["w_imitation"] for p in planned_runs("ppo_line_search")] == [0.1, 0.3, 0.5, 0.7, 0.9]
+    assert not_yet_run([row(0.3), row(0.7)]) == [{"w_imitation": 0.1}, {"w_imitation": 0.5}, {"w_imitation": 0.9}]
+    assert not_yet_run([row(0.3), row(0.25)]) == []  # a value outside the plan: a sweep of one's own, no plan to hold it to
+    assert not_yet_run([row(0.3, "ppo")]) == [] and planned_runs("ppo") == []  # not a sweep
+    assert not_yet_run([row(0.3), row(0.5, "ablation")]) == []  # two experiments in one directory: no single plan
 
 
 @pytest.mark.xdist_group("ablation")  # one ablation sweep for the three

@@ -480,6 +480,7 @@ def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_ta
     assert all((r / "config_resumed_at_1.yaml").is_file() for r in runs)
     table = (tmp_path / "results.md").read_text()
     assert "## Line search over w_I" in table and "| 0.2 | 0.8 | 1 |" in table and "| 0.8 | 0.2 | 1 |" in table
+    assert "## Not yet run" not in table  # values of one's own: the experiment's planned 0.1 ... 0.9 are not asked for
     assert (tmp_path / "w_imitation.png").stat().st_size > 5_000  # written anew by the second run
 
 
