@@ -1,0 +1,26 @@
+#!/bin/bash
+# usage: bash .devwheels/job_rough_all.sh   (after `unpack.sh 1 2` on the same machine; the same command again on a warm machine goes on)
+# The rough-ground issue's GPU work as one resumable job that fits calls of at most LIMIT seconds
+# (default 570): the second package part and prep (once), job_rough.sh (once), then the
+# from-scratch seeds 0, 1, 2 on the candidate (job_seeds.sh), each until its walking test passes or
+# it has had CAP minutes of training (default 5), as much of it as this call's time leaves.
+# carry: .devwheels/s2 unpack.sh prep.sh cache.tar.xz job_rough.sh job_seeds.sh job_rough_all.sh
+set -u
+LIMIT=${LIMIT:-570}; CAP=${CAP:-5}; D=.devwheels
+left() { echo $((LIMIT - SECONDS)); }
+if [ ! -f /root/hrl-site/.ready ]; then
+  bash $D/unpack.sh 2 2 && bash $D/prep.sh && touch /root/hrl-site/.ready || exit 3
+fi
+if [ ! -f /root/rough.done ]; then
+  bash $D/job_rough.sh 2 && touch /root/rough.done
+fi
+for S in 0 1 2; do
+  R=/root/runs/seed$S; mkdir -p $R
+  [ -f $R/checkpoints/walking.pt ] && { echo "seed $S: walked in an earlier call"; continue; }
+  used=$(cat $R/minutes_given 2>/dev/null || echo 0)
+  min=$(python3 -c "print(round(min($CAP - $used, ($(left) - 90) / 60), 2))")
+  python3 -c "import sys; sys.exit(0 if $min >= 0.75 else 1)" || { echo "seed $S: not run ($min min left for it)"; continue; }
+  echo "seed $S: up to $min more minutes of training"
+  python3 -c "print($used + $min)" > $R/minutes_given
+  bash $D/job_seeds.sh $min $S -- sim.ground_contact=feet terrain.resolution=0.4
+done
