@@ -13,9 +13,11 @@ walks nowhere.
 from __future__ import annotations
 
 import pytest
+import torch
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import load_checkpoint
+from humanoid_rl.agents.checkpoint import save_checkpoint
 from humanoid_rl.evaluate import evaluate
 
 PRETRAINED = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
@@ -28,6 +30,15 @@ def test_the_shipped_policy_is_small_and_policy_only():
     assert ckpt["kind"] == "policy" and ckpt["algo"] == "ppo"
     assert ckpt["config"]["env"]["action_offset"] == "reference" and ckpt["config"]["terrain"]["kind"] == "rough"
     assert ckpt["config"]["robot"]["sole_spheres"] is not None  # trained with the studs, tested with them
+
+
+def test_a_config_key_added_since_a_checkpoint_loads_at_the_value_it_was_trained_with(tmp_path):
+    raw = torch.load(PRETRAINED, weights_only=True)
+    assert "ground_contact" not in raw["config"]["sim"]  # written before sim.ground_contact existed ...
+    assert load_checkpoint(PRETRAINED)["config"]["sim"]["ground_contact"] == "all"  # ... when every shape touched the ground
+    raw["config"]["sim"]["ground_contact"] = "feet"
+    save_checkpoint(tmp_path / "feet.pt", {k: v for k, v in raw.items() if k != "format"})
+    assert load_checkpoint(tmp_path / "feet.pt")["config"]["sim"]["ground_contact"] == "feet"  # a key it has is kept
 
 
 @pytest.mark.duration(35)

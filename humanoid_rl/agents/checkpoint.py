@@ -29,6 +29,11 @@ REQUIRED = {
     "policy": ("format", "iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "config"),
 }
 POLICY_FIELDS = ("iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "obs_norm", "config", "progress")
+# Config keys added after checkpoints were first written, each with the value that rebuilds what a
+# checkpoint without it was trained on (today's default may differ): load_checkpoint fills them in.
+ADDED_KEYS = {
+    ("sim", "ground_contact"): "all",  # 2026-12-16: before it, every robot shape collided with the ground
+}
 
 
 class CheckpointError(ValueError):
@@ -53,7 +58,8 @@ def save_checkpoint(path: str | os.PathLike, payload: Mapping[str, Any]) -> Path
 
 
 def load_checkpoint(path: str | os.PathLike, *, map_location: str | torch.device = "cpu") -> dict[str, Any]:
-    """Read a checkpoint, refusing code; errors name the file and what is wrong with it."""
+    """Read a checkpoint, refusing code; errors name the file and what is wrong with it. An older
+    checkpoint's config gets the keys added since (``ADDED_KEYS``) at the values it was trained with."""
     path = Path(path)
     if path.is_dir():
         path = path / "checkpoints" / "last.pt" if (path / "checkpoints").is_dir() else path / "last.pt"
@@ -75,6 +81,9 @@ def load_checkpoint(path: str | os.PathLike, *, map_location: str | torch.device
     missing = [k for k in REQUIRED[kind] if k not in ckpt]
     if missing:
         raise CheckpointError(f"checkpoint {path}: missing fields {missing}")
+    for (section, key), value in ADDED_KEYS.items():
+        if isinstance((ckpt.get("config") or {}).get(section), dict):
+            ckpt["config"][section].setdefault(key, value)
     ckpt["path"] = str(path)
     return ckpt
 

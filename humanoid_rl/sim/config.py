@@ -43,7 +43,8 @@ class SimConfig:
     # body other than a foot pushing on the ground with more than contact_force_threshold. "feet":
     # only the feet's shapes (sole box and studs) collide; "studs": only the sole studs. With either
     # of these, fallen is geometric: a non-colliding shape's lowest point at or below the ground
-    # under it. A config without this key (checkpoints before 2026-12-16) gets "all", the default.
+    # under it. A checkpoint's config without this key (before 2026-12-16) is loaded as "all"
+    # (ADDED_KEYS in agents/checkpoint.py), whatever the default.
     ground_contact: str = "all"
 
     def __post_init__(self) -> None:
