@@ -192,12 +192,15 @@ def test_graph_capture_matches_the_uncaptured_loop(spec):
 
 
 def test_rough_ground_heights_and_contact(spec):
+    for resolution in (0.1, 0.4):  # samples between the bumps, or at the bump grid itself
+        cfg = TerrainConfig(kind="rough", seed=4, resolution=resolution)
+        h = rough_heights(cfg)
+        assert h.shape == (round(cfg.size / cfg.resolution) + 1,) * 2
+        assert h.min() >= -cfg.height_range and h.max() <= cfg.height_range and np.ptp(h) > 1.5 * cfg.height_range
+        # walkable slopes: at most the full range over one bump, however finely it is sampled
+        slope = np.abs(np.diff(h, axis=1)).max() / cfg.resolution
+        assert 0.5 * (2 * cfg.height_range / cfg.bump_size) < slope <= 2 * cfg.height_range / cfg.bump_size + 1e-9
     cfg = TerrainConfig(kind="rough", seed=4)
-    h = rough_heights(cfg)
-    assert h.shape == (round(cfg.size / cfg.resolution) + 1,) * 2
-    assert h.min() >= -cfg.height_range and h.max() <= cfg.height_range and np.ptp(h) > 1.5 * cfg.height_range
-    # neighbouring cells differ by far less than the full range: walkable slopes
-    assert np.abs(np.diff(h, axis=1)).max() < 0.5 * cfg.height_range
     sim = make_sim(spec, 4, terrain="rough")
     sim.reset(torch.ones(4, dtype=torch.bool))
     run(sim, 0.4)
