@@ -6,6 +6,7 @@
 #   0.1 m heightfield) and the candidate (feet only, 0.4 m) at 4,096 / 8,192 / 16,384 worlds, each of
 #   the two levers alone at 8,192 (ROUGH_EXTRA=1: also the studs alone, and 3 substeps);
 #   then training throughput (bench/train_throughput.py) at 8,192 worlds, old and new.
+# ROUGH_PARTS (default "core levers train") picks the parts to run.
 # Results: $OUT/rough_sim.jsonl (one JSON object a variant), $OUT/rough_train_*.json and the logs.
 set -u
 S=${1:-3}
@@ -21,30 +22,37 @@ sim() {  # NAME WORLDS... -- OVERRIDES...
   python3 -c "import json,sys; d=json.load(open('/root/sim_$name.json')); d['name']='$name'; print(json.dumps(d))" >> $OUT/rough_sim.jsonl 2>/dev/null \
     || tail -n 5 /root/sim_$name.log
 }
-sim old 4096 8192 16384 -- $OLD
-sim new 4096 8192 16384 -- $NEW
-sim all_r04 8192 -- sim.ground_contact=all terrain.resolution=0.4
-sim feet_r01 8192 -- sim.ground_contact=feet terrain.resolution=0.1
+PARTS=${ROUGH_PARTS:-core levers train}  # any of them, in this order
+has() { case " $PARTS " in *" $1 "*) return 0;; esac; return 1; }
+if has core; then
+  sim old 4096 8192 16384 -- $OLD
+  sim new 4096 8192 16384 -- $NEW
+fi
+if has levers; then  # each lever alone
+  sim all_r04 8192 -- sim.ground_contact=all terrain.resolution=0.4
+  sim feet_r01 8192 -- sim.ground_contact=feet terrain.resolution=0.1
+fi
 if [ "${ROUGH_EXTRA:-0}" = 1 ]; then  # two more levers: the studs alone, 3 substeps
   sim studs_r04 8192 -- sim.ground_contact=studs terrain.resolution=0.4
   sim feet_sub3 8192 -- $NEW sim.substeps=3
 fi
 
-
-for name in old new; do
-  case $name in old) ov="+experiment=ppo $OLD";; new) ov="+experiment=ppo $NEW";; new_mb2) ov="+experiment=ppo algo.minibatches=2";; esac
-  timeout 150 python3 bench/train_throughput.py --device cuda:0 --worlds 8192 --out $OUT/rough_train_$name.json \
-    --overrides $ov > /root/train_$name.log 2>&1; echo "train $name rc=$?"
-done
-cat /root/sim_*.log /root/train_*.log | grep -v -i deprecat > $OUT/rough_logs.txt
+if has train; then  # training throughput, old and new
+  for name in old new; do
+    case $name in old) ov="+experiment=ppo $OLD";; new) ov="+experiment=ppo $NEW";; esac
+    timeout 150 python3 bench/train_throughput.py --device cuda:0 --worlds 8192 --out $OUT/rough_train_$name.json \
+      --overrides $ov > /root/train_$name.log 2>&1; echo "train $name rc=$?"
+  done
+fi
+cat /root/sim_*.log /root/train_*.log 2>/dev/null | grep -v -i deprecat > $OUT/rough_logs.txt
 python3 - <<'PY'
 import json, os
 print(f"{'variant':>12} {'worlds':>7} {'env-steps/s':>12} {'GPU MB':>8} {'syncs':>5}")
-for line in open(os.environ["OUT"] + "/rough_sim.jsonl"):
+for line in open(os.environ["OUT"] + "/rough_sim.jsonl") if os.path.exists(os.environ["OUT"] + "/rough_sim.jsonl") else []:
     d = json.loads(line)
     for r in d["rows"]:
         print(f"{d['name']:>12} {r['worlds']:7d} {r['env_steps_per_s']:12,.0f} {r.get('gpu_mem_mb', 0):8.0f} {r.get('torch_host_syncs_in_5_steps')}")
-for name in ("old", "new", "new_mb2"):
+for name in ("old", "new"):
     try:
         d = json.load(open(f"{os.environ['OUT']}/rough_train_{name}.json"))
     except OSError:
