@@ -31,6 +31,7 @@ fi
 if has levers; then  # each lever alone
   sim all_r04 8192 -- sim.ground_contact=all terrain.resolution=0.4
   sim feet_r01 8192 -- sim.ground_contact=feet terrain.resolution=0.1
+  sim new_buf 8192 -- $NEW sim.nconmax=64 sim.njmax=128  # contact buffers sized for feet-only contact
 fi
 if [ "${ROUGH_EXTRA:-0}" = 1 ]; then  # two more levers: the studs alone, 3 substeps
   sim studs_r04 8192 -- sim.ground_contact=studs terrain.resolution=0.4
