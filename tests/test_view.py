@@ -88,15 +88,19 @@ def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser
     assert robot.sum() > 200, f"no robot in the screenshot ({robot.sum()} orange pixels)"
     assert scene.std() > 10
     walk = viewer.walk
-    before = walk.heading
-    assert walk.falls == 0 and abs(walk.direction - before) < math.radians(20)
+
+    def off_course(direction: float) -> float:  # the robot's heading from a direction, wrapped to +-pi
+        return abs((walk.heading - direction + math.pi) % (2 * math.pi) - math.pi)
+
+    # it walks along its command (the heading sways with the gait: wait for a moment inside 20 degrees)
+    assert _wait(lambda: off_course(walk.direction) < math.radians(20), 20), math.degrees(off_course(walk.direction))
+    assert walk.falls == 0
+    before = walk.direction
     turn_left.click()
-    assert _wait(lambda: abs(walk.direction - (before + math.radians(45))) < math.radians(25), 10), "the click set no new command"
+    assert _wait(lambda: abs(walk.direction - (before + math.radians(45))) < 1e-6, 10), "the click set no new command"
     target = walk.direction
     # the robot turns towards the new command (it takes about a second on a fast machine)
-    assert _wait(lambda: abs((walk.heading - target + math.pi) % (2 * math.pi) - math.pi) < math.radians(15), 60), (
-        math.degrees(walk.heading), math.degrees(target),
-    )
+    assert _wait(lambda: off_course(target) < math.radians(15), 60), (math.degrees(walk.heading), math.degrees(target))
     assert walk.falls == 0
     # the keyboard: W speeds the command up by 0.1 m/s
     from selenium.webdriver.common.action_chains import ActionChains
