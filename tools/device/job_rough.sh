@@ -4,9 +4,9 @@
 # of its own (GPU memory per row is then comparable), one after another on the same card:
 #   the simulation core (bench/sim_throughput.py, captured) for the default (every shape on a
 #   0.1 m heightfield) and the candidate (feet only, 0.4 m) at 4,096 / 8,192 / 16,384 worlds, each of
-#   the two levers alone at 8,192 (ROUGH_EXTRA=1: also the studs alone, and 3 substeps);
+#   the levers alone at 8,192 (part "extra": also the studs alone, and 3 substeps);
 #   then training throughput (bench/train_throughput.py) at 8,192 worlds, old and new.
-# ROUGH_PARTS (default "core levers train") picks the parts to run.
+# ROUGH_PARTS (default "core levers train"; any of "core levers extra train") picks the parts to run.
 # Results: $OUT/rough_sim.jsonl (one JSON object a variant), $OUT/rough_train_*.json and the logs.
 set -u
 S=${1:-3}
@@ -22,6 +22,12 @@ sim() {  # NAME WORLDS... -- OVERRIDES...
   python3 -c "import json,sys; d=json.load(open('/root/sim_$name.json')); d['name']='$name'; print(json.dumps(d))" >> $OUT/rough_sim.jsonl 2>/dev/null \
     || tail -n 5 /root/sim_$name.log
 }
+train() {  # NAME OVERRIDES...: training throughput at 8,192 worlds
+  local name=$1; shift
+  timeout 150 python3 bench/train_throughput.py --device cuda:0 --worlds 8192 --out $OUT/rough_train_$name.json \
+    --overrides +experiment=ppo "$@" > /root/train_$name.log 2>&1
+  echo "train $name rc=$?"
+}
 PARTS=${ROUGH_PARTS:-core levers train}  # any of them, in this order
 has() { case " $PARTS " in *" $1 "*) return 0;; esac; return 1; }
 if has core; then
@@ -33,23 +39,20 @@ if has levers; then  # each lever alone
   sim feet_r01 8192 -- sim.ground_contact=feet terrain.resolution=0.1
   sim new_buf 8192 -- $NEW sim.nconmax=64 sim.njmax=128  # contact buffers sized for feet-only contact
 fi
-if [ "${ROUGH_EXTRA:-0}" = 1 ]; then  # two more levers: the studs alone, 3 substeps
+if has extra; then  # two more levers: the studs alone, 3 substeps
   sim studs_r04 8192 -- sim.ground_contact=studs terrain.resolution=0.4
   sim feet_sub3 8192 -- $NEW sim.substeps=3
 fi
-
-if has train; then  # training throughput, old and new
-  for name in old new; do
-    case $name in old) ov="+experiment=ppo $OLD";; new) ov="+experiment=ppo $NEW";; esac
-    timeout 150 python3 bench/train_throughput.py --device cuda:0 --worlds 8192 --out $OUT/rough_train_$name.json \
-      --overrides $ov > /root/train_$name.log 2>&1; echo "train $name rc=$?"
-  done
+if has train; then
+  train old $OLD
+  train new $NEW
 fi
 cat /root/sim_*.log /root/train_*.log 2>/dev/null | grep -v -i deprecat > $OUT/rough_logs.txt
 python3 - <<'PY'
 import json, os
 print(f"{'variant':>12} {'worlds':>7} {'env-steps/s':>12} {'GPU MB':>8} {'syncs':>5}")
-for line in open(os.environ["OUT"] + "/rough_sim.jsonl") if os.path.exists(os.environ["OUT"] + "/rough_sim.jsonl") else []:
+sims = os.environ["OUT"] + "/rough_sim.jsonl"
+for line in open(sims) if os.path.exists(sims) else []:
     d = json.loads(line)
     for r in d["rows"]:
         print(f"{d['name']:>12} {r['worlds']:7d} {r['env_steps_per_s']:12,.0f} {r.get('gpu_mem_mb', 0):8.0f} {r.get('torch_host_syncs_in_5_steps')}")
