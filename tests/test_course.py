@@ -26,8 +26,8 @@ def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
     assert straight["heading_deg"] == 0.0 and turn["heading_deg"] == 45.0
     assert turn["command"] == pytest.approx([math.cos(math.pi / 4), math.sin(math.pi / 4)])
     # the robot turns to the new command: after the settle time its heading error is small. The shipped
-    # policy falls in 4 of 96 course episodes (docs/results.md), each in a turn; which
-    # of these 4 falls, if any, depends on the CPU's rounding, so one fall is allowed
+    # policy falls in 4 of 96 course episodes (docs/results.md), each in a turn; which of this
+    # test's 4 episodes falls, if any, depends on the CPU's rounding, so one fall is allowed
     assert m["fall_rate"] <= 0.25
     assert turn["heading_error_deg"] < 15.0 and turn["unsettled"] == 0.0
     assert 0.0 < turn["settle_s_mean"] < 3.0  # it takes a moment to turn 45 degrees
