@@ -1,29 +1,30 @@
-"""The ``key=value`` settings of the small entry points that play a checkpoint (play, view)."""
+"""What the commands that play a checkpoint (evaluate, play, view, export) share: the shipped policy
+as the default checkpoint. Their arguments are Hydra overrides (:func:`humanoid_rl.config.compose_command_line`)."""
 
 from __future__ import annotations
 
-import argparse
-
-import yaml
-
 from humanoid_rl import PROJECT_ROOT
 
-__all__ = ["SHIPPED_POLICY", "parse_settings"]
+__all__ = ["SHIPPED_POLICY", "checkpoint_or_shipped", "required_checkpoint"]
 
 SHIPPED_POLICY = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
 
 
-def parse_settings(p: argparse.ArgumentParser, items: list[str], defaults: dict, *, strings: tuple[str, ...]) -> dict:
-    """``defaults`` updated by ``key=value`` items (values parsed as YAML, except the keys in
-    ``strings``); an unknown key is named. A missing ``checkpoint`` means the shipped policy."""
-    cfg = dict(defaults)
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or key not in defaults:
-            p.error(f"unknown setting {item!r}: expected key=value with key one of {list(defaults)}")
-        cfg[key] = value if key in strings else yaml.safe_load(value)
-    if not cfg.get("checkpoint"):
-        if not SHIPPED_POLICY.is_file():
-            p.error(f"checkpoint=<run dir or .pt> is required (the default, {SHIPPED_POLICY}, is not in this checkout)")
-        cfg["checkpoint"] = str(SHIPPED_POLICY)
-    return cfg
+def required_checkpoint(cfg: dict, command: str) -> str:
+    """``cfg["checkpoint"]``, which the command cannot do without."""
+    checkpoint = cfg.get("checkpoint")
+    if checkpoint in (None, "", "???"):
+        raise SystemExit(f"python -m humanoid_rl.{command}: checkpoint=<run dir or .pt> is required")
+    return str(checkpoint)
+
+
+def checkpoint_or_shipped(cfg: dict, command: str) -> str:
+    """``cfg["checkpoint"]``, or the shipped policy when it is not given."""
+    if cfg.get("checkpoint"):
+        return str(cfg["checkpoint"])
+    if not SHIPPED_POLICY.is_file():
+        raise SystemExit(
+            f"python -m humanoid_rl.{command}: checkpoint=<run dir or .pt> is required "
+            f"(the default, {SHIPPED_POLICY}, is not in this checkout)"
+        )
+    return str(SHIPPED_POLICY)

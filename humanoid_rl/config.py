@@ -14,6 +14,7 @@ from humanoid_rl import PROJECT_ROOT
 
 __all__ = [
     "CONFIG_DIR",
+    "compose_command_line",
     "compose_config",
     "dataclass_from_dict",
     "register_dataclass",
@@ -89,3 +90,62 @@ def compose_config(overrides: Sequence[str] = (), *, config_name: str = "config"
             rest = {k: cfg[k] for k in cfg if k != "hydra"}
             return {**OmegaConf.to_container(OmegaConf.create(rest), resolve=True), "hydra": hydra_cfg}
         return OmegaConf.to_container(cfg, resolve=True)
+
+
+def compose_command_line(argv: Sequence[str], *, config_name: str, doc: str = "", prog: str = "") -> dict:
+    """The config of a command that plays a checkpoint (``evaluate``, ``play``, ``view``, ``export``):
+    ``conf/<config_name>.yaml`` composed with the Hydra overrides in ``argv``.
+
+    Overrides of the command's own keys (``checkpoint=...``, ``seconds=20``) set them. Overrides of
+    the training config (``terrain=flat``, ``robot=g1``, ``env.command.fixed=[1,0]``) are composed
+    against ``conf/config.yaml`` as ``python -m humanoid_rl.train`` would, and what they set lands under
+    ``changes``: the sections and keys to replace in the checkpoint's stored training config. So one
+    override means the same thing in every command. ``-h``/``--help`` prints ``doc`` and the keys,
+    then exits; an override of a key neither config has is an error that names it.
+    """
+    import sys
+
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    argv = list(argv)
+    own = compose_config([], config_name=config_name)
+    if "-h" in argv or "--help" in argv:
+        import yaml
+
+        print(doc.strip() + "\n" if doc else "", file=sys.stdout)
+        print(f"usage: {prog or 'python -m ...'} [key=value ...]\n\nits own keys, with their defaults:\n", file=sys.stdout)
+        print(yaml.safe_dump(own, sort_keys=False), file=sys.stdout)
+        print("and any override of the training config (conf/config.yaml), e.g. terrain=flat or "
+              "env.command.fixed=[1.0,0.0], which changes the checkpoint's config", file=sys.stdout)  # fmt: skip
+        raise SystemExit(0)
+    try:
+        parsed = OverridesParser.create().parse_overrides(argv)
+    except HydraException as e:
+        raise ValueError(f"{prog or config_name}: cannot parse the overrides {argv}: {e}") from None
+    training_keys = set(compose_config([]))
+    mine, training = [], []
+    for text, override in zip(argv, parsed):
+        head = override.key_or_group.split(".")[0]
+        if head in own:
+            mine.append(text)
+        elif head in training_keys:
+            training.append((text, override.key_or_group.split(".")))
+        else:
+            raise ValueError(
+                f"{prog or config_name}: unknown key '{override.key_or_group}' in '{text}'; its own keys are "
+                f"{sorted(own)}, and the training config's sections are {sorted(training_keys - set(own))}"
+            )
+    cfg = compose_config(mine, config_name=config_name)
+    changes: dict = {}
+    if training:
+        composed = compose_config([text for text, _ in training])
+        for _, path in training:
+            value, node = composed, changes
+            for key in path:
+                value = value[key]
+            for key in path[:-1]:
+                node = node.setdefault(key, {})
+            node[path[-1]] = value
+    cfg["changes"] = changes
+    return cfg

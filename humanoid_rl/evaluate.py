@@ -4,22 +4,24 @@
 Overrides: ``checkpoint``, ``device``, ``eval.episodes``, ``eval.seconds``, ``eval.output``,
 ``eval.command=[vx,vy]``, ``eval.reset_mode``, ``eval.criteria.*`` (``conf/eval/default.yaml``);
 ``eval.course=default`` runs the steering test's course of commands (``conf/course/``) instead.
+Overrides of the training config (``terrain=flat``, ``terrain.size=60``,
+``randomization.push.enabled=false``) change the checkpoint's config first: the test under other
+conditions. Without ``eval.output`` the results go to ``runs/eval/<date_time>/``.
 """
 
 from __future__ import annotations
 
 import json
 import logging
+import sys
+import time
 from pathlib import Path
 
-import hydra
 import numpy as np
-from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig, OmegaConf
 
-from humanoid_rl.config import CONFIG_DIR, register_resolvers
+from humanoid_rl.cli import required_checkpoint
+from humanoid_rl.config import compose_command_line
 
-register_resolvers()
 log = logging.getLogger("humanoid_rl.evaluate")
 
 
@@ -55,15 +57,16 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, chan
     return metrics
 
 
-@hydra.main(config_path=str(CONFIG_DIR), config_name="evaluate", version_base="1.3")
-def main(cfg: DictConfig) -> None:
+def main(argv: list[str] | None = None) -> None:
     import warp as wp
 
+    cfg = compose_command_line(sys.argv[1:] if argv is None else argv, config_name="evaluate", doc=__doc__,
+                               prog="python -m humanoid_rl.evaluate")  # fmt: skip
     wp.config.log_level = wp.LOG_WARNING
-    plain = OmegaConf.to_container(cfg, resolve=True)
-    out = Path(plain["eval"]["output"] or HydraConfig.get().runtime.output_dir)
-    m = evaluate(str(plain["checkpoint"]), device=str(plain["device"]), eval_cfg=plain["eval"], output=out,
-                 changes=plain.get("changes") or None)  # fmt: skip
+    logging.basicConfig(level=logging.INFO, format="%(message)s")
+    out = Path(cfg["eval"]["output"] or Path("runs", "eval", time.strftime("%Y-%m-%d_%H-%M-%S")))
+    m = evaluate(required_checkpoint(cfg, "evaluate"), device=str(cfg["device"]), eval_cfg=cfg["eval"], output=out,
+                 changes=cfg["changes"] or None)  # fmt: skip
     f = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
     if "course" in m:
         log.info(

@@ -277,7 +277,7 @@ def _follow_camera(width: int, height: int):
 
 def main(argv: list[str] | None = None) -> dict:
     p = argparse.ArgumentParser(prog="python -m humanoid_rl.sim2sim", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("export_dir", help="a folder with policy.onnx and policy.json (python -m humanoid_rl.evaluation.export)")
+    p.add_argument("export_dir", help="a folder with policy.onnx and policy.json (python -m humanoid_rl.export)")
     p.add_argument("--terrain", choices=["flat", "rough"], default="flat")
     p.add_argument("--seconds", type=float, default=20.0)
     p.add_argument("--command", type=float, nargs=2, default=[0.8660254, 0.5], metavar=("VX", "VY"))

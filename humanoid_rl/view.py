@@ -11,6 +11,9 @@ Without ``checkpoint`` it loads the shipped policy, ``pretrained/ppo_walk.pt``. 
 
     python -m humanoid_rl.view [checkpoint=runs/ppo/<date_time>] [port=8080] [host=127.0.0.1] [device=cpu]
 
+The arguments are Hydra overrides of ``conf/view.yaml``, and of the training config, which change
+the checkpoint's stored config first (``terrain=flat``, ``randomization.push.enabled=false``).
+
 One world of the checkpoint's own training env (its physics, terrain and randomization) runs on
 the CPU at the policy's 60 Hz; `viser <https://viser.studio>`_ serves the scene and the controls.
 A robot that falls is put back on its feet after a second.
@@ -18,7 +21,6 @@ A robot that falls is put back on its feet after a second.
 
 from __future__ import annotations
 
-import argparse
 import logging
 import math
 import sys
@@ -29,11 +31,11 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from humanoid_rl.cli import parse_settings
+from humanoid_rl.cli import checkpoint_or_shipped
+from humanoid_rl.config import compose_command_line
 
 log = logging.getLogger("humanoid_rl.view")
 
-DEFAULTS = {"checkpoint": None, "device": "cpu", "port": 8080, "host": "127.0.0.1"}
 ROBOT_RGB, GROUND_RGB = (217, 140, 64), (115, 128, 140)
 COMMAND_RGB, VELOCITY_RGB = (26, 204, 51), (51, 102, 255)
 NO_SHADOWS = {"cast_shadow": False, "receive_shadow": False}  # a software-rendering browser keeps up without them
@@ -42,14 +44,14 @@ NO_SHADOWS = {"cast_shadow": False, "receive_shadow": False}  # a software-rende
 class LiveWalk:
     """One world of a checkpoint's training env walking under a command a person changes."""
 
-    def __init__(self, checkpoint: str | Path, *, device: str = "cpu") -> None:
+    def __init__(self, checkpoint: str | Path, *, device: str = "cpu", config_changes: dict | None = None) -> None:
         from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 
         from humanoid_rl.evaluation import load_policy
 
         self._step_mdp = step_mdp
         changes = {"command": {"fixed": [1.0, 0.0], "resample_s": 0.0}, "episode_s": 1e9, "autoreset": False}
-        self.policy = load_policy(checkpoint, num_envs=1, device=device, env_changes=changes)
+        self.policy = load_policy(checkpoint, num_envs=1, device=device, env_changes=changes, config_changes=config_changes)
         self.env, self.actor = self.policy.env, self.policy.actor
         self.base, self.sim = self.env.base_env, self.env.base_env.sim
         self._deterministic = set_exploration_type(ExplorationType.DETERMINISTIC)
@@ -267,21 +269,15 @@ class Viewer:
         self.server.stop()
 
 
-def parse(argv: list[str]) -> dict:
-    p = argparse.ArgumentParser(prog="python -m humanoid_rl.view", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("settings", nargs="*", help="key=value: " + ", ".join(DEFAULTS))
-    args = p.parse_args(argv)
-    cfg = parse_settings(p, args.settings, DEFAULTS, strings=("checkpoint", "host", "device"))
-    return cfg
-
-
 def main(argv: list[str] | None = None) -> None:
-    cfg = parse(sys.argv[1:] if argv is None else argv)
+    cfg = compose_command_line(sys.argv[1:] if argv is None else argv, config_name="view", doc=__doc__,
+                               prog="python -m humanoid_rl.view")  # fmt: skip
+    checkpoint = checkpoint_or_shipped(cfg, "view")
     import warp as wp
 
     wp.config.log_level = wp.LOG_WARNING
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    walk = LiveWalk(cfg["checkpoint"], device=cfg["device"])
+    walk = LiveWalk(checkpoint, device=cfg["device"], config_changes=cfg["changes"])
     viewer = Viewer(walk, host=cfg["host"], port=int(cfg["port"]))
     log.info("humanoid_rl viewer: open %s (W/S speed, A/D turn, X stop, P push, R reset; Ctrl+C quits)", viewer.url)
     try:

@@ -45,3 +45,24 @@ def test_unknown_keys_fail_with_their_section():
     cfg = compose_plain(["+robot.stifness=3"])
     with pytest.raises(ValueError, match="stifness"):
         sim_from_config(cfg, world_count=1, device="cpu")
+
+
+def test_every_checkpoint_command_takes_the_training_configs_overrides_as_changes():
+    """``terrain=flat`` or ``env.command.fixed=...`` means the same in evaluate, play, view and export:
+    what training would compose, kept as changes to the checkpoint's config; the command's own keys
+    stay its own, and an unknown key is named with where it was looked for."""
+    from humanoid_rl.config import compose_command_line
+
+    cfg = compose_command_line(
+        ["checkpoint=run", "seconds=3", "terrain=flat", "env.command.fixed=[1.0,0.0]", "randomization.push.enabled=false"],
+        config_name="play",
+    )  # fmt: skip
+    assert cfg["checkpoint"] == "run" and cfg["seconds"] == 3 and cfg["width"] == 640
+    assert cfg["changes"]["terrain"] == compose_plain(["terrain=flat"])["terrain"]
+    assert cfg["changes"]["env"] == {"command": {"fixed": [1.0, 0.0]}}
+    assert cfg["changes"]["randomization"] == {"push": {"enabled": False}}
+    ev = compose_command_line(["checkpoint=run", "eval.episodes=3", "device=cpu"], config_name="evaluate")
+    assert ev["eval"]["episodes"] == 3 and ev["device"] == "cpu" and ev["changes"] == {}
+    for name in ("evaluate", "play", "view", "export"):
+        with pytest.raises(ValueError, match=r"unknown key 'terrian'.*training config's sections"):
+            compose_command_line(["terrian=flat"], config_name=name)

@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pytest
-from conftest import run_entry_point
 
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
@@ -105,10 +104,11 @@ def test_evaluate_applies_config_changes_and_names_a_wrong_key(tiny_run, tmp_pat
 
 
 def test_evaluate_cli_takes_the_documented_overrides(tiny_run, tmp_path):
-    run_entry_point(
-        evaluate_main, f"checkpoint={tiny_run}", "device=cpu", "eval.episodes=2", "eval.seconds=1.0",
-        f"eval.output={tmp_path}", "+changes.randomization.push.enabled=false",
-    )  # fmt: skip
+    """The test's own keys, and an override of the training config, which changes the checkpoint's."""
+    evaluate_main([
+        f"checkpoint={tiny_run}", "device=cpu", "eval.episodes=2", "eval.seconds=1.0", f"eval.output={tmp_path}",
+        "randomization.push.enabled=false",
+    ])  # fmt: skip
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert m["episodes"] == 2 and m["seconds"] == 1.0
     assert m["changes"] == {"randomization": {"push": {"enabled": False}}}
@@ -135,7 +135,7 @@ def test_play_renders_the_requested_frames(tiny_run, tmp_path):
     from humanoid_rl.play import main
 
     out, frames = tmp_path / "walk.mp4", tmp_path / "frames"
-    main([f"checkpoint={tiny_run}", "seconds=0.5", "width=160", "height=120", "fps=10", f"output={out}", "--frames-dir", str(frames)])
+    main([f"checkpoint={tiny_run}", "seconds=0.5", "width=160", "height=120", "fps=10", f"output={out}", f"frames_dir={frames}"])
     pngs = sorted(frames.glob("frame_*.png"))
     assert len(pngs) == 5
     img = imageio.imread(pngs[0])

@@ -7,7 +7,7 @@ command: [0.8660254, 0.5]   # m/s, world frame: the paper's c = [sqrt(3)/2, 1/2]
 reset_mode: null         # null: as in training; reference | zero (the paper's start)
 seed: 0
 course: null             # a course of commands (conf/course/<name>.yaml, or a path): the steering test instead
-output: null             # folder for metrics.json and trace.npz; null: the Hydra run directory
+output: null             # folder for metrics.json and trace.npz; null: runs/eval/<date_time> (training: its run/eval)
 criteria:                # walking = all three hold
   max_fall_rate: 0.05
   max_velocity_error: 0.15     # m/s, after settle_s

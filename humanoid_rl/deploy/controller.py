@@ -1,7 +1,7 @@
 """A standalone walking controller for an exported humanoid_rl policy: numpy and onnxruntime only.
 
 This file imports nothing from humanoid_rl; copy it with an export folder (``policy.onnx`` and
-``policy.json``, from ``python -m humanoid_rl.evaluation.export``) to the robot's computer.
+``policy.json``, from ``python -m humanoid_rl.export``) to the robot's computer.
 
     ctrl = WalkController("exported/")
     ctrl.reset(base_pos, command=(0.866, 0.5))          # lays the reference path under the robot

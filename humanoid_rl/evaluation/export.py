@@ -13,16 +13,11 @@ stop) in the vector, with its frames), the normalization, and the clip's rows (`
 policy trained on a family of clips, ``clip=family``, carries each clip's rows and speed), so
 that ``humanoid_rl/deploy/controller.py`` can drive a robot from this folder alone.
 
-    python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --out exported/
-    python -m humanoid_rl.evaluation.export runs/ppo/<date_time> --policy-checkpoint pretrained/ppo_walk.pt
-
-``--policy-checkpoint`` writes the policy alone as a small checkpoint (actor, normalization,
-config) that ``humanoid_rl.play`` and ``humanoid_rl.evaluate`` read; with it, ``--out`` is optional.
+:mod:`humanoid_rl.export` is its command (``python -m humanoid_rl.export checkpoint=... out=exported/``).
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 from pathlib import Path
 from typing import Any
@@ -143,27 +138,3 @@ def _clip_paths(clip_cfg: dict) -> str | list[str] | None:
     if "family" in clip_cfg:
         return [m["path"] for m in clip_cfg["family"]]
     return clip_cfg.get("path")
-
-
-def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("checkpoint", help="a run directory (its best.pt) or a .pt checkpoint")
-    p.add_argument("--out", default=None, help="output folder for ONNX/TorchScript/JSON (default: exported/)")
-    p.add_argument("--policy-checkpoint", default=None, help="also write the policy alone to this .pt file")
-    args = p.parse_args()
-    import warp as wp
-
-    from humanoid_rl.agents.checkpoint import save_policy_checkpoint
-
-    wp.config.log_level = wp.LOG_WARNING
-    if args.policy_checkpoint:
-        src = Path(args.checkpoint)
-        src = src / "checkpoints" / "best.pt" if (src / "checkpoints" / "best.pt").is_file() else src
-        print(f"policy checkpoint: {save_policy_checkpoint(src, args.policy_checkpoint)}")
-    if args.out or not args.policy_checkpoint:
-        for kind, path in export_policy(args.checkpoint, args.out or "exported").items():
-            print(f"{kind}: {path}")
-
-
-if __name__ == "__main__":
-    main()

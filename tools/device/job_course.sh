@@ -10,10 +10,10 @@ C=/root/runs/$NAME/checkpoints; S=/root/course/$NAME; mkdir -p $S
 CKS="$*"; [ -n "$CKS" ] || CKS="$C/last.pt $C/best.pt $C/walking.pt"
 for ck in $CKS; do
   [ -f $ck ] || continue; b=$(basename $ck .pt)
-  python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=64 eval.seed=1 eval.output=$S/${b}_walk hydra.run.dir=$S/h_${b}_walk > $S/${b}_walk.log 2>&1 &
+  python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=64 eval.seed=1 eval.output=$S/${b}_walk > $S/${b}_walk.log 2>&1 &
   for course in default stop_and_go; do
     python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=32 eval.seed=1 eval.course=$course \
-      eval.output=$S/${b}_$course hydra.run.dir=$S/h_${b}_$course > $S/${b}_$course.log 2>&1 &
+      eval.output=$S/${b}_$course > $S/${b}_$course.log 2>&1 &
   done
 done
 wait

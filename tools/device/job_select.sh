@@ -8,8 +8,8 @@ C=/root/runs/$NAME/checkpoints; S=/root/sel/$NAME; mkdir -p $S
 CKS="$(ls $C/iter_*.pt 2>/dev/null | tail -n $N) $C/last.pt $C/best.pt $*"
 for ck in $CKS; do
   [ -f $ck ] || continue; b=$(basename $ck .pt)
-  python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=64 eval.seed=1 eval.output=$S/${b}_s1 hydra.run.dir=$S/h_${b}_s1 > $S/${b}_s1.log 2>&1 &
-  python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=32 eval.seed=0 eval.output=$S/${b}_s0 hydra.run.dir=$S/h_${b}_s0 > $S/${b}_s0.log 2>&1 &
+  python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=64 eval.seed=1 eval.output=$S/${b}_s1 > $S/${b}_s1.log 2>&1 &
+  python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=32 eval.seed=0 eval.output=$S/${b}_s0 > $S/${b}_s0.log 2>&1 &
 done
 wait
 python3 - "$S" > $OUT/${NAME}_select.txt <<'PY'
