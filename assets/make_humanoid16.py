@@ -120,15 +120,39 @@ def build() -> tuple[list[Link], list[Joint]]:
         arm_lo, arm_hi = (-0.3, 1.6) if s > 0 else (-1.6, 0.3)
         legs += [
             Joint(f"{side}_hip_yaw", "pelvis", f"{side}_hip_yaw_link", (0.0, s * 0.075, -0.06), Z, -0.6, 0.6, 40, 12),
-            Joint(f"{side}_hip_roll", f"{side}_hip_yaw_link", f"{side}_hip_roll_link", (0.0, 0.0, -0.04), X, out_lo, out_hi, 80, 12),
-            Joint(f"{side}_hip_pitch", f"{side}_hip_roll_link", f"{side}_thigh", (0.0, 0.0, -0.04), Y, -1.8, 0.6, 100, 12),
+            Joint(
+                f"{side}_hip_roll",
+                f"{side}_hip_yaw_link",
+                f"{side}_hip_roll_link",
+                (0.0, 0.0, -0.04),
+                X,
+                out_lo,
+                out_hi,
+                80,
+                12,
+            ),
+            Joint(
+                f"{side}_hip_pitch", f"{side}_hip_roll_link", f"{side}_thigh", (0.0, 0.0, -0.04), Y, -1.8, 0.6, 100, 12
+            ),
             Joint(f"{side}_knee", f"{side}_thigh", f"{side}_shin", (0.0, 0.0, -THIGH), Y, -0.05, 2.2, 100, 12),
             Joint(f"{side}_ankle_pitch", f"{side}_shin", f"{side}_foot", (0.0, 0.0, -SHIN), Y, -0.8, 0.8, 50, 12),
         ]
         arms += [
             Joint(f"{side}_shoulder_pitch", "torso", f"{side}_shoulder", (0.0, s * 0.165, 0.22), Y, -2.5, 1.0, 30, 15),
-            Joint(f"{side}_shoulder_roll", f"{side}_shoulder", f"{side}_upper_arm", (0.0, 0.0, 0.0), X, arm_lo, arm_hi, 30, 15),
-            Joint(f"{side}_elbow", f"{side}_upper_arm", f"{side}_forearm", (0.0, 0.0, -UPPER_ARM), NY, -0.05, 2.3, 20, 15),
+            Joint(
+                f"{side}_shoulder_roll",
+                f"{side}_shoulder",
+                f"{side}_upper_arm",
+                (0.0, 0.0, 0.0),
+                X,
+                arm_lo,
+                arm_hi,
+                30,
+                15,
+            ),
+            Joint(
+                f"{side}_elbow", f"{side}_upper_arm", f"{side}_forearm", (0.0, 0.0, -UPPER_ARM), NY, -0.05, 2.3, 20, 15
+            ),
             Joint(f"{side}_hand_joint", f"{side}_forearm", f"{side}_hand", (0.0, 0.0, -FOREARM - 0.02), kind="fixed"),
         ]
     # Legs first, then the torso and arms: Newton's depth-first joint order follows the file, so
@@ -155,9 +179,8 @@ def to_urdf(links: list[Link], joints: list[Joint]) -> str:
         out.append(f'      <origin xyz="{_f(com)}" rpy="0 0 0"/>')
         out.append(f'      <mass value="{m:.6g}"/>')
         out.append(
-            '      <inertia ixx="{:.6g}" ixy="{:.6g}" ixz="{:.6g}" iyy="{:.6g}" iyz="{:.6g}" izz="{:.6g}"/>'.format(
-                inertia[0, 0], inertia[0, 1], inertia[0, 2], inertia[1, 1], inertia[1, 2], inertia[2, 2]
-            )
+            f'      <inertia ixx="{inertia[0, 0]:.6g}" ixy="{inertia[0, 1]:.6g}" ixz="{inertia[0, 2]:.6g}" '
+            f'iyy="{inertia[1, 1]:.6g}" iyz="{inertia[1, 2]:.6g}" izz="{inertia[2, 2]:.6g}"/>'
         )
         out.append("    </inertial>")
         for tag in ("visual", "collision"):
@@ -174,7 +197,9 @@ def to_urdf(links: list[Link], joints: list[Joint]) -> str:
         out.append(f'    <origin xyz="{_f(j.xyz)}" rpy="0 0 0"/>')
         if j.kind == "revolute":
             out.append(f'    <axis xyz="{_f(j.axis)}"/>')
-            out.append(f'    <limit lower="{j.lower:g}" upper="{j.upper:g}" effort="{j.effort:g}" velocity="{j.velocity:g}"/>')
+            out.append(
+                f'    <limit lower="{j.lower:g}" upper="{j.upper:g}" effort="{j.effort:g}" velocity="{j.velocity:g}"/>'
+            )
         out.append("  </joint>")
     out.append("</robot>")
     return "\n".join(out) + "\n"
@@ -184,7 +209,9 @@ def main() -> None:
     links, joints = build()
     OUT.write_text(to_urdf(links, joints))
     total = sum(link.inertial()[0] for link in links)
-    print(f"wrote {OUT} ({len(links)} links, {sum(j.kind == 'revolute' for j in joints)} revolute joints, {total:.2f} kg)")
+    print(
+        f"wrote {OUT} ({len(links)} links, {sum(j.kind == 'revolute' for j in joints)} revolute joints, {total:.2f} kg)"
+    )
 
 
 if __name__ == "__main__":

@@ -53,8 +53,17 @@ def main() -> None:
         sim.step()
     wp.synchronize()
     t2 = time.perf_counter()
-    print(json.dumps({"options": options, "terrain": a.terrain, "worlds": a.worlds,
-                      "build_and_first_steps_s": round(t1 - t0, 1), "step_ms": round((t2 - t1) * 10, 2)}))  # fmt: skip
+    print(
+        json.dumps(
+            {
+                "options": options,
+                "terrain": a.terrain,
+                "worlds": a.worlds,
+                "build_and_first_steps_s": round(t1 - t0, 1),
+                "step_ms": round((t2 - t1) * 10, 2),
+            }
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -31,18 +31,32 @@ def count(device: str, worlds: int, autoreset: bool, steps: int, batches: int, o
     )
     trainer = Trainer(cfg, tempfile.mkdtemp(prefix="env_ops_"))
     collector = Collector(
-        trainer.env, trainer.actor, frames_per_batch=worlds * steps, total_frames=-1, device=trainer.device,
-        storing_device=trainer.device, auto_register_policy_transforms=False, track_traj_ids=False,
-    )  # fmt: skip
+        trainer.env,
+        trainer.actor,
+        frames_per_batch=worlds * steps,
+        total_frames=-1,
+        device=trainer.device,
+        storing_device=trainer.device,
+        auto_register_policy_transforms=False,
+        track_traj_ids=False,
+    )
     batches_it = iter(collector)
     batch = next(batches_it)  # warm-up (lazy allocations, first resets)
-    acts = [torch.profiler.ProfilerActivity.CPU] + ([torch.profiler.ProfilerActivity.CUDA] if device.startswith("cuda") else [])
+    acts = [torch.profiler.ProfilerActivity.CPU] + (
+        [torch.profiler.ProfilerActivity.CUDA] if device.startswith("cuda") else []
+    )
     with torch.profiler.profile(activities=acts) as prof:
         for _ in range(batches):
             batch = next(batches_it)
     events = prof.events()
-    top = [e for e in events if e.name.startswith("aten::") and not (e.cpu_parent and e.cpu_parent.name.startswith("aten::"))]
-    launches = [e for e in events if e.name in ("cudaLaunchKernel", "cuLaunchKernel", "cudaLaunchKernelExC", "cudaGraphLaunch")]
+    top = [
+        e
+        for e in events
+        if e.name.startswith("aten::") and not (e.cpu_parent and e.cpu_parent.name.startswith("aten::"))
+    ]
+    launches = [
+        e for e in events if e.name in ("cudaLaunchKernel", "cuLaunchKernel", "cudaLaunchKernelExC", "cudaGraphLaunch")
+    ]
     n = batches * steps
     collector.shutdown()
     return {

@@ -14,11 +14,11 @@ import warnings
 
 import torch
 import warp as wp
+from sim_throughput import card_name
+from sim_throughput import measure as measure_sim
 
 from humanoid_rl.config import compose_config
 from humanoid_rl.envs import env_from_config
-from sim_throughput import card_name
-from sim_throughput import measure as measure_sim
 
 
 def measure_env(cfg: dict, worlds: int, device: str, seconds: float, profile_steps: int = 0) -> dict:
@@ -45,7 +45,9 @@ def measure_env(cfg: dict, worlds: int, device: str, seconds: float, profile_ste
             torch.cuda.set_sync_debug_mode("default")
         row["torch_host_syncs_in_5_steps"] = sum("synchroniz" in str(w.message) for w in caught)
     if profile_steps:
-        acts = [torch.profiler.ProfilerActivity.CPU] + ([torch.profiler.ProfilerActivity.CUDA] if device.startswith("cuda") else [])
+        acts = [torch.profiler.ProfilerActivity.CPU] + (
+            [torch.profiler.ProfilerActivity.CUDA] if device.startswith("cuda") else []
+        )
         sync()
         with torch.profiler.profile(activities=acts) as prof:
             for _ in range(profile_steps):

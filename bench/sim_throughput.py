@@ -18,6 +18,7 @@ import warnings
 
 import torch
 import warp as wp
+
 from humanoid_rl.config import compose_config
 from humanoid_rl.sim import sim_from_config
 
@@ -79,7 +80,6 @@ def measure(cfg: dict, worlds: int, device: str, capture: bool, seconds: float) 
     if device.startswith("cuda"):
         row["gpu_mem_mb"] = (free_before - torch.cuda.mem_get_info()[0]) / 2**20
         row["torch_host_syncs_in_5_steps"] = host_syncs
-    del sim
     return row
 
 
@@ -97,13 +97,20 @@ def main() -> None:
     modes = {"both": [True, False], "on": [True], "off": [False]}[args.capture]
     card = card_name(args.device)
     print(f"device {args.device} ({card}), overrides {args.overrides}, torch threads {torch.get_num_threads()}")
-    print(f"{'worlds':>7} {'capture':>7} {'env-steps/s':>12} {'physics-steps/s':>16} {'build s':>8} {'GPU MB':>8} {'syncs':>6}")
+    print(
+        f"{'worlds':>7} {'capture':>7} {'env-steps/s':>12} "
+        f"{'physics-steps/s':>16} {'build s':>8} {'GPU MB':>8} {'syncs':>6}"
+    )
     rows = []
     for worlds in args.worlds:
         for capture in modes:
             row = measure(cfg, worlds, args.device, capture, args.seconds)
             rows.append(row)
-            mem = f"{row['gpu_mem_mb']:8.0f} {row['torch_host_syncs_in_5_steps']:6d}" if "gpu_mem_mb" in row else f"{'-':>8} {'-':>6}"
+            mem = (
+                f"{row['gpu_mem_mb']:8.0f} {row['torch_host_syncs_in_5_steps']:6d}"
+                if "gpu_mem_mb" in row
+                else f"{'-':>8} {'-':>6}"
+            )
             print(
                 f"{worlds:7d} {str(capture):>7} {row['env_steps_per_s']:12,.0f} {row['physics_steps_per_s']:16,.0f}"
                 f" {row['build_s']:8.1f} {mem}",

@@ -30,17 +30,31 @@ import time
 DEFAULT_OVERRIDES = ["+experiment=ablation", "algo=ppo", "reward=paper"]
 
 
-def worker(rank: int, overrides: list[str], worlds: int, device: str, warmup: int, iterations: int, ready, go, results) -> None:
+def worker(
+    rank: int, overrides: list[str], worlds: int, device: str, warmup: int, iterations: int, ready, go, results
+) -> None:
     import warp as wp
+
     from humanoid_rl.agents import Trainer
     from humanoid_rl.config import compose_config
 
     wp.config.log_level = wp.LOG_WARNING
     cfg = compose_config(
-        [*overrides, f"device={device}", f"env.num_envs={worlds}", f"train.max_iterations={warmup}", f"seed={rank}",
-         "train.progress=false", "train.checkpoint_every=1000000", "logger.backends=[csv]", "train.early_stop.patience=0",
-         "train.walk_test_every=0", "train.stop_after_walking=null", "train.max_minutes=null"]
-    )  # fmt: skip
+        [
+            *overrides,
+            f"device={device}",
+            f"env.num_envs={worlds}",
+            f"train.max_iterations={warmup}",
+            f"seed={rank}",
+            "train.progress=false",
+            "train.checkpoint_every=1000000",
+            "logger.backends=[csv]",
+            "train.early_stop.patience=0",
+            "train.walk_test_every=0",
+            "train.stop_after_walking=null",
+            "train.max_minutes=null",
+        ]
+    )
     with tempfile.TemporaryDirectory() as run_dir:
         trainer = Trainer(cfg, run_dir)
         trainer.train()  # the warm-up iterations
@@ -51,33 +65,46 @@ def worker(rank: int, overrides: list[str], worlds: int, device: str, warmup: in
         trainer.train()
         results.put(
             {
-                "rank": rank, "start": t0, "end": time.monotonic(), "iterations": trainer.iteration - warmup,
-                "iteration_seconds": trainer.train_seconds - seconds0, "frames_per_iteration": trainer.frames_per_batch,
+                "rank": rank,
+                "start": t0,
+                "end": time.monotonic(),
+                "iterations": trainer.iteration - warmup,
+                "iteration_seconds": trainer.train_seconds - seconds0,
+                "frames_per_iteration": trainer.frames_per_batch,
                 "max_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
             }
-        )  # fmt: skip
+        )
 
 
 def gpu_memory_mb() -> tuple[float, dict[int, float]]:
     """The card's used memory and each compute process's, in MiB, as nvidia-smi reports them."""
     total = subprocess.run(
-        ["nvidia-smi", "--query-gpu=memory.used", "--format=csv,noheader,nounits"], capture_output=True, text=True, check=True
+        ["nvidia-smi", "--query-gpu=memory.used", "--format=csv,noheader,nounits"],
+        capture_output=True,
+        text=True,
+        check=True,
     ).stdout.split()[0]
     apps = subprocess.run(
         ["nvidia-smi", "--query-compute-apps=pid,used_memory", "--format=csv,noheader,nounits"],
-        capture_output=True, text=True, check=True,
-    ).stdout  # fmt: skip
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     per_pid = {int(p): float(m) for p, m in (line.split(",") for line in apps.strip().splitlines() if line.strip())}
     return float(total), per_pid
 
 
-def measure(processes: int, overrides: list[str], worlds: int, device: str, warmup: int, iterations: int, timeout: float) -> dict:
+def measure(
+    processes: int, overrides: list[str], worlds: int, device: str, warmup: int, iterations: int, timeout: float
+) -> dict:
     on_gpu = device.startswith("cuda")
     ctx = mp.get_context("spawn")  # CUDA and Warp cannot be forked into
     ready, results, go = ctx.Queue(), ctx.Queue(), ctx.Event()
     base_mb = gpu_memory_mb()[0] if on_gpu else 0.0
     procs = [
-        ctx.Process(target=worker, args=(r, overrides, worlds, device, warmup, iterations, ready, go, results), daemon=True)
+        ctx.Process(
+            target=worker, args=(r, overrides, worlds, device, warmup, iterations, ready, go, results), daemon=True
+        )
         for r in range(processes)
     ]
     for p in procs:
@@ -119,14 +146,17 @@ def measure(processes: int, overrides: list[str], worlds: int, device: str, warm
     total_iterations = sum(r["iterations"] for r in rows)
     pids = {p.pid for p in procs}
     return {
-        "processes": processes, "worlds": worlds, "iterations_each": iterations, "window_s": window,
+        "processes": processes,
+        "worlds": worlds,
+        "iterations_each": iterations,
+        "window_s": window,
         "aggregate_iterations_per_s": total_iterations / window,
         "aggregate_samples_per_s": sum(r["iterations"] * r["frames_per_iteration"] for r in rows) / window,
         "per_process_iterations_per_s": [r["iterations"] / r["iteration_seconds"] for r in rows],
         "gpu_mem_mb": peak["total"] - base_mb if on_gpu else None,
         "gpu_mem_mb_per_process": [mb for pid, mb in peak["per_pid"].items() if pid in pids] if on_gpu else None,
         "max_rss_mb_per_process": [r["max_rss_mb"] for r in rows],
-    }  # fmt: skip
+    }
 
 
 def main() -> None:
@@ -146,7 +176,10 @@ def main() -> None:
 
     card = card_name(args.device)
     print(f"device {args.device} ({card}), {args.worlds} worlds a process, overrides {args.overrides}")
-    print(f"{'processes':>9} {'it/s (all)':>10} {'samples/s (all)':>16} {'it/s each':>22} {'GPU MB':>8} {'RSS MB each':>14}")
+    print(
+        f"{'processes':>9} {'it/s (all)':>10} {'samples/s (all)':>16} "
+        f"{'it/s each':>22} {'GPU MB':>8} {'RSS MB each':>14}"
+    )
     rows = []
     for n in args.processes:
         r = measure(n, args.overrides, args.worlds, args.device, args.warmup, args.iterations, args.timeout)
@@ -154,7 +187,11 @@ def main() -> None:
         each = " ".join(f"{x:.2f}" for x in r["per_process_iterations_per_s"])
         mem = f"{r['gpu_mem_mb']:8.0f}" if r["gpu_mem_mb"] is not None else f"{'-':>8}"
         rss = " ".join(f"{x:.0f}" for x in r["max_rss_mb_per_process"])
-        print(f"{n:9d} {r['aggregate_iterations_per_s']:10.2f} {r['aggregate_samples_per_s']:16,.0f} {each:>22} {mem} {rss:>14}", flush=True)
+        print(
+            f"{n:9d} {r['aggregate_iterations_per_s']:10.2f} "
+            f"{r['aggregate_samples_per_s']:16,.0f} {each:>22} {mem} {rss:>14}",
+            flush=True,
+        )
     if args.out:
         with open(args.out, "w") as f:
             json.dump({"device": args.device, "card": card, "overrides": args.overrides, "rows": rows}, f, indent=1)

@@ -22,18 +22,27 @@ import time
 
 import torch
 import warp as wp
+from sim_throughput import card_name
+from sim_throughput import measure as measure_sim
+
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 from humanoid_rl.evaluation.figures import read_scalars
-from sim_throughput import card_name
-from sim_throughput import measure as measure_sim
 
 
 def measure_train(overrides: list[str], worlds: int, device: str, iterations: int, warmup: int) -> dict:
     cfg = compose_config(
-        [*overrides, f"device={device}", f"env.num_envs={worlds}", f"train.max_iterations={warmup + iterations}",
-         "train.progress=false", "train.checkpoint_every=1000000", "logger.backends=[csv]", "train.early_stop.patience=0"]
-    )  # fmt: skip
+        [
+            *overrides,
+            f"device={device}",
+            f"env.num_envs={worlds}",
+            f"train.max_iterations={warmup + iterations}",
+            "train.progress=false",
+            "train.checkpoint_every=1000000",
+            "logger.backends=[csv]",
+            "train.early_stop.patience=0",
+        ]
+    )
     with tempfile.TemporaryDirectory() as run_dir:
         trainer = Trainer(cfg, run_dir)
         t0 = time.perf_counter()
@@ -46,10 +55,15 @@ def measure_train(overrides: list[str], worlds: int, device: str, iterations: in
     update = sum(r[1] for r in timed) / len(timed)
     frames = trainer.frames_per_batch
     return {
-        "worlds": worlds, "frames_per_iteration": frames, "collect_s": collect, "update_s": update,
-        "samples_per_s": frames / (collect + update), "collect_samples_per_s": frames / collect,
-        "update_share": update / (collect + update), "wall_s": wall,
-    }  # fmt: skip
+        "worlds": worlds,
+        "frames_per_iteration": frames,
+        "collect_s": collect,
+        "update_s": update,
+        "samples_per_s": frames / (collect + update),
+        "collect_samples_per_s": frames / collect,
+        "update_share": update / (collect + update),
+        "wall_s": wall,
+    }
 
 
 def profile_update(overrides: list[str], worlds: int, device: str, top: int = 12) -> dict:
@@ -57,7 +71,9 @@ def profile_update(overrides: list[str], worlds: int, device: str, top: int = 12
     from torch.autograd import DeviceType
     from torch.profiler import ProfilerActivity, profile
 
-    cfg = compose_config([*overrides, f"device={device}", f"env.num_envs={worlds}", "train.progress=false", "logger.backends=[csv]"])
+    cfg = compose_config(
+        [*overrides, f"device={device}", f"env.num_envs={worlds}", "train.progress=false", "logger.backends=[csv]"]
+    )
     with tempfile.TemporaryDirectory() as run_dir:
         trainer = Trainer(cfg, run_dir)
         with torch.no_grad():
@@ -75,14 +91,26 @@ def profile_update(overrides: list[str], worlds: int, device: str, top: int = 12
     events = prof.key_averages()
     count = lambda name: sum(e.count for e in events if e.key == name)  # noqa: E731
     # top-level aten calls, counted as bench/env_ops.py counts them: each a dispatch, on a GPU mostly a launch
-    top_level = sum(1 for e in prof.events() if e.name.startswith("aten::") and not (e.cpu_parent and e.cpu_parent.name.startswith("aten::")))
+    top_level = sum(
+        1
+        for e in prof.events()
+        if e.name.startswith("aten::") and not (e.cpu_parent and e.cpu_parent.name.startswith("aten::"))
+    )
     # the kernels' own time, counted as the profiler's table totals it: an aten op's "self device time" is its
     # kernels' again, so summing every event's would count each kernel twice
-    device_us = sum(e.self_device_time_total for e in events if e.device_type == DeviceType.CUDA and not e.is_user_annotation)
+    device_us = sum(
+        e.self_device_time_total for e in events if e.device_type == DeviceType.CUDA and not e.is_user_annotation
+    )
     sort = "self_cuda_time_total" if cuda else "self_cpu_time_total"
     return {
-        "worlds": worlds, "frames": batch.numel(), "wall_s": wall, "device_busy_s": device_us / 1e6, "aten_calls": top_level,
-        "kernel_launches": sum(count(k) for k in ("cudaLaunchKernel", "cuLaunchKernel", "cudaLaunchKernelExC", "cudaGraphLaunch")),
+        "worlds": worlds,
+        "frames": batch.numel(),
+        "wall_s": wall,
+        "device_busy_s": device_us / 1e6,
+        "aten_calls": top_level,
+        "kernel_launches": sum(
+            count(k) for k in ("cudaLaunchKernel", "cuLaunchKernel", "cudaLaunchKernelExC", "cudaGraphLaunch")
+        ),
         "host_syncs": count("cudaStreamSynchronize") + count("cudaDeviceSynchronize"),
         "top": events.table(sort_by=sort, row_limit=top),
     }
@@ -102,14 +130,20 @@ def main() -> None:
     wp.config.log_level = wp.LOG_WARNING
     card = card_name(args.device)
     print(f"device {args.device} ({card}), overrides {args.overrides}")
-    print(f"{'worlds':>7} {'samples/s':>11} {'collect/s':>11} {'sim core/s':>11} {'collect s':>10} {'update s':>9} {'update %':>9}")
+    print(
+        f"{'worlds':>7} {'samples/s':>11} {'collect/s':>11} {'sim core/s':>11} "
+        f"{'collect s':>10} {'update s':>9} {'update %':>9}"
+    )
     rows = []
     for worlds in args.worlds:
         row = measure_train(args.overrides, worlds, args.device, args.iterations, args.warmup)
-        row["sim_env_steps_per_s"] = measure_sim(compose_config(args.overrides), worlds, args.device, True, args.seconds)["env_steps_per_s"]
+        row["sim_env_steps_per_s"] = measure_sim(
+            compose_config(args.overrides), worlds, args.device, True, args.seconds
+        )["env_steps_per_s"]
         rows.append(row)
         print(
-            f"{worlds:7d} {row['samples_per_s']:11,.0f} {row['collect_samples_per_s']:11,.0f} {row['sim_env_steps_per_s']:11,.0f}"
+            f"{worlds:7d} {row['samples_per_s']:11,.0f} "
+            f"{row['collect_samples_per_s']:11,.0f} {row['sim_env_steps_per_s']:11,.0f}"
             f" {row['collect_s']:10.3f} {row['update_s']:9.3f} {100 * row['update_share']:8.0f}%",
             flush=True,
         )

@@ -12,7 +12,7 @@ PROJECT_ROOT = Path(__file__).resolve().parents[1]
 # MuJoCo picks its OpenGL backend when it is first imported (Newton imports it early). Videos are
 # rendered offscreen, so default to EGL, with Mesa's surfaceless platform for machines without a
 # GPU or display; set MUJOCO_GL (egl, osmesa, glfw) yourself to choose otherwise.
-import os as _os
+import os as _os  # noqa: E402
 
 _os.environ.setdefault("MUJOCO_GL", "egl")
 if _os.environ["MUJOCO_GL"] == "egl":

@@ -1,12 +1,12 @@
 """Reference clips from the command line.
 
-    python -m humanoid_rl.clips generate --out clips/walk.txt [--speed 0.4 --period 1.0 ...]
-    python -m humanoid_rl.clips stand --out clips/stand.txt
-    python -m humanoid_rl.clips check clips/walk.txt
-    python -m humanoid_rl.clips show clips/walk.txt [--out walk.png]
-    python -m humanoid_rl.clips import-deepmimic humanoid3d_walk.txt --out clips/dm_walk.txt
-    python -m humanoid_rl.clips import-bvh walk.bvh --skeleton cmu --out clips/mocap_walk.txt [--frames 0 120]
-    python -m humanoid_rl.clips export-bvh clips/walk.txt --out walk.bvh
+python -m humanoid_rl.clips generate --out clips/walk.txt [--speed 0.4 --period 1.0 ...]
+python -m humanoid_rl.clips stand --out clips/stand.txt
+python -m humanoid_rl.clips check clips/walk.txt
+python -m humanoid_rl.clips show clips/walk.txt [--out walk.png]
+python -m humanoid_rl.clips import-deepmimic humanoid3d_walk.txt --out clips/dm_walk.txt
+python -m humanoid_rl.clips import-bvh walk.bvh --skeleton cmu --out clips/mocap_walk.txt [--frames 0 120]
+python -m humanoid_rl.clips export-bvh clips/walk.txt --out walk.bvh
 """
 
 from __future__ import annotations
@@ -52,9 +52,11 @@ def _write_imported(clip, info: dict[str, float], spec: RobotSpec, out: str, *, 
     save_clip(clip, out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
     print(f"wrote {out} ({clip.num_frames} rows; {int(info['clamped'])} angles clamped to the joint limits)")
     if "root_lowered_m" in info:
-        print(f"  feet planted: stance frames {int(info['left_stance_frames'])} left, {int(info['right_stance_frames'])} "
-              f"right; root lowered {info['root_lowered_m'] * 100:.1f} cm; largest stance-foot error "
-              f"{info['max_stance_error_m'] * 1e3:.1f} mm")
+        print(
+            f"  feet planted: stance frames {int(info['left_stance_frames'])} left, {int(info['right_stance_frames'])} "
+            f"right; root lowered {info['root_lowered_m'] * 100:.1f} cm; largest stance-foot error "
+            f"{info['max_stance_error_m'] * 1e3:.1f} mm"
+        )
     _print_report(report)
     problems = plausibility_problems(report, walking=walking)
     for problem in problems:
@@ -63,9 +65,10 @@ def _write_imported(clip, info: dict[str, float], spec: RobotSpec, out: str, *, 
     return 1 if problems else 0
 
 
-def main(argv: list[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m humanoid_rl.clips", description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="python -m humanoid_rl.clips", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     sub = p.add_subparsers(dest="command", required=True)
     gen = sub.add_parser("generate", help="write a walking cycle made by inverse kinematics")
     gen.add_argument("--out", required=True)
@@ -106,62 +109,99 @@ def main(argv: list[str] | None = None) -> int:
     exp.add_argument("--out", required=True)
     exp.add_argument("--robot", default="humanoid16")
     exp.add_argument("--up", choices=("y", "z"), default="y")
-    args = p.parse_args(argv)
+    return p
 
-    spec = _spec(args.robot)
-    if args.command == "generate":
-        params = GaitParams(**{f.name: getattr(args, f.name) for f in dataclasses.fields(GaitParams)})
-        clip = generate_walk(spec, params)
-        report = clip_report(clip, spec)
-        save_clip(clip, args.out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
-        print(f"wrote {args.out} ({clip.num_frames} rows)")
-        _print_report(report)
-        for problem in plausibility_problems(report):
-            print(f"  implausible: {problem}")
-    elif args.command == "stand":
-        clip = generate_stand(spec, seconds=args.seconds)
-        save_clip(clip, args.out)
-        print(f"wrote {args.out} ({clip.num_frames} rows)")
-    elif args.command == "check":
-        clip = load_clip(args.clip)
-        print(f"{args.clip}: {clip.num_frames} rows, {clip.fps:g} fps, loop {clip.loop}")
-        report = clip_report(clip, spec)
-        _print_report(report)
-        problems = plausibility_problems(report, walking=not args.standing)
-        for problem in problems:
-            print(f"  implausible: {problem}")
-        print("  plausible" if not problems else f"  {len(problems)} problem(s)")
-        return 1 if problems else 0
-    elif args.command == "import-deepmimic":
-        from humanoid_rl.motion.deepmimic import import_deepmimic
 
-        clip, info = import_deepmimic(args.motion, spec, fps=args.fps, scale=args.scale, contact=not args.no_contact)
-        return _write_imported(clip, info, spec, args.out)
-    elif args.command == "import-bvh":
-        from humanoid_rl.motion.bvh import import_bvh, load_skeleton_map
-
-        skel = Path(args.skeleton)
-        if not skel.suffix:
-            skel = PROJECT_ROOT / "conf" / "bvh" / f"{args.skeleton}.yaml"
-        clip, info = import_bvh(
-            args.motion, spec, load_skeleton_map(skel), fps=args.fps, loop=args.loop, scale=args.scale,
-            contact=not args.no_contact, frames=tuple(args.frames) if args.frames else None,
-        )  # fmt: skip
-        return _write_imported(clip, info, spec, args.out, walking=args.loop == "wrap")
-    elif args.command == "export-bvh":
-        from humanoid_rl.motion.bvh import export_bvh
-
-        skeleton = export_bvh(load_clip(args.clip), spec, args.out, up=args.up)
-        map_path = Path(args.out).with_suffix(".yaml")
-        map_path.write_text(yaml.safe_dump(skeleton, sort_keys=False))
-        print(f"wrote {args.out} and its skeleton map {map_path}")
-    elif args.command == "show":
-        from humanoid_rl.motion.plot import plot_clip
-
-        out = args.out or str(Path(args.clip).with_suffix(".png"))
-        plot_clip(load_clip(args.clip), spec, out)
-        print(f"wrote {out}")
+def _generate(args, spec: RobotSpec) -> int:
+    params = GaitParams(**{f.name: getattr(args, f.name) for f in dataclasses.fields(GaitParams)})
+    clip = generate_walk(spec, params)
+    report = clip_report(clip, spec)
+    save_clip(clip, args.out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
+    print(f"wrote {args.out} ({clip.num_frames} rows)")
+    _print_report(report)
+    for problem in plausibility_problems(report):
+        print(f"  implausible: {problem}")
     return 0
+
+
+def _stand(args, spec: RobotSpec) -> int:
+    clip = generate_stand(spec, seconds=args.seconds)
+    save_clip(clip, args.out)
+    print(f"wrote {args.out} ({clip.num_frames} rows)")
+    return 0
+
+
+def _check(args, spec: RobotSpec) -> int:
+    clip = load_clip(args.clip)
+    print(f"{args.clip}: {clip.num_frames} rows, {clip.fps:g} fps, loop {clip.loop}")
+    report = clip_report(clip, spec)
+    _print_report(report)
+    problems = plausibility_problems(report, walking=not args.standing)
+    for problem in problems:
+        print(f"  implausible: {problem}")
+    print("  plausible" if not problems else f"  {len(problems)} problem(s)")
+    return 1 if problems else 0
+
+
+def _import_deepmimic(args, spec: RobotSpec) -> int:
+    from humanoid_rl.motion.deepmimic import import_deepmimic
+
+    clip, info = import_deepmimic(args.motion, spec, fps=args.fps, scale=args.scale, contact=not args.no_contact)
+    return _write_imported(clip, info, spec, args.out)
+
+
+def _import_bvh(args, spec: RobotSpec) -> int:
+    from humanoid_rl.motion.bvh import import_bvh, load_skeleton_map
+
+    skel = Path(args.skeleton)
+    if not skel.suffix:
+        skel = PROJECT_ROOT / "conf" / "bvh" / f"{args.skeleton}.yaml"
+    clip, info = import_bvh(
+        args.motion,
+        spec,
+        load_skeleton_map(skel),
+        fps=args.fps,
+        loop=args.loop,
+        scale=args.scale,
+        contact=not args.no_contact,
+        frames=tuple(args.frames) if args.frames else None,
+    )
+    return _write_imported(clip, info, spec, args.out, walking=args.loop == "wrap")
+
+
+def _export_bvh(args, spec: RobotSpec) -> int:
+    from humanoid_rl.motion.bvh import export_bvh
+
+    skeleton = export_bvh(load_clip(args.clip), spec, args.out, up=args.up)
+    map_path = Path(args.out).with_suffix(".yaml")
+    map_path.write_text(yaml.safe_dump(skeleton, sort_keys=False))
+    print(f"wrote {args.out} and its skeleton map {map_path}")
+    return 0
+
+
+def _show(args, spec: RobotSpec) -> int:
+    from humanoid_rl.motion.plot import plot_clip
+
+    out = args.out or str(Path(args.clip).with_suffix(".png"))
+    plot_clip(load_clip(args.clip), spec, out)
+    print(f"wrote {out}")
+    return 0
+
+
+_COMMANDS = {
+    "generate": _generate,
+    "stand": _stand,
+    "check": _check,
+    "show": _show,
+    "import-deepmimic": _import_deepmimic,
+    "import-bvh": _import_bvh,
+    "export-bvh": _export_bvh,
+}
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    return _COMMANDS[args.command](args, _spec(args.robot))
 
 
 if __name__ == "__main__":

@@ -76,7 +76,9 @@ def register_resolvers() -> None:
         OmegaConf.register_new_resolver("hrl.one_minus", lambda x: 1.0 - float(x))
 
 
-def compose_config(overrides: Sequence[str] = (), *, config_name: str = "config", return_hydra_config: bool = False) -> dict:
+def compose_config(
+    overrides: Sequence[str] = (), *, config_name: str = "config", return_hydra_config: bool = False
+) -> dict:
     """The resolved config as plain containers, as ``python -m humanoid_rl.train`` would see it
     (with ``return_hydra_config``, Hydra's own section too, unresolved)."""
     from hydra import compose, initialize_config_dir
@@ -114,10 +116,15 @@ def compose_command_line(argv: Sequence[str], *, config_name: str, doc: str = ""
         import yaml
 
         print(doc.strip() + "\n" if doc else "", file=sys.stdout)
-        print(f"usage: {prog or 'python -m ...'} [key=value ...]\n\nits own keys, with their defaults:\n", file=sys.stdout)
+        print(
+            f"usage: {prog or 'python -m ...'} [key=value ...]\n\nits own keys, with their defaults:\n", file=sys.stdout
+        )
         print(yaml.safe_dump(own, sort_keys=False), file=sys.stdout)
-        print("and any override of the training config (conf/config.yaml), e.g. terrain=flat or "
-              "env.command.fixed=[1.0,0.0], which changes the checkpoint's config", file=sys.stdout)  # fmt: skip
+        print(
+            "and any override of the training config (conf/config.yaml), e.g. terrain=flat or "
+            "env.command.fixed=[1.0,0.0], which changes the checkpoint's config",
+            file=sys.stdout,
+        )
         raise SystemExit(0)
     try:
         parsed = OverridesParser.create().parse_overrides(argv)

@@ -29,9 +29,8 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, chan
     """The walking test of ``checkpoint`` under its training config, with ``changes`` deep-merged into
     that config first (for example ``{"terrain": {"size": 60.0}}``: test it on other ground)."""
     from humanoid_rl.evaluation import load_policy, run_walking_test, walking_test_env_changes
-    from humanoid_rl.evaluation.figures import plot_walk
-
     from humanoid_rl.evaluation.course import load_course, run_course
+    from humanoid_rl.evaluation.figures import plot_walk
 
     env_changes, criteria = walking_test_env_changes(eval_cfg)
     course = load_course(eval_cfg["course"]) if eval_cfg.get("course") else None
@@ -43,7 +42,10 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, chan
     seed = int(eval_cfg["seed"])
     if course is not None:
         speed_range = tuple(policy.env.base_env.cfg.command.speed_range)
-        metrics, trace = run_course(policy.env, policy.actor, course, speed_range=speed_range, criteria=criteria, seed=seed), None
+        metrics, trace = (
+            run_course(policy.env, policy.actor, course, speed_range=speed_range, criteria=criteria, seed=seed),
+            None,
+        )
     else:
         metrics, trace = run_walking_test(policy.env, policy.actor, seconds=seconds, criteria=criteria, seed=seed)
     metrics = {"checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"], **metrics}
@@ -60,33 +62,66 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, chan
 def main(argv: list[str] | None = None) -> None:
     import warp as wp
 
-    cfg = compose_command_line(sys.argv[1:] if argv is None else argv, config_name="evaluate", doc=__doc__,
-                               prog="python -m humanoid_rl.evaluate")  # fmt: skip
+    cfg = compose_command_line(
+        sys.argv[1:] if argv is None else argv,
+        config_name="evaluate",
+        doc=__doc__,
+        prog="python -m humanoid_rl.evaluate",
+    )
     wp.config.log_level = wp.LOG_WARNING
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     out = Path(cfg["eval"]["output"] or Path("runs", "eval", time.strftime("%Y-%m-%d_%H-%M-%S")))
-    m = evaluate(required_checkpoint(cfg, "evaluate"), device=str(cfg["device"]), eval_cfg=cfg["eval"], output=out,
-                 changes=cfg["changes"] or None)  # fmt: skip
+    m = evaluate(
+        required_checkpoint(cfg, "evaluate"),
+        device=str(cfg["device"]),
+        eval_cfg=cfg["eval"],
+        output=out,
+        changes=cfg["changes"] or None,
+    )
     f = lambda x, spec: "n/a" if x is None else format(x, spec)  # noqa: E731
     if "course" in m:
         log.info(
             "course %s followed: %s | fall rate %.2f, survival %.1f s, velocity error %s m/s, heading error %s deg "
             "(after %.1f s of each segment), mean settle time after a turn %s s -> %s",
-            m["course"], m["walking"], m["fall_rate"], m["mean_survival_s"], f(m["velocity_error"], ".3f"),
-            f(m["heading_error_deg"], ".1f"), m["settle_s"], f(m["mean_turn_settle_s"], ".2f"), out / "metrics.json",
-        )  # fmt: skip
+            m["course"],
+            m["walking"],
+            m["fall_rate"],
+            m["mean_survival_s"],
+            f(m["velocity_error"], ".3f"),
+            f(m["heading_error_deg"], ".1f"),
+            m["settle_s"],
+            f(m["mean_turn_settle_s"], ".2f"),
+            out / "metrics.json",
+        )
         for seg in m["segments"]:
-            log.info("  segment %d: %.2f m/s, turn %+.0f deg | velocity error %s m/s, heading error %s deg, settled after %.2f s "
-                     "(%.0f%% never)", seg["index"], seg["speed"], seg["turn_deg"], f(seg["velocity_error"], ".3f"),
-                     f(seg["heading_error_deg"], ".1f"), seg["settle_s_mean"], 100 * seg["unsettled"])  # fmt: skip
+            log.info(
+                "  segment %d: %.2f m/s, turn %+.0f deg | velocity error "
+                "%s m/s, heading error %s deg, settled after %.2f s "
+                "(%.0f%% never)",
+                seg["index"],
+                seg["speed"],
+                seg["turn_deg"],
+                f(seg["velocity_error"], ".3f"),
+                f(seg["heading_error_deg"], ".1f"),
+                seg["settle_s_mean"],
+                100 * seg["unsettled"],
+            )
         return
     log.info(
-        "walking: %s | fall rate %.2f, survival %.1f s, velocity error %s m/s (stride-averaged %s), heading error %s deg, "
+        "walking: %s | fall rate %.2f, survival %.1f s, velocity "
+        "error %s m/s (stride-averaged %s), heading error %s deg, "
         "joint RMSE %s rad, end-effector error %s m, cost of transport %s -> %s",
-        m["walking"], m["fall_rate"], m["mean_survival_s"], f(m["velocity_error"], ".3f"), f(m["cycle_velocity_error"], ".3f"),
+        m["walking"],
+        m["fall_rate"],
+        m["mean_survival_s"],
+        f(m["velocity_error"], ".3f"),
+        f(m["cycle_velocity_error"], ".3f"),
         f(m["heading_error_deg"], ".1f"),
-        f(m["joint_rmse_rad"], ".3f"), f(m["end_effector_error_m"], ".3f"), f(m["cost_of_transport"], ".2f"), out / "metrics.json",
-    )  # fmt: skip
+        f(m["joint_rmse_rad"], ".3f"),
+        f(m["end_effector_error_m"], ".3f"),
+        f(m["cost_of_transport"], ".2f"),
+        out / "metrics.json",
+    )
 
 
 if __name__ == "__main__":

@@ -21,8 +21,9 @@ from humanoid_rl.config import compose_command_line
 
 
 def main(argv: list[str] | None = None) -> None:
-    cfg = compose_command_line(sys.argv[1:] if argv is None else argv, config_name="export", doc=__doc__,
-                               prog="python -m humanoid_rl.export")  # fmt: skip
+    cfg = compose_command_line(
+        sys.argv[1:] if argv is None else argv, config_name="export", doc=__doc__, prog="python -m humanoid_rl.export"
+    )
     if cfg["changes"]:
         raise SystemExit(
             f"python -m humanoid_rl.export: {sorted(cfg['changes'])} would change the training config, and an export "

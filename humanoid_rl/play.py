@@ -24,8 +24,9 @@ log = logging.getLogger("humanoid_rl.play")
 
 
 def main(argv: list[str] | None = None) -> None:
-    cfg = compose_command_line(sys.argv[1:] if argv is None else argv, config_name="play", doc=__doc__,
-                               prog="python -m humanoid_rl.play")  # fmt: skip
+    cfg = compose_command_line(
+        sys.argv[1:] if argv is None else argv, config_name="play", doc=__doc__, prog="python -m humanoid_rl.play"
+    )
     checkpoint = checkpoint_or_shipped(cfg, "play")
     import warp as wp
 
@@ -34,14 +35,34 @@ def main(argv: list[str] | None = None) -> None:
 
     wp.config.log_level = wp.LOG_WARNING
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    changes = {"command": {"fixed": list(cfg["command"]), "resample_s": 0.0}, "episode_s": float(cfg["seconds"]) + 1.0, "autoreset": False}
-    policy = load_policy(checkpoint, num_envs=1, device=cfg["device"], env_changes=changes, config_changes=cfg["changes"])
+    changes = {
+        "command": {"fixed": list(cfg["command"]), "resample_s": 0.0},
+        "episode_s": float(cfg["seconds"]) + 1.0,
+        "autoreset": False,
+    }
+    policy = load_policy(
+        checkpoint, num_envs=1, device=cfg["device"], env_changes=changes, config_changes=cfg["changes"]
+    )
     frames = render_walk(
-        policy.env, policy.actor, seconds=float(cfg["seconds"]), fps=int(cfg["fps"]), width=int(cfg["width"]),
-        height=int(cfg["height"]), output=cfg["output"], frames_dir=cfg["frames_dir"], seed=int(cfg["seed"]),
-    )  # fmt: skip
-    log.info("wrote %s (%d frames, %dx%d, %d fps)%s", cfg["output"], len(frames), cfg["width"], cfg["height"], cfg["fps"],
-             f" and PNG frames in {cfg['frames_dir']}" if cfg["frames_dir"] else "")  # fmt: skip
+        policy.env,
+        policy.actor,
+        seconds=float(cfg["seconds"]),
+        fps=int(cfg["fps"]),
+        width=int(cfg["width"]),
+        height=int(cfg["height"]),
+        output=cfg["output"],
+        frames_dir=cfg["frames_dir"],
+        seed=int(cfg["seed"]),
+    )
+    log.info(
+        "wrote %s (%d frames, %dx%d, %d fps)%s",
+        cfg["output"],
+        len(frames),
+        cfg["width"],
+        cfg["height"],
+        cfg["fps"],
+        f" and PNG frames in {cfg['frames_dir']}" if cfg["frames_dir"] else "",
+    )
 
 
 if __name__ == "__main__":

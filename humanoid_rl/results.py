@@ -26,20 +26,33 @@ import yaml
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
-__all__ = ["WriteResults", "ablation_table", "collect_runs", "line_search_table", "not_yet_run", "planned_runs", "write_results"]
+__all__ = [
+    "WriteResults",
+    "ablation_table",
+    "collect_runs",
+    "line_search_table",
+    "not_yet_run",
+    "planned_runs",
+    "write_results",
+]
 
 COLUMNS = (
-    ("walking", "walking"), ("fall_rate", "fall rate"), ("mean_survival_s", "survival [s]"),
-    ("velocity_error", "velocity error [m/s]"), ("cycle_velocity_error", "stride-averaged velocity error [m/s]"),
+    ("walking", "walking"),
+    ("fall_rate", "fall rate"),
+    ("mean_survival_s", "survival [s]"),
+    ("velocity_error", "velocity error [m/s]"),
+    ("cycle_velocity_error", "stride-averaged velocity error [m/s]"),
     ("heading_error_deg", "heading error [deg]"),
-)  # fmt: skip
+)
 
 
 def collect_runs(sweep_dir: str | Path) -> list[dict[str, Any]]:
     """One row per job directory that has a ``config.yaml``."""
     from humanoid_rl.evaluation.figures import read_scalars
 
-    def job_order(path: Path) -> tuple:  # job numbers in numeric order (0, 1, 2, ..., 10, 11), then named jobs (ppo_paper_s0)
+    def job_order(
+        path: Path,
+    ) -> tuple:  # job numbers in numeric order (0, 1, 2, ..., 10, 11), then named jobs (ppo_paper_s0)
         name = path.parent.name
         return (0, int(name)) if name.isdigit() else (1, name)
 
@@ -48,10 +61,13 @@ def collect_runs(sweep_dir: str | Path) -> list[dict[str, Any]]:
         run = cfg_path.parent
         cfg = yaml.safe_load(cfg_path.read_text())
         row: dict[str, Any] = {
-            "run": run.name, "algo": cfg["algo"]["name"], "reward": cfg["reward"]["kind"],
-            "w_imitation": cfg["reward"].get("w_imitation"), "seed": cfg.get("seed"),
+            "run": run.name,
+            "algo": cfg["algo"]["name"],
+            "reward": cfg["reward"]["kind"],
+            "w_imitation": cfg["reward"].get("w_imitation"),
+            "seed": cfg.get("seed"),
             "experiment": cfg.get("experiment_name"),
-        }  # fmt: skip
+        }
         try:
             scalars = read_scalars(run)
             steps, best = scalars.get("episode/return_best", (np.array([]), np.array([])))
@@ -78,7 +94,11 @@ def planned_runs(experiment: str | None) -> list[dict[str, Any]]:
     if experiment is None or not path.is_file():
         return []
     params = ((yaml.safe_load(path.read_text()) or {}).get("hydra") or {}).get("sweeper", {}).get("params") or {}
-    axes = {SWEPT_FIELDS[k]: [yaml.safe_load(v) for v in str(vals).split(",")] for k, vals in params.items() if k in SWEPT_FIELDS}
+    axes = {
+        SWEPT_FIELDS[k]: [yaml.safe_load(v) for v in str(vals).split(",")]
+        for k, vals in params.items()
+        if k in SWEPT_FIELDS
+    }
     return [dict(zip(axes, combo, strict=True)) for combo in itertools.product(*axes.values())] if axes else []
 
 
@@ -89,7 +109,11 @@ def not_yet_run(rows: list[dict]) -> list[dict[str, Any]]:
     plan = planned_runs(experiments.pop()) if len(experiments) == 1 else []
 
     def same(a: Any, b: Any) -> bool:
-        return a is not None and b is not None and (math.isclose(a, b) if isinstance(a, float) or isinstance(b, float) else a == b)
+        return (
+            a is not None
+            and b is not None
+            and (math.isclose(a, b) if isinstance(a, float) or isinstance(b, float) else a == b)
+        )
 
     def runs(p: dict, r: dict) -> bool:
         return all(same(r[k], v) for k, v in p.items())
@@ -168,10 +192,19 @@ def write_results(sweep_dir: str | Path) -> Path:
         raise FileNotFoundError(f"{sweep_dir}: no job directories with a config.yaml")
     missing = not_yet_run(rows)
     planned = f" of {len(rows) + len(missing)} planned" if missing else ""
-    parts = [f"# Results of {sweep_dir}", "", f"{len(rows)} runs{planned}. Walking test: `humanoid_rl/evaluation/walking.py`."]
+    parts = [
+        f"# Results of {sweep_dir}",
+        "",
+        f"{len(rows)} runs{planned}. Walking test: `humanoid_rl/evaluation/walking.py`.",
+    ]
     cells = {(r["algo"], r["reward"]) for r in [*rows, *missing] if "algo" in r and "reward" in r}
     if len(cells) > 1:
-        parts += ["", "## Ablation (paper Table 2)", "", ablation_table(rows, [m for m in missing if "algo" in m and "reward" in m])]
+        parts += [
+            "",
+            "## Ablation (paper Table 2)",
+            "",
+            ablation_table(rows, [m for m in missing if "algo" in m and "reward" in m]),
+        ]
     planned_w = [m for m in missing if "w_imitation" in m and m.get("reward", "paper") == "paper"]
     weights = {r["w_imitation"] for r in [*rows, *planned_w] if r.get("reward", "paper") == "paper"}
     if len(weights) > 1:
@@ -181,18 +214,52 @@ def write_results(sweep_dir: str | Path) -> Path:
     def test(r: dict, key: str) -> str:
         return "n/a" if r["metrics"] is None else _stat([r["metrics"].get(key)])
 
-    parts += ["", "## Runs", "", _table(
-        ["run", "algorithm", "reward", "w_I", "seed", "iterations", "best return", "walking", "fall rate", "survival [s]"],
-        [[r["run"], r["algo"], r["reward"], str(r["w_imitation"]), str(r["seed"]), str(r["iterations"]),
-          _stat([r["return_best"]]), "n/a" if r["metrics"] is None else str(r["metrics"]["walking"]),
-          test(r, "fall_rate"), test(r, "mean_survival_s")] for r in rows],
-    )]  # fmt: skip
+    parts += [
+        "",
+        "## Runs",
+        "",
+        _table(
+            [
+                "run",
+                "algorithm",
+                "reward",
+                "w_I",
+                "seed",
+                "iterations",
+                "best return",
+                "walking",
+                "fall rate",
+                "survival [s]",
+            ],
+            [
+                [
+                    r["run"],
+                    r["algo"],
+                    r["reward"],
+                    str(r["w_imitation"]),
+                    str(r["seed"]),
+                    str(r["iterations"]),
+                    _stat([r["return_best"]]),
+                    "n/a" if r["metrics"] is None else str(r["metrics"]["walking"]),
+                    test(r, "fall_rate"),
+                    test(r, "mean_survival_s"),
+                ]
+                for r in rows
+            ],
+        ),
+    ]
     if missing:
-        parts += ["", "## Not yet run", "", "The experiment's sweep plans these runs too; none of them has a job directory here:", ""]
+        parts += [
+            "",
+            "## Not yet run",
+            "",
+            "The experiment's sweep plans these runs too; none of them has a job directory here:",
+            "",
+        ]
         parts += [f"- `{_overrides(m)}`" for m in missing]
     out = sweep_dir / "results.md"
     tmp = out.with_name(f"results.md.{os.getpid()}.tmp")  # sweeps run side by side may finish together:
-    tmp.write_text("\n".join(parts) + "\n")             # each replaces the table whole, none sees a torn one
+    tmp.write_text("\n".join(parts) + "\n")  # each replaces the table whole, none sees a torn one
     os.replace(tmp, out)
     return out
 
@@ -200,7 +267,11 @@ def write_results(sweep_dir: str | Path) -> Path:
 def _plot_line_search(rows: list[dict], path: Path) -> None:
     from matplotlib.figure import Figure
 
-    pts = sorted((float(r["w_imitation"]), r["return_best"]) for r in rows if r["reward"] == "paper" and r["return_best"] is not None)
+    pts = sorted(
+        (float(r["w_imitation"]), r["return_best"])
+        for r in rows
+        if r["reward"] == "paper" and r["return_best"] is not None
+    )
     fig = Figure(figsize=(6, 3.5))
     ax = fig.subplots()
     ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-")

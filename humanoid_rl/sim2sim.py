@@ -79,9 +79,20 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
             for x in np.linspace(-hx, hx, nx) if nx > 1 else [0.0]:
                 for y in np.linspace(-hy, hy, ny) if ny > 1 else [0.0]:
                     centre = np.asarray(box.pos) + rot.reshape(3, 3) @ np.array([x, y, radius - hz - below])
-                    body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[radius, 0, 0], pos=centre, mass=0.0,
-                                  group=ROBOT_GROUP, priority=1, friction=[mu, 0.005, 0.0001], contype=0, conaffinity=1)  # fmt: skip
-    for name, kp, kd, effort in zip(meta["joint_names"], meta["stiffness"], meta["damping"], meta["joint_effort"], strict=True):
+                    body.add_geom(
+                        type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                        size=[radius, 0, 0],
+                        pos=centre,
+                        mass=0.0,
+                        group=ROBOT_GROUP,
+                        priority=1,
+                        friction=[mu, 0.005, 0.0001],
+                        contype=0,
+                        conaffinity=1,
+                    )
+    for name, kp, kd, effort in zip(
+        meta["joint_names"], meta["stiffness"], meta["damping"], meta["joint_effort"], strict=True
+    ):
         spec.joint(name).armature = float(meta["armature"])
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.gaintype, act.biastype = mujoco.mjtGain.mjGAIN_FIXED, mujoco.mjtBias.mjBIAS_AFFINE
@@ -91,19 +102,44 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
             act.forcelimited, act.forcerange = True, [-effort, effort]
     world = spec.worldbody
     if terrain == "flat":
-        world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], friction=[mu, 0.005, 0.0001], group=GROUND_GROUP,
-                       contype=1, conaffinity=0)  # fmt: skip
+        world.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_PLANE,
+            size=[0, 0, 1],
+            friction=[mu, 0.005, 0.0001],
+            group=GROUND_GROUP,
+            contype=1,
+            conaffinity=0,
+        )
     elif terrain == "rough":
         t = phys["terrain"]
         size, h, bump = float(t.get("size", 60.0)), float(t.get("height_range", 0.05)), float(t.get("bump_size", 0.4))
         n = int(round(size / bump)) + 1
         heights = np.random.default_rng(1000 + seed).uniform(-h, h, size=(n, n))  # a field training never saw
-        spec.add_hfield(name="rough", size=[size / 2, size / 2, 2 * h, 0.1], nrow=n, ncol=n,
-                        userdata=((heights + h) / (2 * h)).ravel().tolist())  # fmt: skip
-        world.add_geom(type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname="rough", pos=[0, 0, -h], friction=[mu, 0.005, 0.0001],
-                       group=GROUND_GROUP, contype=1, conaffinity=0)  # fmt: skip
-        world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], pos=[0, 0, -h - 1e-3], group=GROUND_GROUP,
-                       friction=[mu, 0.005, 0.0001], contype=1, conaffinity=0)  # the catch plane beyond its edge  # fmt: skip
+        spec.add_hfield(
+            name="rough",
+            size=[size / 2, size / 2, 2 * h, 0.1],
+            nrow=n,
+            ncol=n,
+            userdata=((heights + h) / (2 * h)).ravel().tolist(),
+        )
+        world.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_HFIELD,
+            hfieldname="rough",
+            pos=[0, 0, -h],
+            friction=[mu, 0.005, 0.0001],
+            group=GROUND_GROUP,
+            contype=1,
+            conaffinity=0,
+        )
+        world.add_geom(
+            type=mujoco.mjtGeom.mjGEOM_PLANE,
+            size=[0, 0, 1],
+            pos=[0, 0, -h - 1e-3],
+            group=GROUND_GROUP,
+            friction=[mu, 0.005, 0.0001],
+            contype=1,
+            conaffinity=0,
+        )  # the catch plane beyond its edge
     else:
         raise ValueError(f"--terrain must be flat or rough, got {terrain!r}")
     return spec.compile()
@@ -121,7 +157,9 @@ class EpisodeResult:
 class MujocoWalk:
     """One robot in MuJoCo driven by a :class:`WalkController`."""
 
-    def __init__(self, export_dir: str | Path, *, terrain: str = "flat", seed: int = 0, effort_limits: bool = False) -> None:
+    def __init__(
+        self, export_dir: str | Path, *, terrain: str = "flat", seed: int = 0, effort_limits: bool = False
+    ) -> None:
         self.ctrl = WalkController(export_dir)
         self.meta = self.ctrl.meta
         self.model = build_model(self.meta, terrain=terrain, seed=seed, effort_limits=effort_limits)
@@ -144,8 +182,16 @@ class MujocoWalk:
     def ground_height(self, xy: np.ndarray) -> float:
         groups = np.zeros(6, np.uint8)
         groups[GROUND_GROUP] = 1
-        dist = mujoco.mj_ray(self.model, self.data, np.array([xy[0], xy[1], 5.0]), np.array([0.0, 0.0, -1.0]), groups, 1, -1,
-                             np.zeros(1, np.int32))  # fmt: skip
+        dist = mujoco.mj_ray(
+            self.model,
+            self.data,
+            np.array([xy[0], xy[1], 5.0]),
+            np.array([0.0, 0.0, -1.0]),
+            groups,
+            1,
+            -1,
+            np.zeros(1, np.int32),
+        )
         return 0.0 if dist < 0 else 5.0 - dist
 
     def state(self) -> RobotState:
@@ -156,9 +202,14 @@ class MujocoWalk:
             ang[k], lin[k] = self._vel[:3], self._vel[3:]
         quat = d.xquat[ids][:, [1, 2, 3, 0]]  # MuJoCo w, x, y, z -> x, y, z, w
         return RobotState(
-            joint_pos=d.qpos[self.qpos_adr].copy(), joint_vel=d.qvel[self.dof_adr].copy(), link_pos=d.xpos[ids].copy(),
-            link_quat=quat, link_lin_vel=lin, link_ang_vel=ang, ground_height=self.ground_height(d.xpos[self.base_body]),
-        )  # fmt: skip
+            joint_pos=d.qpos[self.qpos_adr].copy(),
+            joint_vel=d.qvel[self.dof_adr].copy(),
+            link_pos=d.xpos[ids].copy(),
+            link_quat=quat,
+            link_lin_vel=lin,
+            link_ang_vel=ang,
+            ground_height=self.ground_height(d.xpos[self.base_body]),
+        )
 
     def fallen(self) -> bool:
         d, force = self.data, np.zeros(6)
@@ -179,7 +230,9 @@ class MujocoWalk:
         mujoco.mj_resetData(m, d)
         t0 = phase * ref.period
         now = ref.evaluate(t0)
-        ground = max(self.ground_height(np.array(xy) + np.array([dx, dy])) for dx in (-0.2, 0.0, 0.2) for dy in (-0.2, 0.0, 0.2))
+        ground = max(
+            self.ground_height(np.array(xy) + np.array([dx, dy])) for dx in (-0.2, 0.0, 0.2) for dy in (-0.2, 0.0, 0.2)
+        )
         d.qpos[:3] = [xy[0], xy[1], now["root_pos"][2] + ground]
         d.qpos[3:7] = np.asarray(now["root_quat"])[[3, 0, 1, 2]]
         d.qpos[self.qpos_adr] = now["joint_pos"]
@@ -198,8 +251,18 @@ class MujocoWalk:
         mujoco.mj_step(self.model, self.data, nstep=self.substeps)
 
 
-def run_episodes(walk: MujocoWalk, *, episodes: int, seconds: float, command: tuple[float, float], pushes: bool,
-                 settle_s: float, seed: int = 0, frames: list | None = None, renderer=None) -> list[EpisodeResult]:  # fmt: skip
+def run_episodes(
+    walk: MujocoWalk,
+    *,
+    episodes: int,
+    seconds: float,
+    command: tuple[float, float],
+    pushes: bool,
+    settle_s: float,
+    seed: int = 0,
+    frames: list | None = None,
+    renderer=None,
+) -> list[EpisodeResult]:
     """``episodes`` episodes of ``seconds`` each; a robot that falls ends its episode."""
     rng = np.random.default_rng(seed)
     steps, dt = int(round(seconds * walk.ctrl.policy_hz)), walk.ctrl.dt
@@ -222,7 +285,9 @@ def run_episodes(walk: MujocoWalk, *, episodes: int, seconds: float, command: tu
                 fell, survival = True, (k + 1) * dt
                 break
             if (k + 1) * dt >= settle_s:
-                mujoco.mj_objectVelocity(walk.model, walk.data, mujoco.mjtObj.mjOBJ_BODY, int(walk.base_body), walk._vel, 0)
+                mujoco.mj_objectVelocity(
+                    walk.model, walk.data, mujoco.mjtObj.mjOBJ_BODY, int(walk.base_body), walk._vel, 0
+                )
                 vel_err.append(float(np.linalg.norm(np.asarray(command) - walk._vel[3:5])))
                 q = walk.data.xquat[walk.base_body]
                 yaw = math.atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] ** 2 + q[3] ** 2))
@@ -238,18 +303,21 @@ def summarize(results: list[EpisodeResult], criteria: dict, *, seconds: float) -
     head = [h for r in results for h in r.heading_error]
     fall_rate = float(np.mean([r.fell for r in results]))
     out = {
-        "episodes": len(results), "fall_rate": fall_rate,
+        "episodes": len(results),
+        "fall_rate": fall_rate,
         "mean_survival_s": float(np.mean([r.survival_s for r in results])),
         "velocity_error": float(np.mean(vel)) if vel else None,
         "heading_error_deg": float(np.degrees(np.mean(head))) if head else None,
         "distance_m": float(np.mean([r.distance for r in results])),
         "speed_m_s": float(np.mean([r.distance / r.survival_s for r in results])),
-    }  # fmt: skip
+    }
     out["walking"] = bool(
         fall_rate <= criteria["max_fall_rate"]
-        and out["velocity_error"] is not None and out["velocity_error"] <= criteria["max_velocity_error"]
-        and out["heading_error_deg"] is not None and out["heading_error_deg"] <= criteria["max_heading_error_deg"]
-    )  # fmt: skip
+        and out["velocity_error"] is not None
+        and out["velocity_error"] <= criteria["max_velocity_error"]
+        and out["heading_error_deg"] is not None
+        and out["heading_error_deg"] <= criteria["max_heading_error_deg"]
+    )
     return out
 
 
@@ -276,14 +344,18 @@ def _follow_camera(width: int, height: int):
 
 
 def main(argv: list[str] | None = None) -> dict:
-    p = argparse.ArgumentParser(prog="python -m humanoid_rl.sim2sim", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = argparse.ArgumentParser(
+        prog="python -m humanoid_rl.sim2sim", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     p.add_argument("export_dir", help="a folder with policy.onnx and policy.json (python -m humanoid_rl.export)")
     p.add_argument("--terrain", choices=["flat", "rough"], default="flat")
     p.add_argument("--seconds", type=float, default=20.0)
     p.add_argument("--command", type=float, nargs=2, default=[0.8660254, 0.5], metavar=("VX", "VY"))
     p.add_argument("--pushes", action="store_true", help="a push of up to 0.5 m/s every 5 s, as in training")
     p.add_argument("--episodes", type=int, default=16)
-    p.add_argument("--effort-limits", action="store_true", help="clip each actuator to its URDF effort (training does not)")
+    p.add_argument(
+        "--effort-limits", action="store_true", help="clip each actuator to its URDF effort (training does not)"
+    )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--video", help="write the first episode as an mp4 here")
     p.add_argument("--out", help="write the metrics as JSON here")
@@ -302,11 +374,28 @@ def main(argv: list[str] | None = None) -> dict:
             if counter["k"] % fps_every == 0:
                 cam(w, f)
 
-    results = run_episodes(walk, episodes=args.episodes, seconds=args.seconds, command=tuple(args.command), pushes=args.pushes,
-                           settle_s=criteria["settle_s"], seed=args.seed, frames=frames, renderer=draw)  # fmt: skip
+    results = run_episodes(
+        walk,
+        episodes=args.episodes,
+        seconds=args.seconds,
+        command=tuple(args.command),
+        pushes=args.pushes,
+        settle_s=criteria["settle_s"],
+        seed=args.seed,
+        frames=frames,
+        renderer=draw,
+    )
     metrics = summarize(results, criteria, seconds=args.seconds)
-    metrics.update({"terrain": args.terrain, "command": list(args.command), "pushes": args.pushes, "seconds": args.seconds,
-                    "effort_limits": args.effort_limits, "simulator": f"mujoco {mujoco.__version__}"})  # fmt: skip
+    metrics.update(
+        {
+            "terrain": args.terrain,
+            "command": list(args.command),
+            "pushes": args.pushes,
+            "seconds": args.seconds,
+            "effort_limits": args.effort_limits,
+            "simulator": f"mujoco {mujoco.__version__}",
+        }
+    )
     print(json.dumps(metrics, indent=1))
     if args.out:
         Path(args.out).write_text(json.dumps(metrics, indent=1))

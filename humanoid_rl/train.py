@@ -46,7 +46,11 @@ def main(cfg: DictConfig) -> float:
                 best = best.with_name("last.pt")
             m = evaluate(str(best), device=str(trainer.device), eval_cfg=plain["eval"], output=trainer.run_dir / "eval")
             logging.getLogger("humanoid_rl.train").info(
-                "walking test of %s: walking %s, fall rate %.2f, survival %.1f s", best, m["walking"], m["fall_rate"], m["mean_survival_s"]
+                "walking test of %s: walking %s, fall rate %.2f, survival %.1f s",
+                best,
+                m["walking"],
+                m["fall_rate"],
+                m["mean_survival_s"],
             )
     return float(metrics.get("episode/return_best", float("nan")))  # what a sweeper would optimize
 

@@ -51,7 +51,9 @@ class LiveWalk:
 
         self._step_mdp = step_mdp
         changes = {"command": {"fixed": [1.0, 0.0], "resample_s": 0.0}, "episode_s": 1e9, "autoreset": False}
-        self.policy = load_policy(checkpoint, num_envs=1, device=device, env_changes=changes, config_changes=config_changes)
+        self.policy = load_policy(
+            checkpoint, num_envs=1, device=device, env_changes=changes, config_changes=config_changes
+        )
         self.env, self.actor = self.policy.env, self.policy.actor
         self.base, self.sim = self.env.base_env, self.env.base_env.sim
         self._deterministic = set_exploration_type(ExplorationType.DETERMINISTIC)
@@ -105,7 +107,9 @@ class LiveWalk:
         with self.lock, torch.no_grad(), self._deterministic:
             out = self.env.step(self.actor(self.td))
             nxt = out["next"]
-            self.reward_terms = {k: float(v[0]) for k, v in nxt["reward_terms"].items()} if "reward_terms" in nxt.keys() else {}
+            self.reward_terms = (
+                {k: float(v[0]) for k, v in nxt["reward_terms"].items()} if "reward_terms" in nxt.keys() else {}
+            )
             self.reward_terms["total"] = float(nxt["reward"][0])
             fallen = bool(nxt["info", "fallen"][0] or nxt["info", "invalid"][0])
             self.td = self._step_mdp(out)
@@ -200,10 +204,24 @@ class Viewer:
         reset.on_click(lambda _: w.reset())
         self.follow = gui.add_checkbox("Camera follows", initial_value=True)
         self.panel = gui.add_markdown("")
-        keys = {"W": lambda: self._set_speed(w.speed + 0.1), "S": lambda: self._set_speed(w.speed - 0.1),
-                "A": lambda: w.turn(45.0), "D": lambda: w.turn(-45.0), "X": lambda: self._set_speed(0.0),
-                "P": w.push, "R": w.reset}  # fmt: skip
-        labels = {"W": "faster", "S": "slower", "A": "turn left", "D": "turn right", "X": "stop", "P": "push", "R": "reset"}
+        keys = {
+            "W": lambda: self._set_speed(w.speed + 0.1),
+            "S": lambda: self._set_speed(w.speed - 0.1),
+            "A": lambda: w.turn(45.0),
+            "D": lambda: w.turn(-45.0),
+            "X": lambda: self._set_speed(0.0),
+            "P": w.push,
+            "R": w.reset,
+        }
+        labels = {
+            "W": "faster",
+            "S": "slower",
+            "A": "turn left",
+            "D": "turn right",
+            "X": "stop",
+            "P": "push",
+            "R": "reset",
+        }
         for key, action in keys.items():
             cmd = gui.add_command(labels[key], hotkey=key)
             cmd.on_trigger(lambda _, action=action: action())
@@ -225,8 +243,14 @@ class Viewer:
                 frame.position, frame.wxyz = tuple(p), (q[3], q[0], q[1], q[2])
             start = root + np.array([0.0, 0.0, 0.45])
             pts = np.array([[start, start + np.r_[cmd, 0.0]], [start, start + np.r_[vel, 0.0]]], np.float32)
-            self.arrows = self.server.scene.add_arrows("/arrows", points=pts, colors=np.array([COMMAND_RGB, VELOCITY_RGB], np.uint8),
-                                                       shaft_radius=0.015, head_radius=0.04, head_length=0.08)  # fmt: skip
+            self.arrows = self.server.scene.add_arrows(
+                "/arrows",
+                points=pts,
+                colors=np.array([COMMAND_RGB, VELOCITY_RGB], np.uint8),
+                shaft_radius=0.015,
+                head_radius=0.04,
+                head_length=0.08,
+            )
         if self.follow.value:  # from behind and to the right of the commanded direction: the arrows side-on
             side = w.direction - math.radians(120)
             eye = root + np.array([2.8 * math.cos(side), 2.8 * math.sin(side), 0.9])
@@ -237,8 +261,10 @@ class Viewer:
         terms = " · ".join(f"{k} {v:.2f}" for k, v in w.reward_terms.items())
         pace = "keeps real time" if self.realtime >= 0.97 else f"**slower than real time: {self.realtime:.2f}x**"
         self.panel.content = (
-            f"command {w.speed:.2f} m/s at {math.degrees(w.direction):.0f}° · actual {float(np.linalg.norm(vel)):.2f} m/s  \n"
-            f"heading error {err:+.1f}° · falls {w.falls}  \nreward: {terms}  \nsimulation {pace} ({self.realtime:.2f}x)"
+            f"command {w.speed:.2f} m/s at {math.degrees(w.direction):.0f}° "
+            f"· actual {float(np.linalg.norm(vel)):.2f} m/s  \n"
+            f"heading error {err:+.1f}° · falls {w.falls}  \nreward: "
+            f"{terms}  \nsimulation {pace} ({self.realtime:.2f}x)"
         )
 
     def run(self, *, seconds: float | None = None) -> None:
@@ -270,8 +296,9 @@ class Viewer:
 
 
 def main(argv: list[str] | None = None) -> None:
-    cfg = compose_command_line(sys.argv[1:] if argv is None else argv, config_name="view", doc=__doc__,
-                               prog="python -m humanoid_rl.view")  # fmt: skip
+    cfg = compose_command_line(
+        sys.argv[1:] if argv is None else argv, config_name="view", doc=__doc__, prog="python -m humanoid_rl.view"
+    )
     checkpoint = checkpoint_or_shipped(cfg, "view")
     import warp as wp
 

@@ -47,8 +47,12 @@ print("sweep:", sweep_dir)
 # %%
 if run_dir is not None:
     s = read_scalars(run_dir)
-    panels = [("episode/return_mean", "mean episode return"), ("reward/mean", "mean step reward"),
-              ("loss/critic", "critic loss"), ("loss/actor", "actor loss")]
+    panels = [
+        ("episode/return_mean", "mean episode return"),
+        ("reward/mean", "mean step reward"),
+        ("loss/critic", "critic loss"),
+        ("loss/actor", "actor loss"),
+    ]
     fig, axes = plt.subplots(1, 4, figsize=(16, 3.5))
     for ax, (key, label) in zip(axes, panels):
         if key in s:
@@ -61,7 +65,9 @@ if run_dir is not None:
     display(fig)  # works whatever the matplotlib backend (figures.py selects Agg)
     plt.close(fig)
     last = {k: float(v[1][-1]) for k, v in s.items() if len(v[1])}
-    print({k: round(last[k], 4) for k in ("episode/return_mean", "episode/length_s", "perf/env_steps_per_s") if k in last})
+    print(
+        {k: round(last[k], 4) for k in ("episode/return_mean", "episode/length_s", "perf/env_steps_per_s") if k in last}
+    )
 
 # %% [markdown]
 # ## The ablation and the line search

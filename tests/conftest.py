@@ -20,11 +20,19 @@ DEVICE = os.environ.get("HUMANOID_RL_TEST_DEVICE", "cpu")
 # The largest of Warp's modules that building the default env compiles (a cold build on a 2-core
 # CPU logs each with its time: 30 s for the first, 85 s for the twelve, one after another; 2026-12-18).
 SLOW_WARP_MODULES = (
-    "newton._src.solvers.mujoco.kernels", "newton._src.sim.articulation", "mujoco_warp._src.forward",
-    "mujoco_warp._src.smooth", "mujoco_warp._src.set_const", "mujoco_warp._src.derivative", "mujoco_warp._src.passive",
-    "newton._src.geometry.bvh", "mujoco_warp._src.solver", "newton._src.sensors.sensor_contact",
-    "mujoco_warp._src.support", "mujoco_warp._src.constraint",
-)  # fmt: skip
+    "newton._src.solvers.mujoco.kernels",
+    "newton._src.sim.articulation",
+    "mujoco_warp._src.forward",
+    "mujoco_warp._src.smooth",
+    "mujoco_warp._src.set_const",
+    "mujoco_warp._src.derivative",
+    "mujoco_warp._src.passive",
+    "newton._src.geometry.bvh",
+    "mujoco_warp._src.solver",
+    "newton._src.sensors.sensor_contact",
+    "mujoco_warp._src.support",
+    "mujoco_warp._src.constraint",
+)
 
 
 def pytest_configure(config) -> None:
@@ -56,7 +64,6 @@ def warp_kernels() -> None:
 @pytest.fixture(scope="session")
 def robot_dict() -> dict:
     import yaml
-
     from sims import ROBOT_YAML
 
     return yaml.safe_load(ROBOT_YAML.read_text())
@@ -65,6 +72,7 @@ def robot_dict() -> dict:
 @pytest.fixture(scope="session")
 def spec(robot_dict):
     from sims import ROBOT_YAML
+
     from humanoid_rl.sim import RobotSpec
 
     return RobotSpec.from_dict(robot_dict, source=str(ROBOT_YAML))

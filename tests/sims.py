@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 from conftest import DEVICE
+
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.sim import (
     FrictionRandomization,
@@ -27,7 +28,12 @@ NO_RANDOMIZATION = RandomizationConfig(
 
 def make_sim(spec: RobotSpec, world_count: int = 4, *, terrain: str = "flat", randomization=NO_RANDOMIZATION, **kw):
     return HumanoidSim(
-        spec, world_count=world_count, device=DEVICE, terrain=TerrainConfig(kind=terrain), randomization=randomization, **kw
+        spec,
+        world_count=world_count,
+        device=DEVICE,
+        terrain=TerrainConfig(kind=terrain),
+        randomization=randomization,
+        **kw,
     )
 
 

@@ -4,13 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from test_motion import WALK
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.clips import main
 from humanoid_rl.motion import ClipError, clip_report, load_clip, plausibility_problems
 from humanoid_rl.motion.bvh import export_bvh, import_bvh, load_skeleton_map, parse_bvh
-
-from test_motion import WALK
 
 CMU = load_skeleton_map(PROJECT_ROOT / "conf" / "bvh" / "cmu.yaml")
 
@@ -107,8 +106,19 @@ def _bvh(tmp_path, rows):
 
 def _row(**rot):
     """One frame: the hips 90 cm up, every joint at rest unless given as (z, y, x) degrees."""
-    names = ["LeftUpLeg", "LeftLeg", "LeftFoot", "RightUpLeg", "RightLeg", "RightFoot", "Spine", "LeftArm",
-             "LeftForeArm", "RightArm", "RightForeArm"]  # fmt: skip
+    names = [
+        "LeftUpLeg",
+        "LeftLeg",
+        "LeftFoot",
+        "RightUpLeg",
+        "RightLeg",
+        "RightFoot",
+        "Spine",
+        "LeftArm",
+        "LeftForeArm",
+        "RightArm",
+        "RightForeArm",
+    ]
     row = [0, 90, 0, 0, 0, 0]
     for n in names:
         row += list(rot.get(n, (0, 0, 0)))
@@ -146,8 +156,21 @@ def test_our_walk_survives_the_round_trip_through_bvh(tmp_path, spec):
     # and through the command line, with the foot lock on: still plausible
     out = tmp_path / "imported.txt"
     assert main(["export-bvh", str(WALK), "--out", str(tmp_path / "cli.bvh")]) == 0  # writes cli.yaml beside it
-    assert main(["import-bvh", str(tmp_path / "cli.bvh"), "--skeleton", str(tmp_path / "cli.yaml"), "--loop", "wrap",
-                 "--out", str(out)]) == 0  # fmt: skip
+    assert (
+        main(
+            [
+                "import-bvh",
+                str(tmp_path / "cli.bvh"),
+                "--skeleton",
+                str(tmp_path / "cli.yaml"),
+                "--loop",
+                "wrap",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     r = clip_report(load_clip(out), spec)
     assert plausibility_problems(r) == [] and r["max_stance_slide_mm"] < 20
 

@@ -54,9 +54,15 @@ def test_every_checkpoint_command_takes_the_training_configs_overrides_as_change
     from humanoid_rl.config import compose_command_line
 
     cfg = compose_command_line(
-        ["checkpoint=run", "seconds=3", "terrain=flat", "env.command.fixed=[1.0,0.0]", "randomization.push.enabled=false"],
+        [
+            "checkpoint=run",
+            "seconds=3",
+            "terrain=flat",
+            "env.command.fixed=[1.0,0.0]",
+            "randomization.push.enabled=false",
+        ],
         config_name="play",
-    )  # fmt: skip
+    )
     assert cfg["checkpoint"] == "run" and cfg["seconds"] == 3 and cfg["width"] == 640
     assert cfg["changes"]["terrain"] == compose_plain(["terrain=flat"])["terrain"]
     assert cfg["changes"]["env"] == {"command": {"fixed": [1.0, 0.0]}}

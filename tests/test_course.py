@@ -12,14 +12,30 @@ from humanoid_rl.evaluate import evaluate
 from humanoid_rl.evaluation.course import load_course
 
 SHIPPED = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
-EVAL = {"episodes": 4, "seconds": 20.0, "command": [1.0, 0.0], "reset_mode": None, "seed": 0, "output": None, "course": "short"}
+EVAL = {
+    "episodes": 4,
+    "seconds": 20.0,
+    "command": [1.0, 0.0],
+    "reset_mode": None,
+    "seed": 0,
+    "output": None,
+    "course": "short",
+}
 
 
 @pytest.mark.duration(15)
 def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
     m = evaluate(str(SHIPPED), device="cpu", eval_cfg=dict(EVAL), output=tmp_path)
     assert json.loads((tmp_path / "metrics.json").read_text()) == json.loads(json.dumps(m))
-    for key in ("walking", "fall_rate", "mean_survival_s", "velocity_error", "heading_error_deg", "criteria", "episodes"):
+    for key in (
+        "walking",
+        "fall_rate",
+        "mean_survival_s",
+        "velocity_error",
+        "heading_error_deg",
+        "criteria",
+        "episodes",
+    ):
         assert key in m, key  # the walking test's shape
     assert m["course"] == "short" and m["seconds"] == 5.0 and len(m["segments"]) == 2
     straight, turn = m["segments"]
@@ -37,10 +53,14 @@ def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
 def test_a_stop_counts_its_speed_and_no_heading(tmp_path):
     course = tmp_path / "stop.yaml"
     course.write_text("settle_s: 1.0\nsegments:\n  - {seconds: 2, speed: 1.0}\n  - {seconds: 2, speed: 0}\n")
-    m = evaluate(str(SHIPPED), device="cpu", eval_cfg={**EVAL, "episodes": 2, "course": str(course)}, output=tmp_path / "out")
+    m = evaluate(
+        str(SHIPPED), device="cpu", eval_cfg={**EVAL, "episodes": 2, "course": str(course)}, output=tmp_path / "out"
+    )
     walk, stop = m["segments"]
     assert stop["command"] == [0.0, 0.0] and stop["heading_error_deg"] is None
-    assert stop["velocity_error"] is not None and stop["velocity_error"] > 0.1  # this policy walks on at its clip's speed
+    assert (
+        stop["velocity_error"] is not None and stop["velocity_error"] > 0.1
+    )  # this policy walks on at its clip's speed
     assert walk["heading_error_deg"] is not None
     assert m["heading_error_deg"] == pytest.approx(walk["heading_error_deg"])  # the walking segment's alone
 
@@ -50,7 +70,9 @@ def test_a_bad_course_is_named(tmp_path):
         load_course("nowhere")
     bad = tmp_path / "bad.yaml"
     bad.write_text("segments:\n  - {seconds: 2, speed: 1.0}\n  - {seconds: 2, speed: quick}\n")
-    with pytest.raises(ValueError, match=r"bad.yaml: segments\[1\]: speed must be a number >= 0 \(m/s\), 'slow' or 'fast'"):
+    with pytest.raises(
+        ValueError, match=r"bad.yaml: segments\[1\]: speed must be a number >= 0 \(m/s\), 'slow' or 'fast'"
+    ):
         load_course(bad)
     bad.write_text("settle_s: 3.0\nsegments:\n  - {seconds: 2, speed: 1.0}\n")
     with pytest.raises(ValueError, match="settle_s=3.0 must be shorter than every segment"):

@@ -6,12 +6,11 @@ import json
 
 import numpy as np
 import pytest
+from test_motion import WALK
 
 from humanoid_rl.motion import ClipError, Kinematics, clip_report, load_clip, plausibility_problems
-from humanoid_rl.motion.deepmimic import C, FRAME_SIZE, import_deepmimic
+from humanoid_rl.motion.deepmimic import FRAME_SIZE, C, import_deepmimic
 from humanoid_rl.motion.kinematics import axis_angle_matrix, quat_from_matrix, quat_to_matrix
-
-from test_motion import WALK
 
 X, Y, Z = np.eye(3)
 IDENTITY = [1.0, 0.0, 0.0, 0.0]
@@ -53,7 +52,10 @@ def test_deepmimic_conventions_map_onto_our_joints(tmp_path, spec):
     assert j["left_knee"] == pytest.approx(1.0, abs=1e-6) and j["left_elbow"] == pytest.approx(0.8, abs=1e-6)
     assert j["right_hip_pitch"] == pytest.approx(-0.5, abs=1e-6) and abs(j["right_hip_yaw"]) < 1e-6
     kin = Kinematics(clip.urdf_path, clip.joint_names)
-    pos = {n: p for n, p in zip(kin.link_names, kin.link_transforms(clip.root_pos, clip.root_quat, clip.joint_pos)[0, :, :3, 3])}
+    pos = {
+        n: p
+        for n, p in zip(kin.link_names, kin.link_transforms(clip.root_pos, clip.root_quat, clip.joint_pos)[0, :, :3, 3])
+    }
     assert pos["right_foot"][0] > pos["pelvis"][0] + 0.1  # the right leg points forward
     assert pos["left_foot"][0] < pos["left_shin"][0] - 0.1  # the left shin folds backwards
     assert pos["left_hand"][0] > pos["left_forearm"][0] + 0.1  # the forearm comes forward
@@ -72,7 +74,9 @@ def _to_deepmimic(clip, scale: float) -> list[list[float]]:
         root = C.T @ (clip.root_pos[f] / scale)
         joints = {}
         for side in ("left", "right"):
-            joints[f"{side}_hip"] = _dm(rz(j[f"{side}_hip_yaw"][f]) @ rx(j[f"{side}_hip_roll"][f]) @ ry(j[f"{side}_hip_pitch"][f]))
+            joints[f"{side}_hip"] = _dm(
+                rz(j[f"{side}_hip_yaw"][f]) @ rx(j[f"{side}_hip_roll"][f]) @ ry(j[f"{side}_hip_pitch"][f])
+            )
             joints[f"{side}_knee"] = -float(j[f"{side}_knee"][f])
             joints[f"{side}_ankle"] = _dm(ry(j[f"{side}_ankle_pitch"][f]))
             joints[f"{side}_shoulder"] = _dm(ry(j[f"{side}_shoulder_pitch"][f]) @ rx(j[f"{side}_shoulder_roll"][f]))

@@ -7,7 +7,6 @@ import math
 
 import pytest
 import torch
-from tensordict import TensorDict
 from torchrl.envs.utils import check_env_specs
 
 from humanoid_rl.config import compose_config
@@ -175,7 +174,9 @@ def test_a_family_of_clips_follows_the_commanded_speed_and_switches_at_the_same_
     base = env.base_env
     env.reset()
     assert base.ref.size == 4 and base.ref.speeds.tolist() == pytest.approx([0.0, 0.4, 0.7, 1.0])
-    assert torch.equal(base.clip_index, base.ref.select(base.command.norm(dim=-1)))  # each episode's command picks its clip
+    assert torch.equal(
+        base.clip_index, base.ref.select(base.command.norm(dim=-1))
+    )  # each episode's command picks its clip
     for _ in range(20):
         env.rand_step()
     before, xy = base._reference_now(), base._observe()["info", "ref_root_pos"][:, :2]
@@ -198,13 +199,15 @@ def test_a_family_of_clips_follows_the_commanded_speed_and_switches_at_the_same_
     assert compose_config([*FLAT, "clip=family"])["env"]["command"]["stand_fraction"] == 0.1
     assert compose_config(FLAT)["env"]["command"]["stand_fraction"] == 0.0
     with pytest.raises(ValueError, match=r"clip.family must be a list of \{path, speed\} entries"):
-        env_from_config(compose_config([*FLAT, "clip=family", "clip.family=[{path: clips/walk.txt}]"]), num_envs=1, device="cpu")
+        env_from_config(
+            compose_config([*FLAT, "clip=family", "clip.family=[{path: clips/walk.txt}]"]), num_envs=1, device="cpu"
+        )
 
 
 @pytest.mark.parametrize("offset", ["reference", "default"])
 def test_the_action_adds_to_the_clips_pose_or_the_default_pose(offset):
     env = make_env(num_envs=3, device="cpu", overrides=[*FLAT, f"env.action_offset={offset}"])
-    base, sim = env.base_env, env.base_env.sim
+    sim = env.base_env.sim
     sent = []
     real = sim.set_joint_targets
     sim.set_joint_targets = lambda q: (sent.append(q.clone()), real(q))  # records, then the real call
@@ -225,7 +228,9 @@ def test_the_papers_zero_start():
     env = env_from_config(cfg, num_envs=2, device="cpu")
     td = env.reset()
     assert torch.equal(td["info", "joint_pos"], torch.zeros(2, 16))
-    assert (td["info", "root_pos"][:, :2].abs() <= 5.0).all() and not torch.allclose(td["info", "root_pos"][0], td["info", "root_pos"][1])
+    assert (td["info", "root_pos"][:, :2].abs() <= 5.0).all() and not torch.allclose(
+        td["info", "root_pos"][0], td["info", "root_pos"][1]
+    )
     for _ in range(12):  # zero actions with the default-pose offset: PD towards the default pose
         td["action"] = torch.zeros(2, 16)
         td = env.step(td)["next"]
@@ -274,15 +279,27 @@ def test_the_trainer_staggers_the_first_episodes_unless_told_not_to(tmp_path):
     from humanoid_rl.agents import Trainer
 
     for flag, expected in (("true", 1), ("false", 0)):
-        cfg = compose_config([
-            "+experiment=ppo", "device=cpu", "env.num_envs=4", "train.steps_per_env=4", "train.max_iterations=1",
-            "train.progress=false", "agent.actor_hidden=[32]", "agent.critic_hidden=[32]", "algo.minibatches=1",
-            "algo.epochs=1", f"train.stagger_episodes={flag}",
-        ])  # fmt: skip
+        cfg = compose_config(
+            [
+                "+experiment=ppo",
+                "device=cpu",
+                "env.num_envs=4",
+                "train.steps_per_env=4",
+                "train.max_iterations=1",
+                "train.progress=false",
+                "agent.actor_hidden=[32]",
+                "agent.critic_hidden=[32]",
+                "algo.minibatches=1",
+                "algo.epochs=1",
+                f"train.stagger_episodes={flag}",
+            ]
+        )
         trainer = Trainer(cfg, tmp_path / flag)
         calls = []
         original = trainer.base_env.stagger_episodes
-        trainer.base_env.stagger_episodes = lambda: calls.append(trainer.base_env.t.clone()) or original()
+        trainer.base_env.stagger_episodes = lambda calls=calls, trainer=trainer, original=original: (
+            calls.append(trainer.base_env.t.clone()) or original()
+        )
         trainer.train()
         assert len(calls) == expected
         if expected:
@@ -292,13 +309,26 @@ def test_the_trainer_staggers_the_first_episodes_unless_told_not_to(tmp_path):
 def test_training_with_autoreset_has_finite_losses_and_episode_stats(tmp_path):
     from humanoid_rl.agents import Trainer
 
-    cfg = compose_config([
-        "+experiment=ppo", "device=cpu", "env.num_envs=4", "env.autoreset=true", "env.episode_s=0.25",
-        "train.steps_per_env=20", "train.max_iterations=2", "train.progress=false", "agent.actor_hidden=[32]",
-        "agent.critic_hidden=[32]", "algo.minibatches=2", "algo.epochs=1",
-    ])  # fmt: skip
+    cfg = compose_config(
+        [
+            "+experiment=ppo",
+            "device=cpu",
+            "env.num_envs=4",
+            "env.autoreset=true",
+            "env.episode_s=0.25",
+            "train.steps_per_env=20",
+            "train.max_iterations=2",
+            "train.progress=false",
+            "agent.actor_hidden=[32]",
+            "agent.critic_hidden=[32]",
+            "algo.minibatches=2",
+            "algo.epochs=1",
+        ]
+    )
     m = Trainer(cfg, tmp_path).train()
-    assert all(math.isfinite(m[k]) for k in ("loss/actor", "loss/critic", "critic/explained_variance", "info/velocity_error"))
+    assert all(
+        math.isfinite(m[k]) for k in ("loss/actor", "loss/critic", "critic/explained_variance", "info/velocity_error")
+    )
     terms = [k for k in m if k.startswith("reward/")]
     assert "reward/joint_pos" in terms and all(math.isfinite(m[k]) for k in terms), {k: m[k] for k in terms}
     assert m["episode/count"] >= 4 and 0 < m["episode/length_s"] <= 0.25 + 1e-6 and m["episode/return"] > 0

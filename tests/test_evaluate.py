@@ -14,9 +14,16 @@ from humanoid_rl.evaluate import evaluate
 from humanoid_rl.evaluate import main as evaluate_main
 
 TINY = [
-    "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false", "terrain=flat",
-    "agent.actor_hidden=[32,32]", "agent.critic_hidden=[32,32]", "algo.minibatches=2", "algo.epochs=1",
-]  # fmt: skip
+    "device=cpu",
+    "env.num_envs=4",
+    "train.steps_per_env=8",
+    "train.progress=false",
+    "terrain=flat",
+    "agent.actor_hidden=[32,32]",
+    "agent.critic_hidden=[32,32]",
+    "algo.minibatches=2",
+    "algo.epochs=1",
+]
 
 EVAL = {"episodes": 3, "seconds": 4.0, "command": [0.8660254, 0.5], "reset_mode": None, "seed": 0, "output": None}
 
@@ -32,8 +39,17 @@ def test_evaluate_writes_a_valid_metrics_json(tiny_run, tmp_path):
     m = evaluate(str(tiny_run), device="cpu", eval_cfg=dict(EVAL), output=tmp_path)
     on_disk = json.loads((tmp_path / "metrics.json").read_text())
     assert on_disk == json.loads(json.dumps(m))
-    for key in ("walking", "fall_rate", "mean_survival_s", "velocity_error", "cycle_velocity_error", "heading_error_deg",
-                "joint_rmse_rad", "end_effector_error_m", "cost_of_transport"):  # fmt: skip
+    for key in (
+        "walking",
+        "fall_rate",
+        "mean_survival_s",
+        "velocity_error",
+        "cycle_velocity_error",
+        "heading_error_deg",
+        "joint_rmse_rad",
+        "end_effector_error_m",
+        "cost_of_transport",
+    ):
         assert key in on_disk, key
     assert isinstance(on_disk["walking"], bool) and on_disk["episodes"] == 3
     assert on_disk["checkpoint"].endswith("best.pt")  # a run directory means its best checkpoint
@@ -100,15 +116,23 @@ def test_evaluate_applies_config_changes_and_names_a_wrong_key(tiny_run, tmp_pat
     assert any("terrain.size=14 m" in r.message for r in caplog.records)
     assert json.loads((tmp_path / "metrics.json").read_text())["changes"] == changes == m["changes"]
     with pytest.raises(ValueError, match=r"sizee"):
-        evaluate(str(tiny_run), device="cpu", eval_cfg=dict(EVAL), output=tmp_path, changes={"terrain": {"sizee": 60.0}})
+        evaluate(
+            str(tiny_run), device="cpu", eval_cfg=dict(EVAL), output=tmp_path, changes={"terrain": {"sizee": 60.0}}
+        )
 
 
 def test_evaluate_cli_takes_the_documented_overrides(tiny_run, tmp_path):
     """The test's own keys, and an override of the training config, which changes the checkpoint's."""
-    evaluate_main([
-        f"checkpoint={tiny_run}", "device=cpu", "eval.episodes=2", "eval.seconds=1.0", f"eval.output={tmp_path}",
-        "randomization.push.enabled=false",
-    ])  # fmt: skip
+    evaluate_main(
+        [
+            f"checkpoint={tiny_run}",
+            "device=cpu",
+            "eval.episodes=2",
+            "eval.seconds=1.0",
+            f"eval.output={tmp_path}",
+            "randomization.push.enabled=false",
+        ]
+    )
     m = json.loads((tmp_path / "metrics.json").read_text())
     assert m["episodes"] == 2 and m["seconds"] == 1.0
     assert m["changes"] == {"randomization": {"push": {"enabled": False}}}
@@ -135,7 +159,17 @@ def test_play_renders_the_requested_frames(tiny_run, tmp_path):
     from humanoid_rl.play import main
 
     out, frames = tmp_path / "walk.mp4", tmp_path / "frames"
-    main([f"checkpoint={tiny_run}", "seconds=0.5", "width=160", "height=120", "fps=10", f"output={out}", f"frames_dir={frames}"])
+    main(
+        [
+            f"checkpoint={tiny_run}",
+            "seconds=0.5",
+            "width=160",
+            "height=120",
+            "fps=10",
+            f"output={out}",
+            f"frames_dir={frames}",
+        ]
+    )
     pngs = sorted(frames.glob("frame_*.png"))
     assert len(pngs) == 5
     img = imageio.imread(pngs[0])

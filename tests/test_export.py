@@ -19,9 +19,16 @@ from humanoid_rl.evaluation.export import export_policy
 from humanoid_rl.evaluation.policy import load_policy
 
 TINY = [
-    "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false", "terrain=flat",
-    "agent.actor_hidden=[32,32]", "agent.critic_hidden=[32,32]", "algo.minibatches=2", "algo.epochs=1",
-]  # fmt: skip
+    "device=cpu",
+    "env.num_envs=4",
+    "train.steps_per_env=8",
+    "train.progress=false",
+    "terrain=flat",
+    "agent.actor_hidden=[32,32]",
+    "agent.critic_hidden=[32,32]",
+    "algo.minibatches=2",
+    "algo.epochs=1",
+]
 
 
 @pytest.fixture(scope="module")
@@ -70,7 +77,10 @@ def test_metadata_says_what_a_controller_needs(exported):
     assert layout["body_pos"][0] == 0 and layout["phase"][1] == len(meta["obs_loc"]) == 377
     assert min(meta["obs_scale"]) > 0
     start, stop = meta["action_offset_observation"]
-    assert meta["action_offset"] == "reference" and (start, stop) == (layout["ref_joint_pos"][0], layout["ref_joint_pos"][0] + 16)
+    assert meta["action_offset"] == "reference" and (start, stop) == (
+        layout["ref_joint_pos"][0],
+        layout["ref_joint_pos"][0] + 16,
+    )
 
 
 def test_policy_checkpoint_is_small_acts_the_same_and_cannot_resume(exported, tmp_path):
@@ -93,11 +103,15 @@ def test_policy_checkpoint_is_small_acts_the_same_and_cannot_resume(exported, tm
 
 def test_default_pose_offset_exports_its_own_targets(tmp_path):
     run = tmp_path / "run"
-    Trainer(compose_config(["+experiment=ppo", "train.max_iterations=1", "env.action_offset=default", *TINY]), run).train()
+    Trainer(
+        compose_config(["+experiment=ppo", "train.max_iterations=1", "env.action_offset=default", *TINY]), run
+    ).train()
     paths = export_policy(run, run / "exported")
     meta = json.loads(paths["metadata"].read_text())
     assert meta["action_offset"] == "default" and meta["action_offset_observation"] is None
     raw = load_policy(run, num_envs=3, device="cpu").env.base_env.reset()["observation"]
     action, joint_targets = ort.InferenceSession(str(paths["onnx"])).run(None, {"observation": raw.numpy()})
-    expected = np.clip(np.asarray(meta["default_joint_pos"]) + meta["action_scale"] * action, meta["joint_lower"], meta["joint_upper"])
+    expected = np.clip(
+        np.asarray(meta["default_joint_pos"]) + meta["action_scale"] * action, meta["joint_lower"], meta["joint_upper"]
+    )
     np.testing.assert_allclose(joint_targets, expected, atol=1e-5)

@@ -9,17 +9,21 @@ import mujoco
 import numpy as np
 import pytest
 import torch
+from sims import DEVICE, NO_RANDOMIZATION, zero_gains
 
 from humanoid_rl.sim import HumanoidSim, SimConfig, TerrainConfig
-
-from sims import DEVICE, NO_RANDOMIZATION, zero_gains
 
 COARSE = TerrainConfig(kind="rough", resolution=0.4)  # the heightfield at its bump grid
 
 
 def feet_sim(spec, n: int = 2, *, terrain: TerrainConfig = COARSE, mode: str = "feet") -> HumanoidSim:
     return HumanoidSim(
-        spec, world_count=n, device=DEVICE, sim=SimConfig(ground_contact=mode), terrain=terrain, randomization=NO_RANDOMIZATION
+        spec,
+        world_count=n,
+        device=DEVICE,
+        sim=SimConfig(ground_contact=mode),
+        terrain=terrain,
+        randomization=NO_RANDOMIZATION,
     )
 
 
@@ -59,7 +63,11 @@ def test_ground_height_is_the_heightfield_mujoco_collides_with(spec, resolution)
     rng = np.random.default_rng(0)
     xy = rng.uniform(3.0, 25.0, size=(100, 2)) * rng.choice([-1.0, 1.0], size=(100, 2))  # away from the robot
     hit = np.array(
-        [1.0 - mujoco.mj_ray(m, d, np.array([x, y, 1.0]), np.array([0.0, 0.0, -1.0]), None, 1, -1, np.zeros(1, np.int32)) for x, y in xy]
+        [
+            1.0
+            - mujoco.mj_ray(m, d, np.array([x, y, 1.0]), np.array([0.0, 0.0, -1.0]), None, 1, -1, np.zeros(1, np.int32))
+            for x, y in xy
+        ]
     )
     ours = sim.ground_height(torch.tensor(xy, dtype=torch.float32, device=sim.device)).cpu().numpy()
     assert np.abs(hit - ours).max() < 1e-4
@@ -82,7 +90,11 @@ def test_only_the_feet_collide_with_the_ground(spec, coarse_feet):
     assert colliding and {m.geom_bodyid[g] for g in colliding} == feet
     assert len(robot) > 2 * len(colliding)  # the other shapes are still in the model (renders draw them)
     studs = feet_sim(spec, 1, mode="studs").solver.mj_model
-    kinds = {int(studs.geom_type[g]) for g in range(studs.ngeom) if studs.geom_bodyid[g] != 0 and studs.geom_contype[g] | studs.geom_conaffinity[g]}
+    kinds = {
+        int(studs.geom_type[g])
+        for g in range(studs.ngeom)
+        if studs.geom_bodyid[g] != 0 and studs.geom_contype[g] | studs.geom_conaffinity[g]
+    }
     assert kinds == {int(mujoco.mjtGeom.mjGEOM_SPHERE)}
     with pytest.raises(ValueError, match="ground_contact=studs needs robot.sole_spheres"):
         feet_sim(dataclass_replace(spec, sole_spheres=None), 1, mode="studs")
@@ -107,7 +119,9 @@ def test_geometric_fall_flag_standing_lying_kneeling(spec, coarse_feet):
         assert not sim.fallen.any()
     assert (sim.shape_clearance() > 0.02).all()
     # lying on its back, the base 3 cm above the ground: fallen at once
-    sim.reset(every, root_pos=torch.tensor([0.0, 0.0, 0.03]).expand(n, 3), root_quat=yaw_pitch_quat(-math.pi / 2).expand(n, 4))
+    sim.reset(
+        every, root_pos=torch.tensor([0.0, 0.0, 0.03]).expand(n, 3), root_quat=yaw_pitch_quat(-math.pi / 2).expand(n, 4)
+    )
     assert (sim.shape_clearance().amin(-1) < 0).all()
     sim.step()
     assert sim.fallen.all()
@@ -133,9 +147,21 @@ def test_geometric_fall_flag_agrees_with_contact_forces_on_recorded_falls(spec):
     """On the contact path (every shape collides) robots without PD gains collapse; the first step
     each world's geometric flag fires is within two steps (33 ms) of the contact-force flag's."""
     n = 6
-    sim = HumanoidSim(zero_gains(spec), world_count=n, device=DEVICE, sim=SimConfig(ground_contact="all"), terrain=COARSE, randomization=NO_RANDOMIZATION)
+    sim = HumanoidSim(
+        zero_gains(spec),
+        world_count=n,
+        device=DEVICE,
+        sim=SimConfig(ground_contact="all"),
+        terrain=COARSE,
+        randomization=NO_RANDOMIZATION,
+    )
     sim.reset(torch.ones(n, dtype=torch.bool))
-    sim.push(torch.ones(n, dtype=torch.bool), torch.tensor([[0.6, 0.0, 0.0], [-0.6, 0.0, 0.0], [0.0, 0.6, 0.0], [0.0, -0.6, 0.0], [0.4, 0.4, 0.0], [0.0, 0.0, 0.0]]))
+    sim.push(
+        torch.ones(n, dtype=torch.bool),
+        torch.tensor(
+            [[0.6, 0.0, 0.0], [-0.6, 0.0, 0.0], [0.0, 0.6, 0.0], [0.0, -0.6, 0.0], [0.4, 0.4, 0.0], [0.0, 0.0, 0.0]]
+        ),
+    )
     first_contact = torch.full((n,), -1)
     first_geometric = torch.full((n,), -1)
     for step in range(150):

@@ -7,6 +7,7 @@ import math
 import numpy as np
 import pytest
 import torch
+from sims import make_sim
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.motion import (
@@ -33,8 +34,6 @@ from humanoid_rl.motion.reference import (
     to_heading_frame,
     yaw_matrix,
 )
-
-from sims import make_sim
 
 WALK = PROJECT_ROOT / "clips" / "walk.txt"
 WALK_FAST = PROJECT_ROOT / "clips" / "walk_fast.txt"
@@ -70,10 +69,16 @@ def test_committed_clips_are_the_generators_output(spec, walk):
     from humanoid_rl.motion import GaitParams
 
     fast, fresh = load_clip(WALK_FAST), generate_walk(spec, GaitParams(**FAST_PARAMS))
-    assert np.allclose(fast.joint_pos, fresh.joint_pos, atol=2e-6) and np.allclose(fast.root_pos, fresh.root_pos, atol=2e-6)
-    mid = GaitParams(speed=0.7, period=0.85, clearance=0.055, duty=0.575, pelvis_height=0.7125)  # conf/clip/family.yaml's
+    assert np.allclose(fast.joint_pos, fresh.joint_pos, atol=2e-6) and np.allclose(
+        fast.root_pos, fresh.root_pos, atol=2e-6
+    )
+    mid = GaitParams(
+        speed=0.7, period=0.85, clearance=0.055, duty=0.575, pelvis_height=0.7125
+    )  # conf/clip/family.yaml's
     walk_mid, fresh = load_clip(PROJECT_ROOT / "clips" / "walk_mid.txt"), generate_walk(spec, mid)
-    assert np.allclose(walk_mid.joint_pos, fresh.joint_pos, atol=2e-6) and np.allclose(walk_mid.root_pos, fresh.root_pos, atol=2e-6)
+    assert np.allclose(walk_mid.joint_pos, fresh.joint_pos, atol=2e-6) and np.allclose(
+        walk_mid.root_pos, fresh.root_pos, atol=2e-6
+    )
     assert plausibility_problems(clip_report(walk_mid, spec)) == []
 
 
@@ -148,7 +153,9 @@ def test_interpolation_is_continuous_across_the_loop(walk):
     assert torch.allclose(g.root_pos[1] - g.root_pos[0], torch.as_tensor(2 * stride, dtype=torch.float32), atol=1e-5)
     assert g.phase[0].item() == pytest.approx(g.phase[1].item(), abs=1e-5)
     h = ref.at_phase(torch.tensor([0.3 / walk.duration]), cycle=2)
-    assert torch.allclose(h.root_pos, g.root_pos[1:], atol=1e-5) and torch.allclose(h.joint_pos, g.joint_pos[1:], atol=1e-5)
+    assert torch.allclose(h.root_pos, g.root_pos[1:], atol=1e-5) and torch.allclose(
+        h.joint_pos, g.joint_pos[1:], atol=1e-5
+    )
 
 
 def test_velocities_are_derivatives_of_the_positions(walk):
@@ -165,7 +172,9 @@ def test_velocities_are_derivatives_of_the_positions(walk):
 
 
 def test_evaluation_is_batched_on_the_device_and_in_the_simulators_order(walk, flat_sim):
-    ref = ReferenceMotion(walk, device=flat_sim.device, joint_names=flat_sim.joint_names, link_names=flat_sim.body_names)
+    ref = ReferenceMotion(
+        walk, device=flat_sim.device, joint_names=flat_sim.joint_names, link_names=flat_sim.body_names
+    )
     f = ref.evaluate(torch.rand(64, device=flat_sim.device) * 5)
     assert f.joint_pos.shape == (64, 16) and f.link_pos.shape == (64, len(flat_sim.body_names), 3)
     assert f.joint_pos.device.type == flat_sim.device.type
@@ -186,7 +195,11 @@ def test_a_family_evaluates_each_world_in_its_own_clip(walk):
     for w, ref in enumerate((stand_ref, slow_ref, fast_ref, fast_ref)):
         want = ref.evaluate(t[w : w + 1])
         for name in ("phase", "joint_pos", "joint_vel", "root_pos", "root_quat", "root_lin_vel", "link_pos"):
-            torch.testing.assert_close(getattr(got, name)[w : w + 1], getattr(want, name), msg=lambda m: f"world {w} {name}: {m}")
+            torch.testing.assert_close(
+                getattr(got, name)[w : w + 1],
+                getattr(want, name),
+                msg=lambda m, w=w, name=name: f"world {w} {name}: {m}",
+            )
     one = ReferenceFamily([slow_ref], [0.0])  # a single clip: every world, whatever its command
     assert one.select(command.norm(dim=-1)).tolist() == [0, 0, 0, 0] and one.period == slow_ref.period
     assert torch.equal(one.evaluate(t, one.select(command.norm(dim=-1))).joint_pos, slow_ref.evaluate(t).joint_pos)
@@ -257,17 +270,29 @@ def _first_row(lines):
     "transform, message",
     [
         (lambda ls: [x for x in ls if not x.startswith("# fps")], r"missing header line\(s\) # fps"),
-        (lambda ls: [x.replace("left_knee", "left_kne") for x in ls], r"not in the URDF \['left_kne'\], missing \['left_knee'\]"),
-        (lambda ls: ls[: _first_row(ls) + 2] + [ls[_first_row(ls) + 2].rsplit(" ", 1)[0]] + ls[_first_row(ls) + 3 :],
-         r"bad.txt:\d+: expected 23 columns, found 22"),
-        (lambda ls: ls[:-1] + [" ".join(ls[-1].split()[:10] + ["nan"] + ls[-1].split()[11:])],
-         r"bad.txt:\d+: column 11 \(left_knee\): nan is not finite"),
-        (lambda ls: ls[:-2] + [" ".join(ls[-2].split()[:10] + ["2.9"] + ls[-2].split()[11:])] + ls[-1:],
-         r"column 11 \(left_knee\): 2.9 rad is outside the joint limits \[-0.05, 2.2\]"),
-        (lambda ls: ls[:-1] + [" ".join(ls[-1].split()[:10] + ["abc"] + ls[-1].split()[11:])], r"'abc' is not a number"),
+        (
+            lambda ls: [x.replace("left_knee", "left_kne") for x in ls],
+            r"not in the URDF \['left_kne'\], missing \['left_knee'\]",
+        ),
+        (
+            lambda ls: ls[: _first_row(ls) + 2] + [ls[_first_row(ls) + 2].rsplit(" ", 1)[0]] + ls[_first_row(ls) + 3 :],
+            r"bad.txt:\d+: expected 23 columns, found 22",
+        ),
+        (
+            lambda ls: ls[:-1] + [" ".join(ls[-1].split()[:10] + ["nan"] + ls[-1].split()[11:])],
+            r"bad.txt:\d+: column 11 \(left_knee\): nan is not finite",
+        ),
+        (
+            lambda ls: ls[:-2] + [" ".join(ls[-2].split()[:10] + ["2.9"] + ls[-2].split()[11:])] + ls[-1:],
+            r"column 11 \(left_knee\): 2.9 rad is outside the joint limits \[-0.05, 2.2\]",
+        ),
+        (
+            lambda ls: ls[:-1] + [" ".join(ls[-1].split()[:10] + ["abc"] + ls[-1].split()[11:])],
+            r"'abc' is not a number",
+        ),
         (lambda ls: ls[:-1], r"last row must repeat the first row"),
     ],
-)  # fmt: skip
+)
 def test_bad_clips_fail_with_file_line_and_column(tmp_path, transform, message):
     path = _corrupt(tmp_path, transform)
     with pytest.raises(ClipError, match=message):

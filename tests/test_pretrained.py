@@ -2,12 +2,12 @@
 
 This is a regression check of the shipped file (it loads policy-only, its normalization and
 observation layout still match the env, it still walks towards the command), not the walking
-verdict: the full test (32 episodes of 20 s) and its numbers are in docs/training-notes.md. The
-bounds leave room for the policy's measured spread: over seeds 0-3 of this very test on a 2-core
-CPU machine (the policy trained from scratch on an H100 on 2026-12-15, with sole studs), 0-1 of
-16 robots fell within 8 s, velocity error 0.113-0.124 m/s, heading error 7.3-8.3 degrees,
-7.5-7.9 m walked. A broken policy (wrong normalization or layout) falls within about a second and
-walks nowhere.
+verdict: the full test (``python -m humanoid_rl.evaluate``, 32 episodes of 20 s by default) and its
+numbers are in docs/training-notes.md. The bounds leave room for the policy's measured spread: over
+seeds 0-3 of this very test on a 2-core CPU machine (the policy trained from scratch on an H100 on
+2026-12-15, with sole studs), 0-1 of 16 robots fell within 8 s, velocity error 0.113-0.124 m/s,
+heading error 7.3-8.3 degrees, 7.5-7.9 m walked. A broken policy (wrong normalization or layout)
+falls within about a second and walks nowhere.
 """
 
 from __future__ import annotations
@@ -35,7 +35,9 @@ def test_the_shipped_policy_is_small_and_policy_only():
 def test_a_config_key_added_since_a_checkpoint_loads_at_the_value_it_was_trained_with(tmp_path):
     raw = torch.load(PRETRAINED, weights_only=True)
     assert "ground_contact" not in raw["config"]["sim"]  # written before sim.ground_contact existed ...
-    assert load_checkpoint(PRETRAINED)["config"]["sim"]["ground_contact"] == "all"  # ... when every shape touched the ground
+    assert (
+        load_checkpoint(PRETRAINED)["config"]["sim"]["ground_contact"] == "all"
+    )  # ... when every shape touched the ground
     raw["config"]["sim"]["ground_contact"] = "feet"
     save_checkpoint(tmp_path / "feet.pt", {k: v for k, v in raw.items() if k != "format"})
     assert load_checkpoint(tmp_path / "feet.pt")["config"]["sim"]["ground_contact"] == "feet"  # a key it has is kept
@@ -44,9 +46,14 @@ def test_a_config_key_added_since_a_checkpoint_loads_at_the_value_it_was_trained
 @pytest.mark.duration(35)
 def test_the_shipped_policy_walks_towards_the_command_in_short_episodes(tmp_path):
     eval_cfg = {
-        "episodes": 16, "seconds": 8.0, "command": [0.8660254, 0.5], "reset_mode": None, "seed": 0, "output": None,
+        "episodes": 16,
+        "seconds": 8.0,
+        "command": [0.8660254, 0.5],
+        "reset_mode": None,
+        "seed": 0,
+        "output": None,
         "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 3.0},
-    }  # fmt: skip
+    }
     m = evaluate(str(PRETRAINED), device="cpu", eval_cfg=eval_cfg, output=tmp_path)
     assert m["fall_rate"] <= 3 / 16, m  # rough ground, friction and mass randomization, pushes
     assert m["velocity_error"] <= 0.20 and m["heading_error_deg"] <= 15.0, m

@@ -15,10 +15,19 @@ from humanoid_rl.results import _stat, collect_runs, not_yet_run, planned_runs
 from humanoid_rl.train import main as train_main
 
 TINY = [
-    "device=cpu", "env.num_envs=2", "train.steps_per_env=4", "train.progress=false", "terrain=flat",
-    "agent.actor_hidden=[16]", "agent.critic_hidden=[16]", "algo.minibatches=1", "algo.epochs=1",
-    "train.max_iterations=2", "eval.episodes=2", "eval.seconds=3.5",
-]  # fmt: skip
+    "device=cpu",
+    "env.num_envs=2",
+    "train.steps_per_env=4",
+    "train.progress=false",
+    "terrain=flat",
+    "agent.actor_hidden=[16]",
+    "agent.critic_hidden=[16]",
+    "algo.minibatches=1",
+    "algo.epochs=1",
+    "train.max_iterations=2",
+    "eval.episodes=2",
+    "eval.seconds=3.5",
+]
 
 
 @pytest.fixture(scope="module")
@@ -38,12 +47,22 @@ def ablation(tmp_path_factory):
 def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     sweep, _ = ablation
     rows = collect_runs(sweep)
-    assert sorted((r["algo"], r["reward"]) for r in rows) == [("ppo", "alive"), ("ppo", "paper"), ("vpg", "alive"), ("vpg", "paper")]
+    assert sorted((r["algo"], r["reward"]) for r in rows) == [
+        ("ppo", "alive"),
+        ("ppo", "paper"),
+        ("vpg", "alive"),
+        ("vpg", "paper"),
+    ]
     assert all(r["metrics"] is not None and r["iterations"] == 2 for r in rows)  # each job ran the walking test
     table = (sweep / "results.md").read_text()
     assert "## Ablation (paper Table 2)" in table
     assert "| velocity error [m/s] | stride-averaged velocity error [m/s] | heading error [deg] |" in table
-    for cell in ("| PPO | r (eq. 11) | 1 |", "| PPO | r' (eq. 15) | 1 |", "| VPG | r (eq. 11) | 1 |", "| VPG | r' (eq. 15) | 1 |"):
+    for cell in (
+        "| PPO | r (eq. 11) | 1 |",
+        "| PPO | r' (eq. 15) | 1 |",
+        "| VPG | r (eq. 11) | 1 |",
+        "| VPG | r' (eq. 15) | 1 |",
+    ):
         assert cell in table, cell
     assert "no (0/1)" in table  # two tiny iterations walk nowhere, and the table says so
     assert sorted(r["run"] for r in rows) == ["ppo_alive_s0", "ppo_paper_s0", "vpg_alive_s0", "vpg_paper_s0"]
@@ -67,7 +86,9 @@ def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(ablation):
 def test_runs_come_in_job_order_and_partial_statistics_say_so(tmp_path):
     for job in (0, 1, 2, 10, 11):
         (tmp_path / str(job)).mkdir()
-        (tmp_path / str(job) / "config.yaml").write_text("algo: {name: ppo}\nreward: {kind: paper, w_imitation: 0.7}\nseed: 0\n")
+        (tmp_path / str(job) / "config.yaml").write_text(
+            "algo: {name: ppo}\nreward: {kind: paper, w_imitation: 0.7}\nseed: 0\n"
+        )
     assert [r["run"] for r in collect_runs(tmp_path)] == ["0", "1", "2", "10", "11"]  # not 0, 1, 10, 11, 2
     assert _stat([1.0, None, 3.0]) == "2 ± 1 (2 of 3)"  # a mean over the runs that have a value, and how many
     assert _stat([2.0, 2.0]) == "2 ± 0" and _stat([None, float("nan")]) == "n/a"
@@ -79,7 +100,9 @@ def test_a_line_search_run_in_part_lists_the_planned_values_not_yet_run():
 
     assert [p["w_imitation"] for p in planned_runs("ppo_line_search")] == [0.1, 0.3, 0.5, 0.7, 0.9]
     assert not_yet_run([row(0.3), row(0.7)]) == [{"w_imitation": 0.1}, {"w_imitation": 0.5}, {"w_imitation": 0.9}]
-    assert not_yet_run([row(0.3), row(0.25)]) == []  # a value outside the plan: a sweep of one's own, no plan to hold it to
+    assert (
+        not_yet_run([row(0.3), row(0.25)]) == []
+    )  # a value outside the plan: a sweep of one's own, no plan to hold it to
     assert not_yet_run([row(0.3, "ppo")]) == [] and planned_runs("ppo") == []  # not a sweep
     assert not_yet_run([row(0.3), row(0.5, "ablation")]) == []  # two experiments in one directory: no single plan
 
@@ -95,8 +118,14 @@ def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
     sweep, _ = ablation
     monkeypatch.setenv("HRL_RUN_DIR", str(next(sweep.glob("*/csv")).parent))
     monkeypatch.setenv("HRL_SWEEP_DIR", str(sweep))
-    NotebookClient(nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(PROJECT_ROOT)}}).execute()
+    NotebookClient(
+        nb, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(PROJECT_ROOT)}}
+    ).execute()
     text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", []))
     assert "4 runs in" in text
-    assert any(o.get("output_type") == "display_data" and "image/png" in o.get("data", {}) for c in nb.cells for o in c.get("outputs", []))
+    assert any(
+        o.get("output_type") == "display_data" and "image/png" in o.get("data", {})
+        for c in nb.cells
+        for o in c.get("outputs", [])
+    )
     assert os.environ["HRL_SWEEP_DIR"] in text

@@ -6,12 +6,11 @@ import dataclasses
 
 import numpy as np
 import pytest
+from test_motion import WALK
 
 from humanoid_rl.motion import Kinematics, clip_report, load_clip, plausibility_problems
 from humanoid_rl.motion.gait import sole_corners_world
 from humanoid_rl.motion.retarget import ContactParams, detect_stance, plant_feet, stance_segments
-
-from test_motion import WALK
 
 
 def test_stance_needs_a_low_slow_level_sole_and_ignores_blips():

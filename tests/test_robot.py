@@ -57,7 +57,13 @@ def _collision_z_extent(urdf: yourdfpy.URDF) -> tuple[float, float]:
         for col in link.collisions:
             g = col.geometry
             centre = (pose @ (col.origin if col.origin is not None else np.eye(4)))[2, 3]
-            half = g.box.size[2] / 2 if g.box is not None else g.cylinder.length / 2 if g.cylinder is not None else g.sphere.radius
+            half = (
+                g.box.size[2] / 2
+                if g.box is not None
+                else g.cylinder.length / 2
+                if g.cylinder is not None
+                else g.sphere.radius
+            )
             lo, hi = min(lo, centre - half), max(hi, centre + half)
     return lo, hi
 
@@ -100,7 +106,10 @@ def test_spec_resolves_patterns_per_joint(spec, robot_dict):
         ({"stiffness": {"*_hip_*": 100}}, "no value for joint"),
         ({"damping": {"*": 1, "*_wrist": 2}}, "matches no joint"),
         ({"default_pose": {"left_knee": 3.0}}, "outside its limits"),
-        ({"sole_spheres": {"grid": [3, 2], "radius": 0.01}}, r"test.yaml: sole_spheres must be .*grid: \[nx, ny\], radius"),
+        (
+            {"sole_spheres": {"grid": [3, 2], "radius": 0.01}},
+            r"test.yaml: sole_spheres must be .*grid: \[nx, ny\], radius",
+        ),
         ({"sole_spheres": {"grid": [0, 2], "radius": 0.01, "below": 0}}, "sole_spheres must be"),
         ({"sole_spheres": {"grid": [3, 2], "radius": 0.01, "below": -0.01}}, "sole_spheres must be"),
     ],

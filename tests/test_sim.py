@@ -9,12 +9,11 @@ import numpy as np
 import pytest
 import torch
 import warp as wp
+from sims import NO_RANDOMIZATION, make_sim, zero_gains
 
 from humanoid_rl.sim import FrictionRandomization, MassRandomization, RandomizationConfig, SimConfig, TerrainConfig
 from humanoid_rl.sim.simulator import _spheres_for_soles
 from humanoid_rl.sim.terrain import rough_heights
-
-from sims import NO_RANDOMIZATION, make_sim, zero_gains
 
 ALL = torch.ones(4, dtype=torch.bool)
 
@@ -140,9 +139,10 @@ def test_heavier_world_needs_more_torque(flat_sim):
 
 def test_friction_randomization_reaches_the_solver_and_changes_sliding(spec):
     cfg = RandomizationConfig(
-        friction=FrictionRandomization(enabled=True, range=(0.25, 1.75)), mass=MassRandomization(enabled=False),
+        friction=FrictionRandomization(enabled=True, range=(0.25, 1.75)),
+        mass=MassRandomization(enabled=False),
         push=NO_RANDOMIZATION.push,
-    )  # fmt: skip
+    )
     sim = make_sim(spec, 4, randomization=cfg, seed=1)
     mu = sim.friction.cpu().numpy()
     assert ((mu >= 0.25) & (mu <= 1.75)).all() and np.ptp(mu) > 0.1
@@ -223,7 +223,11 @@ def test_sole_spheres_are_studs_under_the_box_soles(spec):
     # like the URDF's shapes, the studs don't collide with the robot itself (a stud catching the other foot)
     m = sim.model
     body, flags, world = m.shape_body.numpy(), m.shape_flags.numpy(), m.shape_world.numpy()
-    colliders = [i for i in range(m.shape_count) if body[i] >= 0 and world[i] == 0 and flags[i] & newton.ShapeFlags.COLLIDE_SHAPES]
+    colliders = [
+        i
+        for i in range(m.shape_count)
+        if body[i] >= 0 and world[i] == 0 and flags[i] & newton.ShapeFlags.COLLIDE_SHAPES
+    ]
     left = [i for i in colliders if m.shape_type.numpy()[i] == newton.GeoType.SPHERE and body[i] == sim.foot_ids[0]]
     assert len(left) == 6
     assert all(m.shape_collision_filter_contains(a, b) for a in left for b in colliders if a != b)
@@ -272,14 +276,21 @@ def test_another_urdf_and_yaml_work_without_code_changes(tmp_path, robot_dict):
     joints = re.findall(r"  <joint .*?</joint>\n", text, flags=re.S)
     arms_first = [j for j in joints if "shoulder" in j or "elbow" in j or "hand" in j or "torso" in j]
     legs = [j for j in joints if j not in arms_first]
-    body = text.replace("".join(joints), "".join(arms_first + legs)).replace("_knee\"", "_knee_joint\"")
+    body = text.replace("".join(joints), "".join(arms_first + legs)).replace('_knee"', '_knee_joint"')
     urdf = tmp_path / "variant.urdf"
     urdf.write_text(body)
     stiffness = {k.replace("*_knee", "*_knee_joint"): v for k, v in robot_dict["stiffness"].items()}
     damping = {k.replace("*_knee", "*_knee_joint"): v for k, v in robot_dict["damping"].items()}
     pose = {k.replace("*_knee", "*_knee_joint"): v for k, v in robot_dict["default_pose"].items()}
     variant = RobotSpec.from_dict(
-        {**robot_dict, "name": "variant", "urdf": str(urdf), "stiffness": stiffness, "damping": damping, "default_pose": pose},
+        {
+            **robot_dict,
+            "name": "variant",
+            "urdf": str(urdf),
+            "stiffness": stiffness,
+            "damping": damping,
+            "default_pose": pose,
+        },
         source="variant.yaml",
     )
     sim = make_sim(variant, 2)

@@ -34,10 +34,14 @@ def shipped_export(tmp_path_factory):
 def _state(sim) -> RobotState:
     f = lambda t: t[0].detach().cpu().numpy().astype(float)  # noqa: E731
     return RobotState(
-        joint_pos=f(sim.joint_pos), joint_vel=f(sim.joint_vel), link_pos=f(sim.body_pos), link_quat=f(sim.body_quat),
-        link_lin_vel=f(sim.body_lin_vel), link_ang_vel=f(sim.body_ang_vel),
+        joint_pos=f(sim.joint_pos),
+        joint_vel=f(sim.joint_vel),
+        link_pos=f(sim.body_pos),
+        link_quat=f(sim.body_quat),
+        link_lin_vel=f(sim.body_lin_vel),
+        link_ang_vel=f(sim.body_ang_vel),
         ground_height=float(sim.ground_height(sim.root_pos[:, :2])[0]),
-    )  # fmt: skip
+    )
 
 
 def test_the_controller_sees_and_acts_as_the_training_env(shipped_export):
@@ -66,9 +70,11 @@ def test_the_controller_sees_and_acts_as_the_training_env(shipped_export):
 
 
 FAMILY = [
-    {"path": "clips/stand.txt", "speed": 0.0}, {"path": "clips/walk.txt", "speed": 0.4},
-    {"path": "clips/walk_mid.txt", "speed": 0.7}, {"path": "clips/walk_fast.txt", "speed": 1.0},
-]  # fmt: skip
+    {"path": "clips/stand.txt", "speed": 0.0},
+    {"path": "clips/walk.txt", "speed": 0.4},
+    {"path": "clips/walk_mid.txt", "speed": 0.7},
+    {"path": "clips/walk_fast.txt", "speed": 1.0},
+]
 
 
 def test_the_controller_follows_a_family_of_clips_as_the_env_does(tmp_path):
@@ -126,7 +132,9 @@ def test_the_deploy_path_imports_nothing_of_the_training_sim():
         "print([m for m in sys.modules if m.split('.')[:2] in (['humanoid_rl', 'sim'], ['humanoid_rl', 'envs'], "
         "['humanoid_rl', 'agents']) or m.split('.')[0] in ('newton', 'warp', 'torchrl')])"
     )
-    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=PROJECT_ROOT).stdout
+    loaded = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=PROJECT_ROOT
+    ).stdout
     assert loaded.strip() == "[]", loaded
     # the controller itself needs numpy and onnxruntime only (and the standard library)
     tree = ast.parse((PROJECT_ROOT / "humanoid_rl" / "deploy" / "controller.py").read_text())
@@ -137,7 +145,11 @@ def test_the_deploy_path_imports_nothing_of_the_training_sim():
 
 def test_the_controller_names_a_bad_export(tmp_path):
     (tmp_path / "policy.json").write_text(json.dumps({"format": "something/else"}))
-    with pytest.raises(ValueError, match=r"policy.json: format is 'something/else', expected one of \['humanoid_rl.policy/1', 'humanoid_rl.policy/2'\]"):
+    with pytest.raises(
+        ValueError,
+        match=r"policy.json: format is 'something/else', expected one of "
+        r"\['humanoid_rl.policy/1', 'humanoid_rl.policy/2'\]",
+    ):
         WalkController(tmp_path)
     with pytest.raises(ValueError, match="cannot read the policy's metadata"):
         WalkController(tmp_path / "missing")

@@ -22,13 +22,24 @@ from humanoid_rl.agents.trainer import TRAIN_INFO_KEYS
 from humanoid_rl.config import compose_config
 from humanoid_rl.train import main as train_main
 
-EXPERIMENTS = {"ppo": ("ppo", "paper"), "vpg": ("vpg", "paper"), "ppo_alive": ("ppo", "alive"), "vpg_alive": ("vpg", "alive")}
+EXPERIMENTS = {
+    "ppo": ("ppo", "paper"),
+    "vpg": ("vpg", "paper"),
+    "ppo_alive": ("ppo", "alive"),
+    "vpg_alive": ("vpg", "alive"),
+}
 
 # a few worlds, short iterations, small networks: seconds per iteration on two cores
 TINY = [
-    "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false",
-    "agent.actor_hidden=[32,32]", "agent.critic_hidden=[32,32]", "algo.minibatches=2", "algo.epochs=2",
-]  # fmt: skip
+    "device=cpu",
+    "env.num_envs=4",
+    "train.steps_per_env=8",
+    "train.progress=false",
+    "agent.actor_hidden=[32,32]",
+    "agent.critic_hidden=[32,32]",
+    "algo.minibatches=2",
+    "algo.epochs=2",
+]
 
 
 class RunsCode:
@@ -77,7 +88,14 @@ def ppo_run(tmp_path_factory):
 def test_ppo_run_completes_with_finite_losses_and_writes_logs_and_checkpoints(ppo_run):
     run, trainer, m = ppo_run
     assert trainer.iteration == 2 and trainer.frames == 2 * 4 * 8
-    for k in ("loss/actor", "loss/critic", "policy/kl", "policy/entropy", "policy/clip_fraction", "critic/explained_variance"):
+    for k in (
+        "loss/actor",
+        "loss/critic",
+        "policy/kl",
+        "policy/entropy",
+        "policy/clip_fraction",
+        "critic/explained_variance",
+    ):
         assert torch.isfinite(torch.tensor(m[k])), k
     assert m["perf/env_steps_per_s"] > 0 and m["perf/collect_s"] > 0 and m["perf/update_s"] > 0
     assert {"reward/mean", "reward/joint_pos", "reward/command", "episode/length_s", "episode/fall_rate"} <= set(m)
@@ -122,8 +140,15 @@ def test_adaptive_learning_rate_follows_the_kl_and_resumes(experiment, tmp_path)
     assert all(g["lr"] == m["train/lr"] for o in (trainer.actor_optim, trainer.critic_optim) for g in o.param_groups)
     _, high = run(100.0, tmp_path / "high", "train.max_iterations=2")
     assert high["train/lr"] == pytest.approx(1e-2)  # 1e-3 x 1.5^8, capped at 1e-2
-    resumed = Trainer(tiny_cfg(f"+experiment={experiment}", "train.max_iterations=3", "train.lr_schedule=adaptive",
-                               f"train.resume={tmp_path / 'low'}"), tmp_path / "unused")  # fmt: skip
+    resumed = Trainer(
+        tiny_cfg(
+            f"+experiment={experiment}",
+            "train.max_iterations=3",
+            "train.lr_schedule=adaptive",
+            f"train.resume={tmp_path / 'low'}",
+        ),
+        tmp_path / "unused",
+    )
     assert resumed.actor_optim.param_groups[0]["lr"] == pytest.approx(m["train/lr"])
     # the rate lives in one device tensor both optimizers read; the checkpoint holds it as a float
     groups = resumed.actor_optim.param_groups + resumed.critic_optim.param_groups
@@ -166,8 +191,13 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
     mb = batch.reshape(-1).select(*UPDATE_KEYS)[:16]
     pairs = {
         "actor": (trainer._actor_loss, trainer.loss_module, "loss_objective", trainer.actor_params),
-        "critic": (trainer._critic_loss, lambda b: critic_loss(trainer.loss_module, b), "loss_critic", trainer.critic_params),
-    }  # fmt: skip
+        "critic": (
+            trainer._critic_loss,
+            lambda b: critic_loss(trainer.loss_module, b),
+            "loss_critic",
+            trainer.critic_params,
+        ),
+    }
     for name, (compiled, eager, key, params) in pairs.items():
         got = []
         for fn in (compiled, eager):
@@ -176,7 +206,7 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
             loss = fn(mb.clone())[key]
             loss.backward()
             got.append((loss.detach(), [p.grad.clone() for p in params]))
-        torch.testing.assert_close(got[0][0], got[1][0], rtol=1e-4, atol=1e-6, msg=lambda m: f"{name}: {m}")
+        torch.testing.assert_close(got[0][0], got[1][0], rtol=1e-4, atol=1e-6, msg=lambda m, name=name: f"{name}: {m}")
         for gc, ge in zip(got[0][1], got[1][1], strict=True):  # fused kernels sum in another order: relative norms
             assert (gc - ge).norm() <= 1e-4 * ge.norm() + 1e-8, (name, (gc - ge).norm().item(), ge.norm().item())
     with torch.no_grad():
@@ -213,7 +243,9 @@ def test_resume_continues_from_the_saved_iteration(ppo_run, caplog):
     run, first, _ = ppo_run
     saved = load_checkpoint(run / "checkpoints" / "last.pt")
     with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
-        trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.resume={run}"), "/tmp/unused-run-dir")
+        trainer = Trainer(
+            tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.resume={run}"), "/tmp/unused-run-dir"
+        )
         assert trainer.iteration == 2 and trainer.run_dir == run
         for k, v in saved["actor"].items():  # weights, optimizer, normalizer and RNG came back
             torch.testing.assert_close(trainer.actor.state_dict()[k], v)
@@ -248,7 +280,7 @@ def test_a_run_continued_in_its_own_directory_logs_each_line_once(ppo_run, tmp_p
         root.removeHandler(hydra_like)
         root.setLevel(level)
         hydra_like.close()
-    added = (run / "train.log").read_text()[len(before):].splitlines()
+    added = (run / "train.log").read_text()[len(before) :].splitlines()
     resumed = [line for line in added if "resumed from" in line]
     assert len(resumed) == 1, added
 
@@ -262,7 +294,12 @@ def test_a_run_started_from_a_policy_checkpoint_keeps_its_actor_while_the_critic
     policy = save_policy_checkpoint(run / "checkpoints" / "last.pt", tmp_path / "policy.pt")
     src = load_checkpoint(policy)
     with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
-        trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=2", f"train.init_policy={policy}", "train.critic_warmup=1"), tmp_path / "r")
+        trainer = Trainer(
+            tiny_cfg(
+                "+experiment=ppo", "train.max_iterations=2", f"train.init_policy={policy}", "train.critic_warmup=1"
+            ),
+            tmp_path / "r",
+        )
     assert trainer.iteration == 0 and trainer.frames == 0
     assert any("critic and optimizers start fresh" in r.message for r in caplog.records)
     for k, v in src["actor"].items():
@@ -279,9 +316,14 @@ def test_a_run_started_from_a_policy_checkpoint_keeps_its_actor_while_the_critic
     trainer.train()  # iteration 2: both learn
     assert any(not torch.equal(src["actor"][k], v) for k, v in trainer.actor.state_dict().items())
     # a run that continues resumes its own checkpoint, not the initial policy
-    again = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.init_policy={policy}", "train.resume=auto"), tmp_path / "r")
+    again = Trainer(
+        tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.init_policy={policy}", "train.resume=auto"),
+        tmp_path / "r",
+    )
     assert again.iteration == 2
-    with pytest.raises(CheckpointError, match=r"train.init_policy: checkpoint .*policy.pt does not fit this run's actor"):
+    with pytest.raises(
+        CheckpointError, match=r"train.init_policy: checkpoint .*policy.pt does not fit this run's actor"
+    ):
         Trainer(tiny_cfg("+experiment=ppo", "agent.actor_hidden=[16]", f"train.init_policy={policy}"), tmp_path / "r2")
     with pytest.raises(CheckpointError, match=r"no such file"):
         Trainer(tiny_cfg("+experiment=ppo", f"train.init_policy={tmp_path / 'missing.pt'}"), tmp_path / "r3")
@@ -296,7 +338,10 @@ def test_a_checkpoint_saved_with_unfused_adam_resumes_with_the_fused_one(ppo_run
             group.update(fused=None, foreach=None)
     save_checkpoint(tmp_path / "old.pt", old)
     it = old["iteration"]  # the module's run may have been continued by an earlier test
-    trainer = Trainer(tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", f"train.resume={tmp_path / 'old.pt'}"), tmp_path / "r")
+    trainer = Trainer(
+        tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", f"train.resume={tmp_path / 'old.pt'}"),
+        tmp_path / "r",
+    )
     groups = trainer.actor_optim.param_groups + trainer.critic_optim.param_groups
     assert all(g["fused"] is True and g["foreach"] is None for g in groups)
     assert trainer.actor_optim.state_dict()["state"][0]["step"] == old["actor_optim"]["state"][0]["step"]
@@ -313,7 +358,10 @@ def test_a_checkpoint_from_another_kind_of_device_resumes_with_new_env_streams(p
     save_checkpoint(tmp_path / "gpu.pt", ckpt)
     it = ckpt["iteration"]
     with caplog.at_level(logging.WARNING, logger="humanoid_rl.train"):
-        trainer = Trainer(tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", f"train.resume={tmp_path / 'gpu.pt'}"), tmp_path / "r")
+        trainer = Trainer(
+            tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", f"train.resume={tmp_path / 'gpu.pt'}"),
+            tmp_path / "r",
+        )
     assert trainer.iteration == it
     assert any("another kind of device" in r.message for r in caplog.records)
     trainer.train()
@@ -327,9 +375,16 @@ def test_a_run_continued_from_its_last_checkpoint_alone_is_tested_on_it(ppo_run,
     (tmp_path / "checkpoints" / "last.pt").write_bytes((run / "checkpoints" / "last.pt").read_bytes())
     it = load_checkpoint(tmp_path)["iteration"]
     run_entry_point(
-        train_main, "+experiment=ppo", *TINY, f"train.max_iterations={it}", "train.evaluate=true", "eval.episodes=2",
-        "eval.seconds=1.0", f"hydra.run.dir={tmp_path}", "train.resume=auto",
-    )  # fmt: skip
+        train_main,
+        "+experiment=ppo",
+        *TINY,
+        f"train.max_iterations={it}",
+        "train.evaluate=true",
+        "eval.episodes=2",
+        "eval.seconds=1.0",
+        f"hydra.run.dir={tmp_path}",
+        "train.resume=auto",
+    )
     assert "the walking test takes last.pt" in (tmp_path / "train.log").read_text()
     metrics = yaml.safe_load((tmp_path / "eval" / "metrics.json").read_text())
     assert metrics["checkpoint"].endswith("last.pt") and metrics["iteration"] == it
@@ -343,18 +398,33 @@ def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_p
     log and the checkpoint, saved as walking.pt. Loose criteria on 4 short episodes: this checks
     the mechanism (a wrong observation normalization would fall everywhere), not the policy."""
     run_entry_point(
-        train_main, "+experiment=ppo", "device=cpu", "env.num_envs=4", "train.steps_per_env=8", "train.progress=false",
-        "algo.minibatches=2", "algo.epochs=1", "train.max_iterations=2", "train.walk_test_every=1",
-        f"train.init_policy={PROJECT_ROOT / 'pretrained' / 'ppo_walk.pt'}", "train.critic_warmup=2", "eval.episodes=4",
-        "eval.seconds=4.0", "eval.criteria.max_fall_rate=0.5", "eval.criteria.max_velocity_error=0.5",
-        "eval.criteria.max_heading_error_deg=30", f"hydra.run.dir={tmp_path}",
-    )  # fmt: skip
+        train_main,
+        "+experiment=ppo",
+        "device=cpu",
+        "env.num_envs=4",
+        "train.steps_per_env=8",
+        "train.progress=false",
+        "algo.minibatches=2",
+        "algo.epochs=1",
+        "train.max_iterations=2",
+        "train.walk_test_every=1",
+        f"train.init_policy={PROJECT_ROOT / 'pretrained' / 'ppo_walk.pt'}",
+        "train.critic_warmup=2",
+        "eval.episodes=4",
+        "eval.seconds=4.0",
+        "eval.criteria.max_fall_rate=0.5",
+        "eval.criteria.max_velocity_error=0.5",
+        "eval.criteria.max_heading_error_deg=30",
+        f"hydra.run.dir={tmp_path}",
+    )
     log = (tmp_path / "train.log").read_text()
     assert "walking test at iteration 1: WALKING" in log and "walking test at iteration 2: WALKING" in log, log[-3000:]
     assert "time to walk: the walking test was first passed at iteration 1, 32 frames" in log
     rows = (tmp_path / "csv" / "scalars" / "walk" / "passed.csv").read_text().split()
     assert [r.split(",")[:2] for r in rows] == [["1", "1.0"], ["2", "1.0"]]
-    fall = [float(r.split(",")[1]) for r in (tmp_path / "csv" / "scalars" / "walk" / "fall_rate.csv").read_text().split()]
+    fall = [
+        float(r.split(",")[1]) for r in (tmp_path / "csv" / "scalars" / "walk" / "fall_rate.csv").read_text().split()
+    ]
     assert all(0.0 <= f <= 0.5 for f in fall)
     assert load_checkpoint(tmp_path / "checkpoints" / "walking.pt")["iteration"] == 2
     assert load_checkpoint(tmp_path)["progress"]["first_walking"]["iteration"] == 1
@@ -456,7 +526,9 @@ def test_the_critic_phase_loss_equals_the_loss_modules_critic_entry(experiment, 
 
 
 @pytest.mark.duration(80)
-def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_table_and_plot(tmp_path, compiled_kernels):
+def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_table_and_plot(
+    tmp_path, compiled_kernels
+):
     """The w_I line search as users run it: a Hydra multirun over reward.w_imitation, two jobs at a
     time through the joblib launcher. Run again with train.resume=auto, each job goes on where it
     stopped (here one job after the other, in this process); after each run results.md and the plot
@@ -464,14 +536,26 @@ def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_ta
 
     def sweep(*extra):
         run_entry_point(
-            train_main, "+experiment=ppo_line_search", "reward.w_imitation=0.2,0.8", *TINY, "eval.episodes=2",
-            "eval.seconds=3.5", f"hydra.sweep.dir={tmp_path}", "train.resume=auto", *extra,
-        )  # fmt: skip
+            train_main,
+            "+experiment=ppo_line_search",
+            "reward.w_imitation=0.2,0.8",
+            *TINY,
+            "eval.episodes=2",
+            "eval.seconds=3.5",
+            f"hydra.sweep.dir={tmp_path}",
+            "train.resume=auto",
+            *extra,
+        )
 
-    sweep("train.max_iterations=1", "hydra.launcher.n_jobs=2")  # no checkpoints yet: auto starts each job, two processes
+    sweep(
+        "train.max_iterations=1", "hydra.launcher.n_jobs=2"
+    )  # no checkpoints yet: auto starts each job, two processes
     runs = sorted(p for p in tmp_path.iterdir() if p.is_dir() and (p / "config.yaml").exists())
     assert len(runs) == 2
-    weights = sorted((c["reward"]["w_imitation"], c["reward"]["w_command"]) for c in (yaml.safe_load((r / "config.yaml").read_text()) for r in runs))
+    weights = sorted(
+        (c["reward"]["w_imitation"], c["reward"]["w_command"])
+        for c in (yaml.safe_load((r / "config.yaml").read_text()) for r in runs)
+    )
     assert weights == [(0.2, pytest.approx(0.8)), (0.8, pytest.approx(0.2))]
     assert all(load_checkpoint(r)["iteration"] == 1 for r in runs)
     (tmp_path / "w_imitation.png").unlink()

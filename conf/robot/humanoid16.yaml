@@ -7,13 +7,15 @@ urdf: assets/humanoid16.urdf
 base_link: pelvis
 feet: [left_foot, right_foot]
 end_effectors: [left_hand, right_hand, left_foot, right_foot]
-spawn_height: 0.745    # m: pelvis height at the default pose with the soles on z = 0 (0.739) plus 6 mm
-action_scale: 0.5      # rad: PD target = default_pose + action_scale * action
+spawn_height: 0.745    # m: pelvis height at the default pose with the soles on z = 0 (0.739), the studs' 4 mm and 2 mm
+                       #   of air; a reset adds the highest ground under the feet
+action_scale: 0.5      # rad: PD target = offset + action_scale * action, the offset being the clip's pose now
+                       #   (env.action_offset=reference, the default) or default_pose (env.action_offset=default)
 armature: 0.01         # kg m^2 per joint (reflected rotor inertia); keeps the stiff PD loops stable
 sole_spheres:          # an nx x ny grid of sphere studs under each foot's box sole, their lowest points `below` m
   grid: [2, 2]         #   under it (the box still collides; massless). MuJoCo gives a flat box on a heightfield
-  radius: 0.015        #   ill-defined contact points and the robot falls; null: the box alone (checkpoints before
-  below: 0.004         #   2026-12-15). See docs/training-notes.md, 2026-12-15: box soles on a heightfield, and the sole studs
+  radius: 0.015        #   ill-defined contact points and the robot falls; null: the box alone (a checkpoint whose
+  below: 0.004         #   config lacks the key). See docs/training-notes.md, 2026-12-15: box soles on a heightfield
 stiffness:             # N m / rad
   "*_hip_yaw": 80
   "*_hip_roll": 120

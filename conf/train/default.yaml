@@ -6,7 +6,8 @@ lr: 1.0e-3               # Adam (§4.2)
 lr_schedule: adaptive    # constant | linear (to 0 at max_iterations) | adaptive (rsl_rl: follows the KL, from lr)
 desired_kl: 0.01         # adaptive: each actor step's KL is steered towards this
 max_grad_norm: 1.0
-checkpoint_every: 100    # iterations; best.pt (best mean reward, §4.2) and last.pt are kept besides
+checkpoint_every: 100    # iterations between iter_NNNNNN.pt and last.pt (last.pt also at the end); best.pt whenever
+                         #   the mean episode return beats its record (§4.2)
 log_every: 10            # iterations between lines in train.log
 progress: true           # progress bar on stderr
 resume: null             # a run directory (or checkpoint file) to continue from; auto: the run directory's own last.pt if it has one
@@ -15,9 +16,9 @@ init_policy: null        # a new run's actor and observation normalization start
                          #   e.g. pretrained/ppo_walk.pt); its critic, optimizers and progress start fresh
 critic_warmup: 0         # iterations at a run's start in which only the critic learns (for init_policy's fresh critic)
 evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
-walk_test_every: 0       # during training, the walking test (eval.*) of the current actor every N iterations
+walk_test_every: 0       # during training, the walking test (eval.*) of the current actor every N iterations; 0: never
+                         #   (logged under walk/; a pass saves checkpoints/walking.pt; the first one is the time to walk)
 stop_after_walking: null  # stop N iterations after the walking test first passed (0: at that pass); null: don't
-                         #   (logged under walk/; a pass saves checkpoints/walking.pt; the first one is the time to walk); 0: never
 compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
 cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
 compile_update: false    # the update's critic and actor losses and the adaptive rate's KL through torch.compile

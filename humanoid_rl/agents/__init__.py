@@ -3,7 +3,7 @@
 from .checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from .losses import AlgoConfig, make_loss
 from .networks import NetworkConfig, make_actor, make_critic
-from .trainer import Trainer, TrainConfig, build_train_env
+from .trainer import TrainConfig, Trainer, build_train_env
 
 __all__ = [
     "AlgoConfig",

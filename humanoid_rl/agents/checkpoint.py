@@ -21,14 +21,32 @@ from typing import Any
 
 import torch
 
-__all__ = ["FORMAT", "CheckpointError", "check_compatible", "load_checkpoint", "save_checkpoint", "save_policy_checkpoint"]
+__all__ = [
+    "FORMAT",
+    "CheckpointError",
+    "check_compatible",
+    "load_checkpoint",
+    "save_checkpoint",
+    "save_policy_checkpoint",
+]
 
 FORMAT = "humanoid_rl.checkpoint/1"
 REQUIRED = {
     "training": ("format", "iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "critic"),
     "policy": ("format", "iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "config"),
 }
-POLICY_FIELDS = ("iteration", "frames", "robot", "obs_dim", "action_dim", "algo", "actor", "obs_norm", "config", "progress")
+POLICY_FIELDS = (
+    "iteration",
+    "frames",
+    "robot",
+    "obs_dim",
+    "action_dim",
+    "algo",
+    "actor",
+    "obs_norm",
+    "config",
+    "progress",
+)
 # Config keys added after checkpoints were first written, each with the value that rebuilds what a
 # checkpoint without it was trained on (today's default may differ): load_checkpoint fills them in.
 ADDED_KEYS = {
@@ -95,7 +113,9 @@ def save_policy_checkpoint(src: str | os.PathLike, dst: str | os.PathLike) -> Pa
     return save_checkpoint(dst, {"kind": "policy", "source": Path(ckpt["path"]).name, **payload})
 
 
-def check_compatible(ckpt: Mapping[str, Any], *, robot: Mapping[str, Any], obs_dim: int, action_dim: int, algo: str) -> None:
+def check_compatible(
+    ckpt: Mapping[str, Any], *, robot: Mapping[str, Any], obs_dim: int, action_dim: int, algo: str
+) -> None:
     """Raise :class:`CheckpointError` unless ``ckpt`` was made for this robot, observation and algorithm."""
     where = f"checkpoint {ckpt.get('path', '?')}"
     if list(ckpt["robot"]["joint_names"]) != list(robot["joint_names"]):

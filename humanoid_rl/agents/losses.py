@@ -63,14 +63,24 @@ def make_loss(
     if cfg.name == "ppo":
         loss = ClipPPOLoss(
             # no entropy term at coefficient 0: TorchRL checks its finiteness on the host every actor step
-            actor, critic, clip_epsilon=cfg.clip_epsilon,
-            entropy_bonus=cfg.entropy_coeff > 0, entropy_coeff=cfg.entropy_coeff, critic_coeff=cfg.critic_coeff,
-            loss_critic_type="l2", normalize_advantage=cfg.normalize_advantage, log_explained_variance=True,
-        )  # fmt: skip
-        advantage = GAE(gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, average_gae=False, auto_reset_env=auto_reset_env)
+            actor,
+            critic,
+            clip_epsilon=cfg.clip_epsilon,
+            entropy_bonus=cfg.entropy_coeff > 0,
+            entropy_coeff=cfg.entropy_coeff,
+            critic_coeff=cfg.critic_coeff,
+            loss_critic_type="l2",
+            normalize_advantage=cfg.normalize_advantage,
+            log_explained_variance=True,
+        )
+        advantage = GAE(
+            gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, average_gae=False, auto_reset_env=auto_reset_env
+        )
     else:
         loss = ReinforceLoss(actor, critic, loss_critic_type="l2")
-        advantage = GAE(gamma=cfg.gamma, lmbda=1.0, value_network=critic, average_gae=False, auto_reset_env=auto_reset_env)
+        advantage = GAE(
+            gamma=cfg.gamma, lmbda=1.0, value_network=critic, average_gae=False, auto_reset_env=auto_reset_env
+        )
     return loss, advantage
 
 

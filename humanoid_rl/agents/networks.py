@@ -62,9 +62,12 @@ class FixedScale(nn.Module):
 
 def _mlp(in_dim: int, out_dim: int, hidden: Sequence[int], activation: str, device) -> MLP:
     return MLP(
-        in_features=in_dim, out_features=out_dim, num_cells=list(hidden),
-        activation_class=ACTIVATIONS[activation], device=device,
-    )  # fmt: skip
+        in_features=in_dim,
+        out_features=out_dim,
+        num_cells=list(hidden),
+        activation_class=ACTIVATIONS[activation],
+        device=device,
+    )
 
 
 def make_actor(obs_dim: int, action_spec: TensorSpec, cfg: NetworkConfig, *, device=None) -> ProbabilisticActor:

@@ -78,7 +78,9 @@ class TrainConfig:
     checkpoint_every: int = 100  # iterations; the best by mean reward is kept besides
     log_every: int = 10  # iterations between lines in the text log
     progress: bool = True  # the progress bar
-    resume: str | None = None  # a run directory (or a checkpoint file) to continue; "auto": this run's own last.pt if any
+    resume: str | None = (
+        None  # a run directory (or a checkpoint file) to continue; "auto": this run's own last.pt if any
+    )
     init_policy: str | None = None  # a new run's actor and observation normalization start from this checkpoint's
     critic_warmup: int = 0  # iterations at a run's start in which only the critic learns (init_policy's fresh critic)
     evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
@@ -87,7 +89,9 @@ class TrainConfig:
     compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
     cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)
     compile_update: bool = False  # the update's losses and KL through torch.compile (forward and backward fused)
-    stagger_episodes: bool = True  # the first episodes end at random times, so the worlds' time-outs don't come together
+    stagger_episodes: bool = (
+        True  # the first episodes end at random times, so the worlds' time-outs don't come together
+    )
     early_stop: EarlyStopConfig = field(default_factory=EarlyStopConfig)
     obs_norm: ObsNormConfig = field(default_factory=ObsNormConfig)
 
@@ -177,7 +181,9 @@ def make_loggers(cfg: LoggerConfig, run_dir: Path, *, exp_name: str, config: dic
 
                 out.append(WandbLogger(exp_name=exp_name, project=cfg.project, mode=cfg.wandb_mode, config=config))
             except ImportError as e:
-                raise ImportError("logger.backends includes wandb, but wandb is not installed: pip install wandb") from e
+                raise ImportError(
+                    "logger.backends includes wandb, but wandb is not installed: pip install wandb"
+                ) from e
     return out
 
 
@@ -186,13 +192,7 @@ class Trainer:
 
     def __init__(self, cfg: dict[str, Any], run_dir: str | Path) -> None:
         self.cfg, self.run_dir = cfg, Path(run_dir)
-        device = resolve_device(str(cfg.get("device", "auto")))
-        if device == "cuda":
-            device = "cuda:0"
-        self.dist: DistInfo = init_distributed(device)
-        if self.dist.enabled and device.startswith("cuda"):
-            device = f"cuda:{self.dist.local_rank}"
-        self.device = torch.device(device)
+        device = self._init_device(str(cfg.get("device", "auto")))
         if not self.dist.is_main:
             log.setLevel(logging.WARNING)  # one voice: rank 0 reports
         self.algo = dataclass_from_dict(AlgoConfig, cfg["algo"], where="algo")
@@ -208,21 +208,55 @@ class Trainer:
         self.seed = int(cfg.get("seed", 0)) + self.dist.rank
         torch.manual_seed(self.seed)
 
-        self.env = build_train_env(cfg, num_envs=self.num_envs, device=device, obs_norm=self.tcfg.obs_norm, seed=self.seed)
+        self.env = build_train_env(
+            cfg, num_envs=self.num_envs, device=device, obs_norm=self.tcfg.obs_norm, seed=self.seed
+        )
         self.base_env = self.env.base_env
         obs_dim = self.env.observation_spec["observation"].shape[-1]
         self.actor = make_actor(obs_dim, self.env.action_spec, self.net_cfg, device=device)
-        self.critic = make_critic(obs_dim, self.net_cfg, value_scale=1.0 / max(1.0 - self.algo.gamma, 1e-3), device=device)
+        self.critic = make_critic(
+            obs_dim, self.net_cfg, value_scale=1.0 / max(1.0 - self.algo.gamma, 1e-3), device=device
+        )
         broadcast_params([self.actor, self.critic], self.dist)
         self.autoreset = bool(self.base_env.cfg.autoreset)
         self.loss_module, self.estimator = make_loss(self.algo, self.actor, self.critic, auto_reset_env=self.autoreset)
+        self._init_update()
+        self.frames_per_batch = self.num_envs * self.tcfg.steps_per_env
+        self.minibatch = max(1, self.frames_per_batch // self.algo.minibatches)
+        self.buffer = TensorDictReplayBuffer(
+            storage=LazyTensorStorage(self.frames_per_batch, device=self.device),
+            sampler=SamplerWithoutReplacement(),
+            batch_size=self.minibatch,
+        )
+        self.robot_id = {"name": cfg["robot"].get("name", "?"), "joint_names": list(self.base_env.sim.joint_names)}
+        self.obs_dim, self.action_dim = obs_dim, self.env.action_spec.shape[-1]
+
+        self._init_progress()
+        self._start_or_resume()
+        self.loggers: list[Logger] = self._open_loggers(cfg) if self.dist.is_main else []
+
+    def _init_device(self, device: str) -> str:
+        """The training device (``auto`` resolved; under torchrun, this rank's GPU) and the process group."""
+        device = resolve_device(device)
+        if device == "cuda":
+            device = "cuda:0"
+        self.dist: DistInfo = init_distributed(device)
+        if self.dist.enabled and device.startswith("cuda"):
+            device = f"cuda:{self.dist.local_rank}"
+        self.device = torch.device(device)
+        return device
+
+    def _init_update(self) -> None:
+        """The optimizers, the learning-rate schedule and the minibatch step's loss functions."""
         self.actor_params = list(self.actor.parameters())
         self.critic_params = list(self.critic.parameters())
         # fused Adam: one kernel per step for all of a network's tensors (28 aten calls for the foreach one).
         # The adaptive schedule keeps the rate in one tensor on the training device, shared by both
         # optimizers and steered there, so an actor step needs no host sync; constant and linear use LambdaLR.
         self.adaptive_lr = self.tcfg.lr_schedule == "adaptive"
-        self.lr: float | torch.Tensor = torch.tensor(self.tcfg.lr, device=self.device) if self.adaptive_lr else self.tcfg.lr
+        self.lr: float | torch.Tensor = (
+            torch.tensor(self.tcfg.lr, device=self.device) if self.adaptive_lr else self.tcfg.lr
+        )
         self.actor_optim = torch.optim.Adam(self.actor_params, lr=self.lr, fused=True)
         self.critic_optim = torch.optim.Adam(self.critic_params, lr=self.lr, fused=True)
         self.schedulers: list[torch.optim.lr_scheduler.LRScheduler] = []
@@ -236,18 +270,12 @@ class Trainer:
         self._critic_loss = functools.partial(critic_loss, self.loss_module)
         self._kl = self._policy_kl
         if self.tcfg.compile_update:
-            self._actor_loss, self._critic_loss, self._kl = (torch.compile(f) for f in (self._actor_loss, self._critic_loss, self._kl))
-        self.frames_per_batch = self.num_envs * self.tcfg.steps_per_env
-        self.minibatch = max(1, self.frames_per_batch // self.algo.minibatches)
-        self.buffer = TensorDictReplayBuffer(
-            storage=LazyTensorStorage(self.frames_per_batch, device=self.device),
-            sampler=SamplerWithoutReplacement(),
-            batch_size=self.minibatch,
-        )
-        self.robot_id = {"name": cfg["robot"].get("name", "?"), "joint_names": list(self.base_env.sim.joint_names)}
-        self.obs_dim, self.action_dim = obs_dim, self.env.action_spec.shape[-1]
+            self._actor_loss, self._critic_loss, self._kl = (
+                torch.compile(f) for f in (self._actor_loss, self._critic_loss, self._kl)
+            )
 
-        # progress state (what a checkpoint carries besides the weights)
+    def _init_progress(self) -> None:
+        """The progress state: what a checkpoint carries besides the weights."""
         self.iteration = 0  # completed iterations
         self.frames = 0
         self.best_reward = -math.inf
@@ -265,6 +293,9 @@ class Trainer:
         # builds it from the evaluation layer; called as walk_test(actor, obs_norm_state) -> metrics
         self.walk_test: Callable[[Any, dict | None], dict[str, Any]] | None = None
         self.first_walking: dict[str, float] | None = None  # when the walking test was first passed
+
+    def _start_or_resume(self) -> None:
+        """Continue from ``train.resume``, or start afresh (from ``train.init_policy``'s actor if given)."""
         resume = self.tcfg.resume
         if resume == "auto":  # continue this run directory if it has a last.pt, else start it
             resume = str(self.run_dir) if (self.run_dir / "checkpoints" / "last.pt").is_file() else None
@@ -278,41 +309,57 @@ class Trainer:
         elif self.tcfg.init_policy:
             self._init_policy(self.tcfg.init_policy)
 
-        self.loggers: list[Logger] = []
-        if self.dist.is_main:
-            self.run_dir.mkdir(parents=True, exist_ok=True)
-            # a resumed run keeps the config it started with and records the one it resumed with
-            name = f"config_resumed_at_{self.iteration}.yaml" if self.resumed_from else "config.yaml"
-            (self.run_dir / name).write_text(yaml.safe_dump(cfg, sort_keys=False))
-            if self.resumed_from and not _logs_to(self.run_dir / "train.log"):
-                # the continued run's lines also go to that run's own log (unless Hydra's job log is that file)
-                handler = logging.FileHandler(self.run_dir / "train.log")
-                handler.setFormatter(logging.Formatter("[%(asctime)s][%(name)s][%(levelname)s] - %(message)s"))
-                log.addHandler(handler)
-                self._log_handler = handler
-            self.loggers = make_loggers(self.log_cfg, self.run_dir, exp_name=self.run_dir.name, config=cfg)
+    def _open_loggers(self, cfg: dict[str, Any]) -> list[Logger]:
+        """Rank 0 writes the config, the continued run's text log and the TorchRL loggers."""
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        # a resumed run keeps the config it started with and records the one it resumed with
+        name = f"config_resumed_at_{self.iteration}.yaml" if self.resumed_from else "config.yaml"
+        (self.run_dir / name).write_text(yaml.safe_dump(cfg, sort_keys=False))
+        if self.resumed_from and not _logs_to(self.run_dir / "train.log"):
+            # the continued run's lines also go to that run's own log (unless Hydra's job log is that file)
+            handler = logging.FileHandler(self.run_dir / "train.log")
+            handler.setFormatter(logging.Formatter("[%(asctime)s][%(name)s][%(levelname)s] - %(message)s"))
+            log.addHandler(handler)
+            self._log_handler = handler
+        return make_loggers(self.log_cfg, self.run_dir, exp_name=self.run_dir.name, config=cfg)
 
     # ------------------------------------------------------------------ checkpoints
     def state(self) -> dict[str, Any]:
         obs_norm = self._obs_norm()
-        rng = {"torch": torch.get_rng_state(), "env": self.base_env.generator.get_state(), "sim": self.base_env.sim.generator.get_state()}
+        rng = {
+            "torch": torch.get_rng_state(),
+            "env": self.base_env.generator.get_state(),
+            "sim": self.base_env.sim.generator.get_state(),
+        }
         if self.device.type == "cuda":
             rng["cuda"] = torch.cuda.get_rng_state(self.device)
         return {
-            "iteration": self.iteration, "frames": self.frames, "robot": self.robot_id,
-            "obs_dim": self.obs_dim, "action_dim": self.action_dim, "algo": self.algo.name,
-            "actor": self.actor.state_dict(), "critic": self.critic.state_dict(),
+            "iteration": self.iteration,
+            "frames": self.frames,
+            "robot": self.robot_id,
+            "obs_dim": self.obs_dim,
+            "action_dim": self.action_dim,
+            "algo": self.algo.name,
+            "actor": self.actor.state_dict(),
+            "critic": self.critic.state_dict(),
             "obs_norm": obs_norm.state_dict() if obs_norm is not None else None,
-            "actor_optim": _optim_state(self.actor_optim), "critic_optim": _optim_state(self.critic_optim),
+            "actor_optim": _optim_state(self.actor_optim),
+            "critic_optim": _optim_state(self.critic_optim),
             "schedulers": [s.state_dict() for s in self.schedulers],
             "progress": {
-                "best_reward": self.best_reward, "best_iteration": self.best_iteration, "ema": self.ema,
+                "best_reward": self.best_reward,
+                "best_iteration": self.best_iteration,
+                "ema": self.ema,
                 "recent_episodes": [list(x) for x in self.recent_episodes],
-                "ema_best": self.ema_best, "since_improved": self.since_improved, "skipped_updates": self.skipped_updates,
-                "train_seconds": self.train_seconds, "first_walking": self.first_walking,
+                "ema_best": self.ema_best,
+                "since_improved": self.since_improved,
+                "skipped_updates": self.skipped_updates,
+                "train_seconds": self.train_seconds,
+                "first_walking": self.first_walking,
             },
-            "rng": rng, "config": self.cfg,
-        }  # fmt: skip
+            "rng": rng,
+            "config": self.cfg,
+        }
 
     def save(self, name: str) -> Path | None:
         if not self.dist.is_main:
@@ -326,7 +373,9 @@ class Trainer:
                 f"checkpoint {ckpt['path']} holds a policy alone (no critic, optimizers or progress); "
                 "training resumes only from a run's own checkpoints"
             )
-        check_compatible(ckpt, robot=self.robot_id, obs_dim=self.obs_dim, action_dim=self.action_dim, algo=self.algo.name)
+        check_compatible(
+            ckpt, robot=self.robot_id, obs_dim=self.obs_dim, action_dim=self.action_dim, algo=self.algo.name
+        )
         try:
             self.actor.load_state_dict(ckpt["actor"])
             self.critic.load_state_dict(ckpt["critic"])
@@ -342,13 +391,18 @@ class Trainer:
                 for s, sd in zip(self.schedulers, ckpt["schedulers"], strict=True):
                     s.load_state_dict(sd)
             else:
-                log.warning("%s was trained with the adaptive learning rate: the %s schedule starts afresh",
-                            ckpt["path"], self.tcfg.lr_schedule)  # fmt: skip
+                log.warning(
+                    "%s was trained with the adaptive learning rate: the %s schedule starts afresh",
+                    ckpt["path"],
+                    self.tcfg.lr_schedule,
+                )
             obs_norm = self._obs_norm()
             if obs_norm is not None and ckpt.get("obs_norm") is not None:
                 obs_norm.load_state_dict(ckpt["obs_norm"])
         except (RuntimeError, KeyError, ValueError) as e:
-            raise CheckpointError(f"checkpoint {ckpt['path']} does not fit this run's networks ({self.net_cfg}): {e}") from None
+            raise CheckpointError(
+                f"checkpoint {ckpt['path']} does not fit this run's networks ({self.net_cfg}): {e}"
+            ) from None
         p = ckpt["progress"]
         self.iteration, self.frames = int(ckpt["iteration"]), int(ckpt["frames"])
         self.best_reward, self.best_iteration = float(p["best_reward"]), int(p["best_iteration"])
@@ -368,7 +422,9 @@ class Trainer:
                 for k, g in gens.items():
                     g.set_state(rng[k].cpu())  # generator states are CPU byte tensors
             else:
-                log.warning("%s was saved on another kind of device: the env's random streams start afresh", ckpt["path"])
+                log.warning(
+                    "%s was saved on another kind of device: the env's random streams start afresh", ckpt["path"]
+                )
             if "cuda" in rng and self.device.type == "cuda":
                 torch.cuda.set_rng_state(rng["cuda"].cpu(), self.device)
         if Path(where).is_dir():
@@ -380,16 +436,23 @@ class Trainer:
         such as pretrained/ppo_walk.pt, or a run's); the critic, the optimizers and the progress
         start fresh, so ``train.critic_warmup`` iterations of critic-only updates usually come first."""
         ckpt = load_checkpoint(where, map_location=self.device)
-        check_compatible(ckpt, robot=self.robot_id, obs_dim=self.obs_dim, action_dim=self.action_dim, algo=self.algo.name)
+        check_compatible(
+            ckpt, robot=self.robot_id, obs_dim=self.obs_dim, action_dim=self.action_dim, algo=self.algo.name
+        )
         try:
             self.actor.load_state_dict(ckpt["actor"])
             obs_norm = self._obs_norm()
             if obs_norm is not None and ckpt.get("obs_norm") is not None:
                 obs_norm.load_state_dict(ckpt["obs_norm"])
         except (RuntimeError, KeyError, ValueError) as e:
-            raise CheckpointError(f"train.init_policy: checkpoint {ckpt['path']} does not fit this run's actor ({self.net_cfg}): {e}") from None
-        log.info("actor and observation normalization from %s (its iteration %d); critic and optimizers start fresh",
-                 ckpt["path"], int(ckpt["iteration"]))  # fmt: skip
+            raise CheckpointError(
+                f"train.init_policy: checkpoint {ckpt['path']} does not fit this run's actor ({self.net_cfg}): {e}"
+            ) from None
+        log.info(
+            "actor and observation normalization from %s (its iteration %d); critic and optimizers start fresh",
+            ckpt["path"],
+            int(ckpt["iteration"]),
+        )
 
     @property
     def skipped_updates(self) -> int:
@@ -412,24 +475,39 @@ class Trainer:
             log.info("resumed from %s at iteration %d (%d frames)", self.resumed_from, self.iteration, self.frames)
         log.info(
             "training %s on %s: %d worlds x %d steps = %d frames per iteration, up to %d iterations; run dir %s",
-            self.algo.name, self.device, self.num_envs, self.tcfg.steps_per_env, self.frames_per_batch,
-            self.max_iterations, self.run_dir,
-        )  # fmt: skip
+            self.algo.name,
+            self.device,
+            self.num_envs,
+            self.tcfg.steps_per_env,
+            self.frames_per_batch,
+            self.max_iterations,
+            self.run_dir,
+        )
         if self.iteration >= self.max_iterations:
             log.info("nothing to do: the checkpoint is at iteration %d >= train.max_iterations", self.iteration)
             return {}
         collector = Collector(
-            self.env, self.actor, frames_per_batch=self.frames_per_batch, total_frames=-1,
-            device=self.device, storing_device=self.device, auto_register_policy_transforms=False,
+            self.env,
+            self.actor,
+            frames_per_batch=self.frames_per_batch,
+            total_frames=-1,
+            device=self.device,
+            storing_device=self.device,
+            auto_register_policy_transforms=False,
             track_traj_ids=False,  # its bookkeeping asks done.any() every step (a host sync); unused here
-            compile_policy=self.tcfg.compile_policy or None, cudagraph_policy=self.tcfg.cudagraph_policy or None,
-        )  # fmt: skip
+            compile_policy=self.tcfg.compile_policy or None,
+            cudagraph_policy=self.tcfg.cudagraph_policy or None,
+        )
         if self.tcfg.stagger_episodes:
             self.base_env.stagger_episodes()  # after the collector's reset: all worlds start at t = 0
         bar = tqdm(
-            total=self.max_iterations, initial=self.iteration, disable=not (self.dist.is_main and self.tcfg.progress),
-            desc=self.algo.name, unit="it", dynamic_ncols=True,
-        )  # fmt: skip
+            total=self.max_iterations,
+            initial=self.iteration,
+            disable=not (self.dist.is_main and self.tcfg.progress),
+            desc=self.algo.name,
+            unit="it",
+            dynamic_ncols=True,
+        )
         metrics: dict[str, float] = {}
         t_start = t_collect0 = time.perf_counter()
         try:
@@ -449,20 +527,29 @@ class Trainer:
                 self.train_seconds += t_end - t_collect0
                 metrics.update(
                     {
-                        "perf/collect_s": t_update0 - t_collect0, "perf/update_s": t_end - t_update0,
+                        "perf/collect_s": t_update0 - t_collect0,
+                        "perf/update_s": t_end - t_update0,
                         "perf/env_steps_per_s": self.frames_per_batch * self.dist.world_size / (t_end - t_collect0),
-                        "train/lr": self.current_lr(), "train/frames": float(self.frames),
+                        "train/lr": self.current_lr(),
+                        "train/frames": float(self.frames),
                         "train/minutes": self.train_seconds / 60,
-                        "health/invalid_resets": float(self.base_env.invalid_resets), "health/skipped_updates": float(self.skipped_updates),
+                        "health/invalid_resets": float(self.base_env.invalid_resets),
+                        "health/skipped_updates": float(self.skipped_updates),
                     }
-                )  # fmt: skip
+                )
                 stop = self._bookkeeping(metrics)
                 bar.update(1)
-                bar.set_postfix(ret=f"{metrics['episode/return_mean']:.2f}", sps=f"{metrics['perf/env_steps_per_s']:,.0f}")
+                bar.set_postfix(
+                    ret=f"{metrics['episode/return_mean']:.2f}", sps=f"{metrics['perf/env_steps_per_s']:,.0f}"
+                )
                 budget = self.tcfg.max_minutes
-                out_of_time = budget is not None and max_over_ranks(t_end - t_start, self.dist, self.device) >= 60 * budget
+                out_of_time = (
+                    budget is not None and max_over_ranks(t_end - t_start, self.dist, self.device) >= 60 * budget
+                )
                 if out_of_time:
-                    log.info("stopping at iteration %d: train.max_minutes=%g reached", self.iteration, self.tcfg.max_minutes)
+                    log.info(
+                        "stopping at iteration %d: train.max_minutes=%g reached", self.iteration, self.tcfg.max_minutes
+                    )
                 if stop or out_of_time or self.iteration >= self.max_iterations:
                     break
                 t_collect0 = time.perf_counter()
@@ -471,8 +558,11 @@ class Trainer:
             collector.shutdown()
         self.save("last.pt")
         if self.first_walking is not None:
-            log.info("time to walk: the walking test was first passed at iteration %(iteration)d, "
-                     "%(frames)d frames, %(train_minutes).1f min of training", self.first_walking)  # fmt: skip
+            log.info(
+                "time to walk: the walking test was first passed at iteration %(iteration)d, "
+                "%(frames)d frames, %(train_minutes).1f min of training",
+                self.first_walking,
+            )
         if getattr(self, "_log_handler", None) is not None:
             log.removeHandler(self._log_handler)
             self._log_handler.close()
@@ -517,16 +607,36 @@ class Trainer:
             log.info(
                 "iter %d/%d | episode return %.2f (best %.2f @ %d), length %.2f s, %.1f falls/min | step reward %.3f | "
                 "actor %.4g critic %.4g | %s env-steps/s (collect %.2f s, update %.2f s)",
-                self.iteration, self.max_iterations, reward, self.best_reward, self.best_iteration,
-                m["episode/length_s"], m["episode/falls_per_min"], m["reward/mean"], m.get("loss/actor", math.nan), m["loss/critic"],
-                f"{m['perf/env_steps_per_s']:,.0f}", m["perf/collect_s"], m["perf/update_s"],
-            )  # fmt: skip
+                self.iteration,
+                self.max_iterations,
+                reward,
+                self.best_reward,
+                self.best_iteration,
+                m["episode/length_s"],
+                m["episode/falls_per_min"],
+                m["reward/mean"],
+                m.get("loss/actor", math.nan),
+                m["loss/critic"],
+                f"{m['perf/env_steps_per_s']:,.0f}",
+                m["perf/collect_s"],
+                m["perf/update_s"],
+            )
         after = self.tcfg.stop_after_walking
-        if after is not None and self.first_walking is not None and self.iteration >= self.first_walking["iteration"] + after:
-            log.info("stopping at iteration %d: train.stop_after_walking=%d after the first pass", self.iteration, after)
+        if (
+            after is not None
+            and self.first_walking is not None
+            and self.iteration >= self.first_walking["iteration"] + after
+        ):
+            log.info(
+                "stopping at iteration %d: train.stop_after_walking=%d after the first pass", self.iteration, after
+            )
             return True
         if es.patience > 0 and self.since_improved >= es.patience:
-            log.info("early stop at iteration %d: the smoothed mean reward has not improved for %d iterations", self.iteration, es.patience)
+            log.info(
+                "early stop at iteration %d: the smoothed mean reward has not improved for %d iterations",
+                self.iteration,
+                es.patience,
+            )
             return True
         return False
 
@@ -537,22 +647,37 @@ class Trainer:
         r = self.walk_test(self.actor, obs_norm.state_dict() if obs_norm is not None else None)
         nan = lambda v: math.nan if v is None else float(v)  # noqa: E731  (None: every robot fell before settling)
         out = {
-            "walk/passed": float(r["walking"]), "walk/fall_rate": float(r["fall_rate"]),
-            "walk/velocity_error": nan(r["velocity_error"]), "walk/cycle_velocity_error": nan(r.get("cycle_velocity_error")),
-            "walk/heading_error_deg": nan(r["heading_error_deg"]), "walk/test_s": time.perf_counter() - t0,
-        }  # fmt: skip
+            "walk/passed": float(r["walking"]),
+            "walk/fall_rate": float(r["fall_rate"]),
+            "walk/velocity_error": nan(r["velocity_error"]),
+            "walk/cycle_velocity_error": nan(r.get("cycle_velocity_error")),
+            "walk/heading_error_deg": nan(r["heading_error_deg"]),
+            "walk/test_s": time.perf_counter() - t0,
+        }
         if r["walking"]:
             if self.first_walking is None:
-                self.first_walking = {"iteration": self.iteration, "frames": self.frames, "train_minutes": self.train_seconds / 60}
+                self.first_walking = {
+                    "iteration": self.iteration,
+                    "frames": self.frames,
+                    "train_minutes": self.train_seconds / 60,
+                }
             self.save("walking.pt")  # the latest iteration that passed
         log.info(
             "walking test at iteration %d: %s | fall rate %.3f, velocity error %.3f m/s (stride-averaged %.3f), "
             "heading error %.1f deg (%.1f s)%s",
-            self.iteration, "WALKING" if r["walking"] else "not walking", out["walk/fall_rate"], out["walk/velocity_error"],
-            out["walk/cycle_velocity_error"], out["walk/heading_error_deg"], out["walk/test_s"],
-            "" if self.first_walking is None else
-            " | first passed at iteration {iteration}, after {train_minutes:.1f} min of training".format(**self.first_walking),
-        )  # fmt: skip
+            self.iteration,
+            "WALKING" if r["walking"] else "not walking",
+            out["walk/fall_rate"],
+            out["walk/velocity_error"],
+            out["walk/cycle_velocity_error"],
+            out["walk/heading_error_deg"],
+            out["walk/test_s"],
+            ""
+            if self.first_walking is None
+            else " | first passed at iteration {iteration}, after {train_minutes:.1f} min of training".format(
+                **self.first_walking
+            ),
+        )
         return out
 
     @torch.no_grad()
@@ -577,7 +702,8 @@ class Trainer:
             "episode/count": n_done.float(),
             "episode/return": ended_return / ended,
             "_return_sum": ended_return,
-            "episode/falls_per_min": (nxt["terminated"].squeeze(-1) & done).sum() / (done.numel() * self.base_env.dt / 60),
+            "episode/falls_per_min": (nxt["terminated"].squeeze(-1) & done).sum()
+            / (done.numel() * self.base_env.dt / 60),
             "episode/length_s": ended_steps / ended * self.base_env.dt,
             "episode/fall_rate": (nxt["terminated"].squeeze(-1) & done).sum() / ended,
             "info/velocity_error": info["velocity_error"].nanmean(),
@@ -618,9 +744,17 @@ class Trainer:
             entropy = dist.entropy().mean()
             std = dist.base_dist.scale.mean()  # IndependentNormal over the action dimensions
         out = {k: v for k, v in sums.items()}
-        out.update({"critic/explained_variance": explained, "policy/kl": kl, "policy/entropy": entropy, "policy/std": std})
+        out.update(
+            {"critic/explained_variance": explained, "policy/kl": kl, "policy/entropy": entropy, "policy/std": std}
+        )
         keys = list(out)
-        return dict(zip(keys, torch.stack([torch.as_tensor(v, dtype=torch.float32).reshape(()) for v in out.values()]).tolist(), strict=True))
+        return dict(
+            zip(
+                keys,
+                torch.stack([torch.as_tensor(v, dtype=torch.float32).reshape(()) for v in out.values()]).tolist(),
+                strict=True,
+            )
+        )
 
     def _epochs(self, batch: TensorDictBase, sums: dict, *, phase: str, epochs: int | None = None) -> None:
         self.buffer.empty()
@@ -667,7 +801,11 @@ class Trainer:
         keys, optims, params = {
             "critic": (critic_keys, [self.critic_optim], self.critic_params),
             "actor": (actor_keys, [self.actor_optim], self.actor_params),
-            "both": (critic_keys + actor_keys, [self.actor_optim, self.critic_optim], self.actor_params + self.critic_params),
+            "both": (
+                critic_keys + actor_keys,
+                [self.actor_optim, self.critic_optim],
+                self.actor_params + self.critic_params,
+            ),
         }[phase]
         total = sum(losses[k] for k in keys)
         for o in optims:
@@ -686,9 +824,12 @@ class Trainer:
 def _loggable(losses: TensorDictBase, phase: str) -> dict[str, torch.Tensor]:
     """Loss-module outputs under stable names, whatever the algorithm calls them."""
     names = {
-        "loss_objective": "loss/actor", "loss_actor": "loss/actor", "loss_critic": "loss/critic", "loss_value": "loss/critic",
+        "loss_objective": "loss/actor",
+        "loss_actor": "loss/actor",
+        "loss_critic": "loss/critic",
+        "loss_value": "loss/critic",
         "clip_fraction": "policy/clip_fraction",
-    }  # fmt: skip
+    }
     wanted = {"critic": ("loss/critic",), "actor": ("loss/actor", "policy/clip_fraction")}.get(phase)
     out = {}
     for k, name in names.items():

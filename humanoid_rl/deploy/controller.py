@@ -150,9 +150,13 @@ class WalkController:
         try:
             self.clips, self.speeds = references(meta["reference"])
         except (KeyError, TypeError, ValueError) as e:
-            raise ValueError(f"{meta_path}: 'reference' is not a clip or a family of clips ({type(e).__name__}: {e})") from e
+            raise ValueError(
+                f"{meta_path}: 'reference' is not a clip or a family of clips ({type(e).__name__}: {e})"
+            ) from e
         self.clip = 0  # the clip followed now (of a family: the one nearest the command's speed)
-        self.session = ort.InferenceSession(str(export_dir / "policy.onnx"), providers=providers or ["CPUExecutionProvider"])
+        self.session = ort.InferenceSession(
+            str(export_dir / "policy.onnx"), providers=providers or ["CPUExecutionProvider"]
+        )
         self.t = 0.0
         self.ref_t0 = 0.0
         self.command = np.zeros(2)
@@ -175,8 +179,14 @@ class WalkController:
         return int(np.argmin(np.abs(np.asarray(self.speeds) - speed)))
 
     # ------------------------------------------------------------------ the reference path
-    def reset(self, base_pos: np.ndarray, *, command: tuple[float, float], ref_time: float = 0.0,
-              base_yaw: float | None = None) -> None:  # fmt: skip
+    def reset(
+        self,
+        base_pos: np.ndarray,
+        *,
+        command: tuple[float, float],
+        ref_time: float = 0.0,
+        base_yaw: float | None = None,
+    ) -> None:
         """Start an episode: the clip of ``command`` (:meth:`reference_for`) at ``ref_time`` [s], its
         root path laid from ``base_pos`` (x, y); ``base_yaw`` [rad]: the robot's heading (by default
         the clip's there, as a robot started on the clip's pose has)."""
@@ -247,7 +257,9 @@ class WalkController:
             sl = self.layout[name]
             value = np.asarray(value, np.float32).reshape(-1)
             if value.size != sl.stop - sl.start:
-                raise ValueError(f"observation part '{name}': {value.size} values, policy.json expects {sl.stop - sl.start}")
+                raise ValueError(
+                    f"observation part '{name}': {value.size} values, policy.json expects {sl.stop - sl.start}"
+                )
             obs[sl] = value
         return obs
 
@@ -261,8 +273,3 @@ class WalkController:
         _, targets = self.act(self.observation(state))
         self.t += self.dt
         return targets
-
-    def pd_torque(self, targets: np.ndarray, joint_pos: np.ndarray, joint_vel: np.ndarray) -> np.ndarray:
-        """The PD law of training: kp (target - q) - kd qd, within the joint efforts [N m]."""
-        tau = self.stiffness * (targets - joint_pos) - self.damping * joint_vel
-        return np.clip(tau, -self.effort, self.effort)

@@ -7,15 +7,23 @@ from collections.abc import Sequence
 from torchrl.envs import TransformedEnv
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.config import dataclass_from_dict, resolve_device
 from humanoid_rl.motion import load_clip
 from humanoid_rl.motion.reference import ReferenceFamily, ReferenceMotion
 from humanoid_rl.rewards import RewardConfig, WalkReward
-from humanoid_rl.config import dataclass_from_dict, resolve_device
 from humanoid_rl.sim import sim_from_config
 
 from .walk_env import CommandConfig, EnvConfig, HumanoidWalkEnv
 
-__all__ = ["CommandConfig", "EnvConfig", "HumanoidWalkEnv", "env_from_config", "make_env", "reference_from_config", "resolve_num_envs"]
+__all__ = [
+    "CommandConfig",
+    "EnvConfig",
+    "HumanoidWalkEnv",
+    "env_from_config",
+    "make_env",
+    "reference_from_config",
+    "resolve_num_envs",
+]
 
 AUTO_NUM_ENVS = {"cuda": 8192, "cpu": 64}  # what ``env.num_envs: auto`` means where it runs (docs/performance.md)
 
@@ -36,10 +44,14 @@ def reference_from_config(clip_cfg: dict, sim) -> ReferenceMotion | ReferenceFam
     unknown = sorted(set(clip_cfg) - {"path", "family", "command_speed", "stand_fraction"})
     if unknown:
         raise ValueError(
-            f"unknown key(s) {unknown} in config section 'clip'; known keys: ['command_speed', 'family', 'path', 'stand_fraction']"
+            f"unknown key(s) {unknown} in config section 'clip'; known "
+            "keys: ['command_speed', 'family', 'path', 'stand_fraction']"
         )
     if ("path" in clip_cfg) == ("family" in clip_cfg):
-        raise ValueError("config section 'clip' needs either 'path' (a clip file) or 'family' (a list of {path, speed}); see clips/README.md")
+        raise ValueError(
+            "config section 'clip' needs either 'path' (a clip file) or "
+            "'family' (a list of {path, speed}); see clips/README.md"
+        )
 
     def load(path) -> ReferenceMotion:
         clip = load_clip(path if str(path).startswith("/") else PROJECT_ROOT / path)
@@ -67,7 +79,9 @@ def env_from_config(cfg: dict, *, num_envs: int | None = None, device: str | Non
     return TransformedEnv(env, WalkReward(RewardConfig.from_dict(cfg["reward"])))
 
 
-def make_env(*, num_envs: int | None = None, device: str | None = None, overrides: Sequence[str] = ()) -> TransformedEnv:
+def make_env(
+    *, num_envs: int | None = None, device: str | None = None, overrides: Sequence[str] = ()
+) -> TransformedEnv:
     """Compose the Hydra config with ``overrides`` and build the env: what training, evaluation,
     notebooks and tests use."""
     from humanoid_rl.config import compose_config

@@ -73,7 +73,9 @@ class CommandConfig:
             raise ValueError(f"env.command.stand_fraction must be in [0, 1], got {self.stand_fraction!r}")
         lo, hi = self.speed_range
         if not 0 <= lo <= hi:
-            raise ValueError(f"env.command.speed_range must be [low, high] with 0 <= low <= high, got {list(self.speed_range)}")
+            raise ValueError(
+                f"env.command.speed_range must be [low, high] with 0 <= low <= high, got {list(self.speed_range)}"
+            )
         if self.direction_frame not in ("world", "heading"):
             raise ValueError(f"env.command.direction_frame must be 'world' or 'heading', got {self.direction_frame!r}")
 
@@ -108,7 +110,12 @@ class HumanoidWalkEnv(EnvBase):
     (``action_offset: reference``) or the default pose (``default``), x ``robot.action_scale`` rad."""
 
     def __init__(
-        self, sim: HumanoidSim, reference: ReferenceMotion | ReferenceFamily, cfg: EnvConfig | None = None, *, seed: int = 0
+        self,
+        sim: HumanoidSim,
+        reference: ReferenceMotion | ReferenceFamily,
+        cfg: EnvConfig | None = None,
+        *,
+        seed: int = 0,
     ):
         super().__init__(device=sim.device, batch_size=torch.Size([sim.world_count]))
         if isinstance(reference, ReferenceMotion):  # one clip: every world follows it
@@ -124,10 +131,14 @@ class HumanoidWalkEnv(EnvBase):
         # the paper's start stands at zero angles: its base height puts the lowest sole on the ground
         kin = Kinematics(sim.robot.urdf, sim.joint_names)
         zero = np.zeros((1, sim.num_joints))
-        lowest = sole_corners_world(kin, sim.robot.feet, np.zeros((1, 3)), np.array([[0, 0, 0, 1.0]]), zero)[..., 2].min()
+        lowest = sole_corners_world(kin, sim.robot.feet, np.zeros((1, 3)), np.array([[0, 0, 0, 1.0]]), zero)[
+            ..., 2
+        ].min()
         self._zero_pose_root = torch.tensor([0.0, 0.0, float(-lowest) + 0.005], device=dev).expand(n, 3)
         fixed = self.cfg.command.fixed
-        self._fixed_command = None if fixed is None else torch.tensor(fixed, device=dev, dtype=torch.float32).expand(n, 2)
+        self._fixed_command = (
+            None if fixed is None else torch.tensor(fixed, device=dev, dtype=torch.float32).expand(n, 2)
+        )
         self._check_terrain_reach(sim)
         # per-world episode state
         self.t = torch.zeros(n, device=dev)  # s since reset
@@ -151,10 +162,18 @@ class HumanoidWalkEnv(EnvBase):
     def _obs_layout(self) -> list[tuple[str, int]]:
         b, j, k = self.sim.bodies_per_world, self.sim.num_joints, len(self.cfg.target_frames)
         return [
-            ("body_pos", b * 3), ("body_rot6d", b * 6), ("body_lin_vel", b * 3), ("body_ang_vel", b * 3),
-            ("joint_pos", j), ("joint_vel", j), ("ref_joint_pos", k * j), ("ref_root_pos", k * 3),
-            ("ref_root_lin_vel", 3), ("command", 2), ("phase", 2),
-        ]  # fmt: skip
+            ("body_pos", b * 3),
+            ("body_rot6d", b * 6),
+            ("body_lin_vel", b * 3),
+            ("body_ang_vel", b * 3),
+            ("joint_pos", j),
+            ("joint_vel", j),
+            ("ref_joint_pos", k * j),
+            ("ref_root_pos", k * 3),
+            ("ref_root_lin_vel", 3),
+            ("command", 2),
+            ("phase", 2),
+        ]
 
     @property
     def observation_layout(self) -> dict[str, slice]:
@@ -170,14 +189,29 @@ class HumanoidWalkEnv(EnvBase):
         e, obs_dim = len(self.sim.end_effector_ids), sum(size for _, size in self._obs_layout())
         u = lambda *shape, dtype=torch.float32: Unbounded(shape=(n, *shape), dtype=dtype, device=dev)  # noqa: E731
         info = Composite(
-            joint_pos=u(j), ref_joint_pos=u(j), joint_vel=u(j), ref_joint_vel=u(j),
-            ee_pos=u(e, 3), ref_ee_pos=u(e, 3), root_pos=u(3), ref_root_pos=u(3),
-            root_lin_vel=u(3), ref_root_lin_vel=u(3), base_vel_xy=u(2), command=u(2),
-            heading=u(), command_heading=u(), velocity_error=u(), heading_error=u(), joint_torque=u(j), phase=u(),
+            joint_pos=u(j),
+            ref_joint_pos=u(j),
+            joint_vel=u(j),
+            ref_joint_vel=u(j),
+            ee_pos=u(e, 3),
+            ref_ee_pos=u(e, 3),
+            root_pos=u(3),
+            ref_root_pos=u(3),
+            root_lin_vel=u(3),
+            ref_root_lin_vel=u(3),
+            base_vel_xy=u(2),
+            command=u(2),
+            heading=u(),
+            command_heading=u(),
+            velocity_error=u(),
+            heading_error=u(),
+            joint_torque=u(j),
+            phase=u(),
             fallen=Categorical(2, shape=(n,), dtype=torch.bool, device=dev),
             invalid=Categorical(2, shape=(n,), dtype=torch.bool, device=dev),
-            shape=(n,), device=dev,
-        )  # fmt: skip
+            shape=(n,),
+            device=dev,
+        )
         self.observation_spec = Composite(observation=u(obs_dim), info=info, shape=(n,), device=dev)
         self.action_spec = Bounded(-1.0, 1.0, shape=(n, j), device=dev)
         self.reward_spec = Unbounded(shape=(n, 1), device=dev)
@@ -303,12 +337,20 @@ class HumanoidWalkEnv(EnvBase):
         phase = now.phase * (2 * math.pi)
         obs = torch.cat(
             [
-                body_pos.reshape(n, -1), body_rot.reshape(n, -1), body_lin.reshape(n, -1), body_ang.reshape(n, -1),
-                sim.joint_pos, sim.joint_vel, ref_q.reshape(n, -1), ref_root_local.reshape(n, -1),
-                f.ref_lin_vel, cmd_local, torch.stack([torch.sin(phase), torch.cos(phase)], -1),
+                body_pos.reshape(n, -1),
+                body_rot.reshape(n, -1),
+                body_lin.reshape(n, -1),
+                body_ang.reshape(n, -1),
+                sim.joint_pos,
+                sim.joint_vel,
+                ref_q.reshape(n, -1),
+                ref_root_local.reshape(n, -1),
+                f.ref_lin_vel,
+                cmd_local,
+                torch.stack([torch.sin(phase), torch.cos(phase)], -1),
             ],
             -1,
-        )  # fmt: skip
+        )
         return torch.where(sim.invalid[:, None], torch.zeros_like(obs), obs)  # a broken world shows no NaN
 
     def _info(self, now: ReferenceFrame, f: _Frames) -> TensorDict:
@@ -319,23 +361,34 @@ class HumanoidWalkEnv(EnvBase):
         cmd_heading = torch.atan2(self.command[:, 1], self.command[:, 0])
         # read from the simulator, so NaN in a broken world: zeroed there (nan_to_num also copies them)
         robot = {
-            "joint_pos": sim.joint_pos, "joint_vel": sim.joint_vel, "ee_pos": ee, "root_pos": root_pos,
+            "joint_pos": sim.joint_pos,
+            "joint_vel": sim.joint_vel,
+            "ee_pos": ee,
+            "root_pos": root_pos,
             "ref_root_pos": f.ref_root_now,  # its height follows the ground under the robot
-            "root_lin_vel": rotate_inv(f.rot, sim.root_lin_vel), "base_vel_xy": sim.root_lin_vel[:, :2],
-            "heading": f.yaw, "velocity_error": (self.command - sim.root_lin_vel[:, :2]).norm(dim=-1),
+            "root_lin_vel": rotate_inv(f.rot, sim.root_lin_vel),
+            "base_vel_xy": sim.root_lin_vel[:, :2],
+            "heading": f.yaw,
+            "velocity_error": (self.command - sim.root_lin_vel[:, :2]).norm(dim=-1),
             "heading_error": torch.remainder(f.yaw - cmd_heading + math.pi, 2 * math.pi) - math.pi,
             "joint_torque": sim.joint_torque,
-        }  # fmt: skip
+        }
         return TensorDict(
             {
                 **{k: torch.nan_to_num(v) for k, v in robot.items()},
-                "ref_joint_pos": now.joint_pos, "ref_joint_vel": now.joint_vel, "ref_ee_pos": ref_ee,
-                "ref_root_lin_vel": f.ref_lin_vel, "command": self.command.clone(), "command_heading": cmd_heading,
-                "phase": now.phase, "fallen": sim.fallen.clone(), "invalid": invalid.clone(),
+                "ref_joint_pos": now.joint_pos,
+                "ref_joint_vel": now.joint_vel,
+                "ref_ee_pos": ref_ee,
+                "ref_root_lin_vel": f.ref_lin_vel,
+                "command": self.command.clone(),
+                "command_heading": cmd_heading,
+                "phase": now.phase,
+                "fallen": sim.fallen.clone(),
+                "invalid": invalid.clone(),
             },
             batch_size=[n],
             device=self.device,
-        )  # fmt: skip
+        )
 
     # ------------------------------------------------------------------ EnvBase
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
@@ -362,10 +415,14 @@ class HumanoidWalkEnv(EnvBase):
             t0 = u * self.ref.period_of(self.clip_index)
             start = self.ref.evaluate(t0, self.clip_index)
             sim.reset(
-                mask, joint_pos=start.joint_pos, joint_vel=start.joint_vel,
+                mask,
+                joint_pos=start.joint_pos,
+                joint_vel=start.joint_vel,
                 root_pos=torch.cat([torch.zeros(n, 2, device=dev), start.root_pos[:, 2:]], -1),
-                root_quat=start.root_quat, root_lin_vel=start.root_lin_vel, root_ang_vel=start.root_ang_vel,
-            )  # fmt: skip
+                root_quat=start.root_quat,
+                root_lin_vel=start.root_lin_vel,
+                root_ang_vel=start.root_ang_vel,
+            )
         else:
             t0 = torch.zeros(n, device=dev)
             zeros = torch.zeros(n, sim.num_joints, device=dev)
@@ -435,9 +492,15 @@ class HumanoidWalkEnv(EnvBase):
             log.warning(
                 "terrain.size=%g m: a robot spawned within +-%g m (terrain.spawn_xy_range) that walks %.2f m/s for "
                 "env.episode_s=%g s gets up to %.1f m from the centre, off the heightfield (+-%g m) onto flat ground; "
-                "terrain.size >= %.0f keeps it on rough ground", tc.size, tc.spawn_xy_range, speed, self.cfg.episode_s,
-                reach, tc.size / 2, 2 * math.ceil(reach),
-            )  # fmt: skip
+                "terrain.size >= %.0f keeps it on rough ground",
+                tc.size,
+                tc.spawn_xy_range,
+                speed,
+                self.cfg.episode_s,
+                reach,
+                tc.size / 2,
+                2 * math.ceil(reach),
+            )
 
     def _set_seed(self, seed: int | None) -> None:
         seed = 0 if seed is None else int(seed)

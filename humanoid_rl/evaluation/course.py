@@ -76,18 +76,30 @@ def load_course(name: str | Path) -> Course:
     data = yaml.safe_load(path.read_text()) or {}
     unknown = sorted(set(data) - {"settle_s", "segments"})
     if unknown or not isinstance(data.get("segments"), list) or not data["segments"]:
-        raise ValueError(f"{path}: expected 'segments' (a non-empty list) and optionally 'settle_s'; unknown keys {unknown}")
+        raise ValueError(
+            f"{path}: expected 'segments' (a non-empty list) and optionally 'settle_s'; unknown keys {unknown}"
+        )
     segments = []
     for i, seg in enumerate(data["segments"]):
         where = f"{path}: segments[{i}]"
-        if not isinstance(seg, dict) or set(seg) - {"seconds", "speed", "turn_deg"} or not {"seconds", "speed"} <= set(seg):
+        if (
+            not isinstance(seg, dict)
+            or set(seg) - {"seconds", "speed", "turn_deg"}
+            or not {"seconds", "speed"} <= set(seg)
+        ):
             raise ValueError(f"{where}: expected {{seconds, speed[, turn_deg]}}, got {seg!r}")
         speed = seg["speed"]
         if not (speed in ("slow", "fast") or (isinstance(speed, (int, float)) and speed >= 0)):
             raise ValueError(f"{where}: speed must be a number >= 0 (m/s), 'slow' or 'fast', got {speed!r}")
         if not (isinstance(seg["seconds"], (int, float)) and seg["seconds"] > 0):
             raise ValueError(f"{where}: seconds must be > 0, got {seg['seconds']!r}")
-        segments.append(CourseSegment(float(seg["seconds"]), speed if isinstance(speed, str) else float(speed), float(seg.get("turn_deg", 0.0))))
+        segments.append(
+            CourseSegment(
+                float(seg["seconds"]),
+                speed if isinstance(speed, str) else float(speed),
+                float(seg.get("turn_deg", 0.0)),
+            )
+        )
     course = Course(path.stem, tuple(segments), float(data.get("settle_s", 2.0)))
     if any(course.settle_s >= s.seconds for s in course.segments):
         raise ValueError(f"{path}: settle_s={course.settle_s} must be shorter than every segment")
@@ -96,9 +108,14 @@ def load_course(name: str | Path) -> Course:
 
 @torch.no_grad()
 def run_course(
-    env: TransformedEnv, actor: ProbabilisticActor, course: Course, *, speed_range: tuple[float, float],
-    criteria: WalkingCriteria = WalkingCriteria(), seed: int = 0,
-) -> dict[str, Any]:  # fmt: skip
+    env: TransformedEnv,
+    actor: ProbabilisticActor,
+    course: Course,
+    *,
+    speed_range: tuple[float, float],
+    criteria: WalkingCriteria = WalkingCriteria(),
+    seed: int = 0,
+) -> dict[str, Any]:
     base = env.base_env
     n, dt, dev = base.batch_size[0], base.dt, base.device
     env.set_seed(seed)
@@ -125,7 +142,9 @@ def run_course(
                 fell = info["fallen"] | info["invalid"]
                 survival = torch.where(up & fell, torch.full_like(survival, t + i * dt), survival)
                 up = up & ~fell
-                on_track = (standing | (info["heading_error"].abs() <= max_head)) & (info["velocity_error"] <= criteria.max_velocity_error)
+                on_track = (standing | (info["heading_error"].abs() <= max_head)) & (
+                    info["velocity_error"] <= criteria.max_velocity_error
+                )
                 first = up & on_track & (settled_at >= seg.seconds)
                 settled_at = torch.where(first, torch.full_like(settled_at, (i + 1) * dt), settled_at)
                 if i >= settle:
@@ -138,30 +157,43 @@ def run_course(
             vel_all, head_all, count_all = vel_all + vel.sum(), head_all + head.sum(), count_all + cnt.sum()
             head_count_all = head_count_all + (0.0 if standing else cnt.sum())
             alive = up.float().sum().clamp_min(1.0)
-            segments.append({
-                "index": k, "seconds": seg.seconds, "speed": speed, "turn_deg": seg.turn_deg,
-                "heading_deg": math.degrees(heading), "command": command.tolist(),
-                "velocity_error": (vel.sum() / cnt.sum()).item() if cnt.sum() > 0 else None,
-                "heading_error_deg": math.degrees((head.sum() / cnt.sum()).item()) if cnt.sum() > 0 and not standing else None,
-                "settle_s_mean": (settled_at * up).sum().item() / alive.item(),
-                "unsettled": ((settled_at >= seg.seconds) & up).float().sum().item() / alive.item(),
-                "fallen_by_end": (~up).float().mean().item(),
-            })  # fmt: skip
+            segments.append(
+                {
+                    "index": k,
+                    "seconds": seg.seconds,
+                    "speed": speed,
+                    "turn_deg": seg.turn_deg,
+                    "heading_deg": math.degrees(heading),
+                    "command": command.tolist(),
+                    "velocity_error": (vel.sum() / cnt.sum()).item() if cnt.sum() > 0 else None,
+                    "heading_error_deg": math.degrees((head.sum() / cnt.sum()).item())
+                    if cnt.sum() > 0 and not standing
+                    else None,
+                    "settle_s_mean": (settled_at * up).sum().item() / alive.item(),
+                    "unsettled": ((settled_at >= seg.seconds) & up).float().sum().item() / alive.item(),
+                    "fallen_by_end": (~up).float().mean().item(),
+                }
+            )
     turns = [s["settle_s_mean"] for s in segments if s["turn_deg"] != 0]
     distance = (base.sim.root_pos[:, :2] - start_xy).norm(dim=-1)
     metrics: dict[str, Any] = {
-        "course": course.name, "episodes": n, "seconds": course.seconds,
+        "course": course.name,
+        "episodes": n,
+        "seconds": course.seconds,
         "fall_rate": (survival < course.seconds).float().mean().item(),
         "mean_survival_s": survival.mean().item(),
         "velocity_error": (vel_all / count_all).item() if count_all > 0 else None,
         "heading_error_deg": math.degrees((head_all / head_count_all).item()) if head_count_all > 0 else None,
         "mean_turn_settle_s": sum(turns) / len(turns) if turns else None,
         "mean_distance_m": distance.mean().item(),
-        "settle_s": course.settle_s, "criteria": asdict(criteria), "segments": segments,
-    }  # fmt: skip
+        "settle_s": course.settle_s,
+        "criteria": asdict(criteria),
+        "segments": segments,
+    }
     metrics["walking"] = bool(
         metrics["fall_rate"] <= criteria.max_fall_rate
-        and metrics["velocity_error"] is not None and metrics["velocity_error"] <= criteria.max_velocity_error
+        and metrics["velocity_error"] is not None
+        and metrics["velocity_error"] <= criteria.max_velocity_error
         and (metrics["heading_error_deg"] is None or metrics["heading_error_deg"] <= criteria.max_heading_error_deg)
-    )  # fmt: skip
+    )
     return metrics

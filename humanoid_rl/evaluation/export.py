@@ -33,12 +33,26 @@ class ExportedPolicy(nn.Module):
     """``offset_slice``: where in the observation the pose the action adds to is (the clip's pose
     now); None: the action adds to ``default_pos``."""
 
-    def __init__(self, mean_net: nn.Module, loc: torch.Tensor, scale: torch.Tensor, default_pos: torch.Tensor,
-                 action_scale: float, lower: torch.Tensor, upper: torch.Tensor,
-                 offset_slice: slice | None = None) -> None:  # fmt: skip
+    def __init__(
+        self,
+        mean_net: nn.Module,
+        loc: torch.Tensor,
+        scale: torch.Tensor,
+        default_pos: torch.Tensor,
+        action_scale: float,
+        lower: torch.Tensor,
+        upper: torch.Tensor,
+        offset_slice: slice | None = None,
+    ) -> None:
         super().__init__()
         self.mean_net = mean_net
-        for name, t in (("obs_loc", loc), ("obs_scale", scale), ("default_pos", default_pos), ("lower", lower), ("upper", upper)):
+        for name, t in (
+            ("obs_loc", loc),
+            ("obs_scale", scale),
+            ("default_pos", default_pos),
+            ("lower", lower),
+            ("upper", upper),
+        ):
             self.register_buffer(name, t.detach().clone().float())
         self.action_scale = float(action_scale)
         self.offset_start = -1 if offset_slice is None else offset_slice.start
@@ -78,9 +92,13 @@ def export_policy(checkpoint: str | Path, out_dir: str | Path) -> dict[str, Path
     meta = _metadata(policy, loc, scale)
     example = torch.zeros(2, obs_dim)
     program = torch.onnx.export(
-        model, (example,), dynamo=True, input_names=["observation"], output_names=["action", "joint_targets"],
+        model,
+        (example,),
+        dynamo=True,
+        input_names=["observation"],
+        output_names=["action", "joint_targets"],
         dynamic_shapes=({0: torch.export.Dim("batch")},),
-    )  # fmt: skip
+    )
     program.save(str(out_dir / "policy.onnx"))
     proto = onnx.load(str(out_dir / "policy.onnx"))
     proto.metadata_props.add(key="humanoid_rl", value=json.dumps(meta))
@@ -106,31 +124,51 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
     if offset is None:
         targets = "rad: default_joint_pos + action_scale * action, within limits"
     else:
-        targets = f"rad: observation[{offset.start}:{offset.stop}] (the clip's joint angles now) + action_scale * action, within limits"
+        targets = (
+            f"rad: observation[{offset.start}:{offset.stop}] (the clip's joint angles now) + action_scale * action, "
+            "within limits"
+        )
     return {
         "format": "humanoid_rl.policy/2",
-        "checkpoint": policy.checkpoint["path"], "iteration": policy.checkpoint["iteration"],
-        "robot": robot.name, "urdf": str(robot.urdf), "joint_names": list(sim.joint_names),
-        "link_names": list(sim.body_names), "base_link": robot.base_link, "feet": list(robot.feet),
-        "joint_effort": list(robot.joint_effort), "armature": robot.armature,
+        "checkpoint": policy.checkpoint["path"],
+        "iteration": policy.checkpoint["iteration"],
+        "robot": robot.name,
+        "urdf": str(robot.urdf),
+        "joint_names": list(sim.joint_names),
+        "link_names": list(sim.body_names),
+        "base_link": robot.base_link,
+        "feet": list(robot.feet),
+        "joint_effort": list(robot.joint_effort),
+        "armature": robot.armature,
         "sole_spheres": None if robot.sole_spheres is None else list(robot.sole_spheres),
-        "stiffness": list(robot.stiffness), "damping": list(robot.damping),
-        "default_joint_pos": list(robot.default_joint_pos), "action_scale": robot.action_scale,
+        "stiffness": list(robot.stiffness),
+        "damping": list(robot.damping),
+        "default_joint_pos": list(robot.default_joint_pos),
+        "action_scale": robot.action_scale,
         "action_offset": base.cfg.action_offset,
         "action_offset_observation": None if offset is None else [offset.start, offset.stop],
-        "joint_lower": sim.joint_lower.tolist(), "joint_upper": sim.joint_upper.tolist(),
+        "joint_lower": sim.joint_lower.tolist(),
+        "joint_upper": sim.joint_upper.tolist(),
         "policy_hz": 1.0 / base.dt,
         "observation_layout": {k: [v.start, v.stop] for k, v in base.observation_layout.items()},
-        "observation_frames": "heading frame of the base (x along its facing direction, z up); see humanoid_rl/envs/walk_env.py",
-        "target_frames": list(base.cfg.target_frames), "clip": _clip_paths(policy.config["clip"]),
-        "obs_loc": loc.tolist(), "obs_scale": scale.tolist(),
-        "reference": base.ref.frames(),  # the clip's rows (joint_names order; of a family, each clip's), so a controller needs no clip file
+        "observation_frames": (
+            "heading frame of the base (x along its facing direction, z up); see humanoid_rl/envs/walk_env.py"
+        ),
+        "target_frames": list(base.cfg.target_frames),
+        "clip": _clip_paths(policy.config["clip"]),
+        "obs_loc": loc.tolist(),
+        "obs_scale": scale.tolist(),
+        # the clip's rows (joint_names order; of a family, each clip's), so a controller needs no clip file
+        "reference": base.ref.frames(),
         "physics": {
-            "substeps": sim.cfg.substeps, "iterations": sim.cfg.iterations, "ls_iterations": sim.cfg.ls_iterations,
-            "friction": sim.terrain_cfg.friction, "terrain": dict(policy.config.get("terrain") or {}),
+            "substeps": sim.cfg.substeps,
+            "iterations": sim.cfg.iterations,
+            "ls_iterations": sim.cfg.ls_iterations,
+            "friction": sim.terrain_cfg.friction,
+            "terrain": dict(policy.config.get("terrain") or {}),
         },
         "outputs": {"action": "[-1, 1] per joint", "joint_targets": targets},
-    }  # fmt: skip
+    }
 
 
 def _clip_paths(clip_cfg: dict) -> str | list[str] | None:

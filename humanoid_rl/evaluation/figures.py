@@ -60,7 +60,10 @@ def plot_training(run_dir: str | Path, out_dir: str | Path | None = None) -> lis
 
     fig = Figure(figsize=(11, 3.8))
     axes = fig.subplots(1, 2)
-    for ax, key, label in ((axes[0], "episode/return_mean", "mean episode return"), (axes[1], "reward/mean", "mean step reward")):
+    for ax, key, label in (
+        (axes[0], "episode/return_mean", "mean episode return"),
+        (axes[1], "reward/mean", "mean step reward"),
+    ):
         if key in s:
             x, y = s[key]
             ax.plot(x, y, color="tab:blue", alpha=0.35, lw=1)
@@ -73,7 +76,10 @@ def plot_training(run_dir: str | Path, out_dir: str | Path | None = None) -> lis
 
     fig = Figure(figsize=(11, 3.8))
     axes = fig.subplots(1, 2)
-    for ax, key, title, color in ((axes[0], "loss/critic", "critic loss", "tab:red"), (axes[1], "loss/actor", "actor loss", "tab:green")):
+    for ax, key, title, color in (
+        (axes[0], "loss/critic", "critic loss", "tab:red"),
+        (axes[1], "loss/actor", "actor loss", "tab:green"),
+    ):
         if key in s:
             x, y = s[key]
             ax.plot(x, y, color=color, alpha=0.3, lw=1, label="raw")

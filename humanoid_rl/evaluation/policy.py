@@ -34,9 +34,13 @@ class LoadedPolicy:
 
 
 def load_policy(
-    checkpoint: str | Path, *, num_envs: int, device: str = "auto", env_changes: dict[str, Any] | None = None,
+    checkpoint: str | Path,
+    *,
+    num_envs: int,
+    device: str = "auto",
+    env_changes: dict[str, Any] | None = None,
     config_changes: dict[str, Any] | None = None,
-) -> LoadedPolicy:  # fmt: skip
+) -> LoadedPolicy:
     """Build the env and actor a checkpoint was trained with.
 
     ``env_changes`` are merged into the ``env`` section (for example ``{"command": {"fixed": [..]}}``),
@@ -50,9 +54,13 @@ def load_policy(
     ckpt = load_checkpoint(checkpoint, map_location=device)
     if not ckpt.get("config"):
         raise CheckpointError(f"checkpoint {ckpt['path']} carries no config to rebuild its env from")
-    env, cfg = build_env(ckpt["config"], num_envs=num_envs, device=device, env_changes=env_changes, config_changes=config_changes)
+    env, cfg = build_env(
+        ckpt["config"], num_envs=num_envs, device=device, env_changes=env_changes, config_changes=config_changes
+    )
     if list(env.base_env.sim.joint_names) != list(ckpt["robot"]["joint_names"]):
-        raise CheckpointError(f"checkpoint {ckpt['path']}: its robot's joints do not match the env rebuilt from its config")
+        raise CheckpointError(
+            f"checkpoint {ckpt['path']}: its robot's joints do not match the env rebuilt from its config"
+        )
     net = dataclass_from_dict(NetworkConfig, cfg["agent"], where="agent")
     actor = make_actor(ckpt["obs_dim"], env.action_spec, net, device=device)
     try:
@@ -66,16 +74,22 @@ def load_policy(
 
 
 def build_env(
-    cfg: dict[str, Any], *, num_envs: int, device: str, env_changes: dict[str, Any] | None = None,
+    cfg: dict[str, Any],
+    *,
+    num_envs: int,
+    device: str,
+    env_changes: dict[str, Any] | None = None,
     config_changes: dict[str, Any] | None = None,
-) -> tuple[TransformedEnv, dict[str, Any]]:  # fmt: skip
+) -> tuple[TransformedEnv, dict[str, Any]]:
     """The training env of config ``cfg`` (with its observation normalization, all info kept), with
     an evaluation's changes deep-merged in; returns the env and the config it was built from."""
     cfg = _merge(copy.deepcopy(cfg), config_changes or {})
     cfg["env"] = _merge(cfg.get("env") or {}, env_changes or {})
     cfg["device"] = device
     obs_norm = dataclass_from_dict(ObsNormConfig, (cfg.get("train") or {}).get("obs_norm"), where="train.obs_norm")
-    env = build_train_env(cfg, num_envs=num_envs, device=device, obs_norm=obs_norm, seed=int(cfg.get("seed", 0)), info_keys=None)
+    env = build_train_env(
+        cfg, num_envs=num_envs, device=device, obs_norm=obs_norm, seed=int(cfg.get("seed", 0)), info_keys=None
+    )
     return env, cfg
 
 
@@ -94,4 +108,3 @@ def _merge(base: dict, changes: dict) -> dict:
     for k, v in changes.items():
         out[k] = _merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else v
     return out
-

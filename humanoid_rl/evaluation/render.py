@@ -31,7 +31,10 @@ class WalkRenderer:
         self.model = sim.solver.mj_model  # only its visual fields are touched; the solver steps mjw_model
         m = self.model
         if width > m.vis.global_.offwidth or height > m.vis.global_.offheight:
-            m.vis.global_.offwidth, m.vis.global_.offheight = max(width, m.vis.global_.offwidth), max(height, m.vis.global_.offheight)
+            m.vis.global_.offwidth, m.vis.global_.offheight = (
+                max(width, m.vis.global_.offwidth),
+                max(height, m.vis.global_.offheight),
+            )
         robot = set(range(m.ngeom)) - {i for i in range(m.ngeom) if m.geom_bodyid[i] == 0}
         for g in range(m.ngeom):
             m.geom_rgba[g] = ROBOT_RGBA if g in robot else GROUND_RGBA
@@ -63,7 +66,9 @@ class WalkRenderer:
         if scene.ngeom >= scene.maxgeom or np.linalg.norm(end - start) < 1e-3:
             return
         geom = scene.geoms[scene.ngeom]
-        mujoco.mjv_initGeom(geom, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(), np.asarray(rgba, np.float32))
+        mujoco.mjv_initGeom(
+            geom, mujoco.mjtGeom.mjGEOM_ARROW, np.zeros(3), np.zeros(3), np.eye(3).ravel(), np.asarray(rgba, np.float32)
+        )
         mujoco.mjv_connector(geom, mujoco.mjtGeom.mjGEOM_ARROW, 0.03, start, end)
         scene.ngeom += 1
 
@@ -73,9 +78,17 @@ class WalkRenderer:
 
 @torch.no_grad()
 def render_walk(
-    env, actor, *, seconds: float, fps: int, width: int, height: int, output: str | Path | None,
-    frames_dir: str | Path | None = None, seed: int = 0,
-) -> list[np.ndarray]:  # fmt: skip
+    env,
+    actor,
+    *,
+    seconds: float,
+    fps: int,
+    width: int,
+    height: int,
+    output: str | Path | None,
+    frames_dir: str | Path | None = None,
+    seed: int = 0,
+) -> list[np.ndarray]:
     """Run the deterministic policy for ``seconds`` in world 0 and record ``fps`` frames per second
     into ``output`` (mp4, H.264) and, if given, ``frames_dir/frame_00000.png``..."""
     import imageio.v2 as imageio

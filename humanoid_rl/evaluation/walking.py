@@ -62,9 +62,10 @@ def walking_test_env_changes(eval_cfg: dict[str, Any]) -> tuple[dict[str, Any], 
         raise ValueError(f"unknown key(s) {unknown} in config section 'eval'; known keys: {sorted(EVAL_KEYS)}")
     criteria = dataclass_from_dict(WalkingCriteria, eval_cfg.get("criteria"), where="eval.criteria")
     env_changes: dict[str, Any] = {
-        "command": {"fixed": list(eval_cfg["command"]), "resample_s": 0.0}, "episode_s": float(eval_cfg["seconds"]) + 1.0,
+        "command": {"fixed": list(eval_cfg["command"]), "resample_s": 0.0},
+        "episode_s": float(eval_cfg["seconds"]) + 1.0,
         "autoreset": False,  # a robot that falls stays down: its episode ends at its first fall
-    }  # fmt: skip
+    }
     if eval_cfg.get("reset_mode"):
         env_changes["reset_mode"] = eval_cfg["reset_mode"]
     return env_changes, criteria
@@ -72,9 +73,14 @@ def walking_test_env_changes(eval_cfg: dict[str, Any]) -> tuple[dict[str, Any], 
 
 @torch.no_grad()
 def run_walking_test(
-    env: TransformedEnv, actor: ProbabilisticActor, *, seconds: float, criteria: WalkingCriteria = WalkingCriteria(),
-    seed: int = 0, trace_world: int = 0,
-) -> tuple[dict[str, Any], dict[str, np.ndarray]]:  # fmt: skip
+    env: TransformedEnv,
+    actor: ProbabilisticActor,
+    *,
+    seconds: float,
+    criteria: WalkingCriteria = WalkingCriteria(),
+    seed: int = 0,
+    trace_world: int = 0,
+) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """Returns ``(metrics, trace)``; ``trace`` holds world ``trace_world``'s time series (for figures)."""
     base = env.base_env
     sim, n, dt = base.sim, base.batch_size[0], base.dt

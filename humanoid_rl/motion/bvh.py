@@ -36,8 +36,8 @@ import yaml
 from humanoid_rl.sim.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
-from .kinematics import Kinematics, axis_angle_matrix, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
 from .gait import sole_corners_world
+from .kinematics import Kinematics, axis_angle_matrix, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
 from .retarget import close_loop, plant_feet
 
 __all__ = ["Bvh", "BvhJoint", "export_bvh", "import_bvh", "load_skeleton_map", "parse_bvh"]
@@ -301,9 +301,16 @@ CHILD_GROUP = {"hip": "knee", "knee": "ankle", "ankle": None, "shoulder": "elbow
 
 
 def import_bvh(
-    path: str | Path, spec: RobotSpec, skeleton: dict, *, fps: float = 60.0, loop: str = "none",
-    scale: float | None = None, contact: bool = True, frames: tuple[int, int] | None = None,
-) -> tuple[Clip, dict[str, float]]:  # fmt: skip
+    path: str | Path,
+    spec: RobotSpec,
+    skeleton: dict,
+    *,
+    fps: float = 60.0,
+    loop: str = "none",
+    scale: float | None = None,
+    contact: bool = True,
+    frames: tuple[int, int] | None = None,
+) -> tuple[Clip, dict[str, float]]:
     """Read a BVH file and retarget it onto ``spec``'s robot (module docstring).
 
     ``frames`` (first, end) takes a slice of the file; ``loop="wrap"`` when that slice is one cycle
@@ -392,10 +399,17 @@ def import_bvh(
         root_pos[:, 2] = 0.0
         root_pos[:, 2] = -sole_corners_world(robot.kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
     clip = Clip(
-        robot=robot_path(spec.urdf), fps=fps, loop=loop, feet=tuple(spec.feet), joint_names=tuple(spec.joint_names),
-        root_pos=root_pos, root_quat=root_quat, joint_pos=q,
-        header={"source": f"BVH {path.name}", "retarget_scale": f"{scale:.4f}"}, source=str(path),
-    )  # fmt: skip
+        robot=robot_path(spec.urdf),
+        fps=fps,
+        loop=loop,
+        feet=tuple(spec.feet),
+        joint_names=tuple(spec.joint_names),
+        root_pos=root_pos,
+        root_quat=root_quat,
+        joint_pos=q,
+        header={"source": f"BVH {path.name}", "retarget_scale": f"{scale:.4f}"},
+        source=str(path),
+    )
     info: dict[str, float] = {"clamped": clamped}
     if contact:
         clip, planted = plant_feet(clip, spec)

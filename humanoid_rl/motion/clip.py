@@ -84,7 +84,10 @@ def save_clip(clip: Clip, path: str | Path, *, comments: list[str] | tuple[str, 
 
 
 def load_clip(
-    path: str | Path, *, joint_limits: dict[str, tuple[float, float]] | None = None, urdf_joints: list[str] | None = None
+    path: str | Path,
+    *,
+    joint_limits: dict[str, tuple[float, float]] | None = None,
+    urdf_joints: list[str] | None = None,
 ) -> Clip:
     """Read and validate a clip. ``urdf_joints`` (names) and ``joint_limits`` (name -> [lo, hi] rad)
     come from the robot; when omitted they are read from the URDF that the header names."""
@@ -94,39 +97,9 @@ def load_clip(
         text = path.read_text()
     except OSError as e:
         raise ClipError(f"{name}: cannot read clip: {e}") from e
-    header: dict[str, str] = {}
-    rows: list[tuple[int, list[str]]] = []
-    for lineno, line in enumerate(text.splitlines(), start=1):
-        stripped = line.strip()
-        if not stripped:
-            continue
-        if stripped.startswith("#"):
-            key, sep, value = stripped[1:].partition(":")
-            if sep and key.strip() and " " not in key.strip() and not rows:
-                header[key.strip()] = value.strip()
-            continue
-        rows.append((lineno, stripped.split()))
-    missing = [k for k in REQUIRED if k not in header]
-    if missing:
-        raise ClipError(f"{name}: missing header line(s) {', '.join(f'# {k}: ...' for k in missing)}")
-    columns = header["columns"].split()
-    if tuple(columns[: len(ROOT_COLUMNS)]) != ROOT_COLUMNS:
-        raise ClipError(f"{name}: '# columns:' must start with {' '.join(ROOT_COLUMNS)}, got {' '.join(columns[:7])}")
+    header, rows = _split_lines(text)
+    columns, fps, feet = _check_header(header, rows, name)
     joints = tuple(columns[len(ROOT_COLUMNS) :])
-    try:
-        fps = float(header["fps"])
-    except ValueError:
-        raise ClipError(f"{name}: '# fps: {header['fps']}' is not a number") from None
-    if not fps > 0:
-        raise ClipError(f"{name}: '# fps: {header['fps']}' must be positive")
-    if header["loop"] not in ("wrap", "none"):
-        raise ClipError(f"{name}: '# loop: {header['loop']}' must be 'wrap' or 'none'")
-    feet = tuple(header["feet"].split())
-    if len(feet) != 2:
-        raise ClipError(f"{name}: '# feet:' must name two links (left, right), got {header['feet']!r}")
-    if len(rows) < 2:
-        raise ClipError(f"{name}: needs at least two frames, found {len(rows)}")
-
     if urdf_joints is None or joint_limits is None:
         urdf = Path(header["robot"])
         urdf = urdf if urdf.is_absolute() else PROJECT_ROOT / urdf
@@ -141,31 +114,8 @@ def load_clip(
             f"{name}: '# columns:' joints do not match the robot's: not in the URDF {extra}, missing {absent}"
             + (", duplicated names" if len(set(joints)) != len(joints) else "")
         )
-
-    data = np.empty((len(rows), len(columns)))
-    for r, (lineno, values) in enumerate(rows):
-        if len(values) != len(columns):
-            raise ClipError(f"{name}:{lineno}: expected {len(columns)} columns, found {len(values)}")
-        for c, v in enumerate(values):
-            try:
-                x = float(v)
-            except ValueError:
-                raise ClipError(f"{name}:{lineno}: column {c + 1} ({columns[c]}): {v!r} is not a number") from None
-            if not math.isfinite(x):
-                raise ClipError(f"{name}:{lineno}: column {c + 1} ({columns[c]}): {v} is not finite")
-            data[r, c] = x
-    for r, (lineno, _) in enumerate(rows):
-        norm = np.linalg.norm(data[r, 3:7])
-        if abs(norm - 1) > 1e-3:
-            raise ClipError(f"{name}:{lineno}: root quaternion (columns 4-7) has norm {norm:.4f}, expected 1")
-        for c, joint in enumerate(joints):
-            lo, hi = joint_limits[joint]
-            q = data[r, len(ROOT_COLUMNS) + c]
-            if not lo - 1e-6 <= q <= hi + 1e-6:
-                raise ClipError(
-                    f"{name}:{lineno}: column {len(ROOT_COLUMNS) + c + 1} ({joint}): {q} rad is outside the joint "
-                    f"limits [{lo}, {hi}]"
-                )
+    data = _parse_rows(rows, columns, name)
+    _check_rows(data, rows, joints, joint_limits, name)
     quat = data[:, 3:7] / np.linalg.norm(data[:, 3:7], axis=1, keepdims=True)
     clip = Clip(
         robot=header["robot"],
@@ -188,3 +138,77 @@ def load_clip(
                 f"and orientation (it closes the cycle); largest joint difference {gap:.4f} rad"
             )
     return clip
+
+
+def _split_lines(text: str) -> tuple[dict[str, str], list[tuple[int, list[str]]]]:
+    """The ``# key: value`` header (before the first row) and the data rows as (line number, fields)."""
+    header: dict[str, str] = {}
+    rows: list[tuple[int, list[str]]] = []
+    for lineno, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if not stripped:
+            continue
+        if stripped.startswith("#"):
+            key, sep, value = stripped[1:].partition(":")
+            if sep and key.strip() and " " not in key.strip() and not rows:
+                header[key.strip()] = value.strip()
+            continue
+        rows.append((lineno, stripped.split()))
+    return header, rows
+
+
+def _check_header(header: dict[str, str], rows: list, name: str) -> tuple[list[str], float, tuple[str, ...]]:
+    """The header's columns, fps and feet, each checked; the clip needs two rows at least."""
+    missing = [k for k in REQUIRED if k not in header]
+    if missing:
+        raise ClipError(f"{name}: missing header line(s) {', '.join(f'# {k}: ...' for k in missing)}")
+    columns = header["columns"].split()
+    if tuple(columns[: len(ROOT_COLUMNS)]) != ROOT_COLUMNS:
+        raise ClipError(f"{name}: '# columns:' must start with {' '.join(ROOT_COLUMNS)}, got {' '.join(columns[:7])}")
+    try:
+        fps = float(header["fps"])
+    except ValueError:
+        raise ClipError(f"{name}: '# fps: {header['fps']}' is not a number") from None
+    if not fps > 0:
+        raise ClipError(f"{name}: '# fps: {header['fps']}' must be positive")
+    if header["loop"] not in ("wrap", "none"):
+        raise ClipError(f"{name}: '# loop: {header['loop']}' must be 'wrap' or 'none'")
+    feet = tuple(header["feet"].split())
+    if len(feet) != 2:
+        raise ClipError(f"{name}: '# feet:' must name two links (left, right), got {header['feet']!r}")
+    if len(rows) < 2:
+        raise ClipError(f"{name}: needs at least two frames, found {len(rows)}")
+    return columns, fps, feet
+
+
+def _parse_rows(rows: list[tuple[int, list[str]]], columns: list[str], name: str) -> np.ndarray:
+    """(rows, columns) finite numbers; a short row or a bad value is named by line and column."""
+    data = np.empty((len(rows), len(columns)))
+    for r, (lineno, values) in enumerate(rows):
+        if len(values) != len(columns):
+            raise ClipError(f"{name}:{lineno}: expected {len(columns)} columns, found {len(values)}")
+        for c, v in enumerate(values):
+            try:
+                x = float(v)
+            except ValueError:
+                raise ClipError(f"{name}:{lineno}: column {c + 1} ({columns[c]}): {v!r} is not a number") from None
+            if not math.isfinite(x):
+                raise ClipError(f"{name}:{lineno}: column {c + 1} ({columns[c]}): {v} is not finite")
+            data[r, c] = x
+    return data
+
+
+def _check_rows(data: np.ndarray, rows: list, joints: tuple[str, ...], joint_limits: dict, name: str) -> None:
+    """Unit root quaternions and joint angles inside their limits, row by row."""
+    for r, (lineno, _) in enumerate(rows):
+        norm = np.linalg.norm(data[r, 3:7])
+        if abs(norm - 1) > 1e-3:
+            raise ClipError(f"{name}:{lineno}: root quaternion (columns 4-7) has norm {norm:.4f}, expected 1")
+        for c, joint in enumerate(joints):
+            lo, hi = joint_limits[joint]
+            q = data[r, len(ROOT_COLUMNS) + c]
+            if not lo - 1e-6 <= q <= hi + 1e-6:
+                raise ClipError(
+                    f"{name}:{lineno}: column {len(ROOT_COLUMNS) + c + 1} ({joint}): {q} rad is outside the joint "
+                    f"limits [{lo}, {hi}]"
+                )

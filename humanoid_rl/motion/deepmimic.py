@@ -48,11 +48,21 @@ DEEPMIMIC_LEG_LENGTH = 0.831  # m, humanoid3d hip -> knee (0.4215) + knee -> ank
 FRAME_SIZE = 44
 # (name, offset, size) of a humanoid3d frame after dt
 LAYOUT = (
-    ("root_pos", 1, 3), ("root_quat", 4, 4), ("chest", 8, 4), ("neck", 12, 4),
-    ("right_hip", 16, 4), ("right_knee", 20, 1), ("right_ankle", 21, 4), ("right_shoulder", 25, 4),
-    ("right_elbow", 29, 1), ("left_hip", 30, 4), ("left_knee", 34, 1), ("left_ankle", 35, 4),
-    ("left_shoulder", 39, 4), ("left_elbow", 43, 1),
-)  # fmt: skip
+    ("root_pos", 1, 3),
+    ("root_quat", 4, 4),
+    ("chest", 8, 4),
+    ("neck", 12, 4),
+    ("right_hip", 16, 4),
+    ("right_knee", 20, 1),
+    ("right_ankle", 21, 4),
+    ("right_shoulder", 25, 4),
+    ("right_elbow", 29, 1),
+    ("left_hip", 30, 4),
+    ("left_knee", 34, 1),
+    ("left_ankle", 35, 4),
+    ("left_shoulder", 39, 4),
+    ("left_elbow", 43, 1),
+)
 
 
 def _wxyz_to_matrix(q: np.ndarray) -> np.ndarray:
@@ -112,7 +122,9 @@ def import_deepmimic(
         return quat_to_matrix(q / np.linalg.norm(q, axis=-1, keepdims=True))
 
     def resample(v: np.ndarray) -> np.ndarray:
-        return v[idx] * (1 - w.reshape((-1,) + (1,) * (v.ndim - 1))) + v[idx + 1] * w.reshape((-1,) + (1,) * (v.ndim - 1))
+        return v[idx] * (1 - w.reshape((-1,) + (1,) * (v.ndim - 1))) + v[idx + 1] * w.reshape(
+            (-1,) + (1,) * (v.ndim - 1)
+        )
 
     # 2. joints
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(t), 1))
@@ -131,7 +143,10 @@ def import_deepmimic(
         for dm, ours in (("knee", "knee"), ("elbow", "elbow")):
             name = f"{side}_{ours}"
             if name in axes:
-                put(name, resample(m[f"{side}_{dm}"]) * float(dm_z @ (np.asarray(axes[name]) / np.linalg.norm(axes[name]))))
+                put(
+                    name,
+                    resample(m[f"{side}_{dm}"]) * float(dm_z @ (np.asarray(axes[name]) / np.linalg.norm(axes[name]))),
+                )
         put(f"{side}_ankle_pitch", euler_yxz(resample_rot(m[f"{side}_ankle"]))[0])
         s_pitch, s_roll, _ = euler_yxz(resample_rot(m[f"{side}_shoulder"]))
         put(f"{side}_shoulder_pitch", s_pitch)
@@ -157,10 +172,17 @@ def import_deepmimic(
         root_pos[:, 2] = 0.0
         root_pos[:, 2] = -sole_corners_world(kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
     clip = Clip(
-        robot=robot_path(spec.urdf), fps=fps, loop=loop, feet=tuple(spec.feet), joint_names=spec.joint_names,
-        root_pos=root_pos, root_quat=root_quat, joint_pos=q,
-        header={"source": f"DeepMimic {path.name}", "retarget_scale": f"{scale:.4f}"}, source=str(path),
-    )  # fmt: skip
+        robot=robot_path(spec.urdf),
+        fps=fps,
+        loop=loop,
+        feet=tuple(spec.feet),
+        joint_names=spec.joint_names,
+        root_pos=root_pos,
+        root_quat=root_quat,
+        joint_pos=q,
+        header={"source": f"DeepMimic {path.name}", "retarget_scale": f"{scale:.4f}"},
+        source=str(path),
+    )
     info = {"clamped": clamped}
     if contact:
         clip, planted = plant_feet(clip, spec)

@@ -17,7 +17,7 @@ import numpy as np
 from humanoid_rl.sim.robot import RobotSpec
 
 from .clip import Clip, robot_path
-from .kinematics import Kinematics, quat_to_matrix
+from .kinematics import Kinematics, gauss_newton, quat_to_matrix, smooth_step
 
 __all__ = ["GaitParams", "clip_report", "generate_stand", "generate_walk", "plausibility_problems", "sole_corners"]
 
@@ -40,11 +40,6 @@ class GaitParams:
         return self.speed * self.period
 
 
-def _smooth(u: np.ndarray) -> np.ndarray:
-    """0 -> 1 with zero velocity at both ends (cycloid)."""
-    return u - np.sin(2 * np.pi * u) / (2 * np.pi)
-
-
 def _foot_track(phase: np.ndarray, swing_start: float, p: GaitParams) -> tuple[np.ndarray, np.ndarray]:
     """Sole-centre x and height for a foot that lifts off at ``swing_start`` (in cycles).
 
@@ -57,7 +52,7 @@ def _foot_track(phase: np.ndarray, swing_start: float, p: GaitParams) -> tuple[n
     plant = p.stride * (mid_stance + cycle)  # where the foot stands after this cycle's swing
     s = np.clip(u / swing, 0.0, 1.0)
     in_swing = u < swing
-    x = np.where(in_swing, plant - p.stride + p.stride * _smooth(s), plant)
+    x = np.where(in_swing, plant - p.stride + p.stride * smooth_step(s), plant)
     z = np.where(in_swing, p.clearance * (1 - np.cos(2 * np.pi * s)) / 2, 0.0)
     return x, z
 
@@ -71,36 +66,30 @@ def sole_corners_world(kin: Kinematics, feet, root_pos, root_quat, joint_pos) ->
     """(F, len(feet), 4, 3) world positions of each foot's sole corners."""
     tf = kin.link_transforms(root_pos, root_quat, joint_pos)
     out = [
-        np.einsum("fij,cj->fci", tf[:, kin.link_names.index(foot)], np.c_[kin.box_bottom_corners(foot), np.ones(4)])[..., :3]
+        np.einsum("fij,cj->fci", tf[:, kin.link_names.index(foot)], np.c_[kin.box_bottom_corners(foot), np.ones(4)])[
+            ..., :3
+        ]
         for foot in feet
     ]
     return np.stack(out, 1)
 
 
-def _solve_leg(kin, root_pos, root_quat, q, dofs, foot_idx, sole_offset, target_pos, iters: int = 30) -> None:
-    """Gauss-Newton on ``q[:, dofs]`` (in place) so the sole centre reaches ``target_pos`` with the
-    sole level and facing +x. Finite-difference Jacobian, all frames at once."""
+def _place_foot(kin, root_pos, root_quat, q, dofs, foot_idx, sole_offset, target_pos) -> None:
+    """The leg angles ``q[:, dofs]`` (in place) that put the sole centre on ``target_pos`` with the sole
+    level and facing +x, by Gauss-Newton on all frames at once."""
+    f = q.shape[0]
 
-    def residual(qq):
-        tf = kin.link_transforms(root_pos, root_quat, qq)[:, foot_idx]
-        sole = tf[:, :3, :3] @ sole_offset + tf[:, :3, 3]
+    def residual(qq):  # (m F, J): the angles and their finite-difference neighbours
+        m = qq.shape[0] // f
+        tf = kin.link_transforms(np.tile(root_pos, (m, 1)), np.tile(root_quat, (m, 1)), qq)[:, foot_idx]
         rot = tf[:, :3, :3]
+        sole = rot @ sole_offset + tf[:, :3, 3]
         # orientation error: the sole frame's x and y axes should be world x and y
-        return np.concatenate([sole - target_pos, 0.2 * (rot[:, :, 0] - [1, 0, 0]), 0.2 * (rot[:, :, 1] - [0, 1, 0])], 1)
+        return np.concatenate(
+            [sole - np.tile(target_pos, (m, 1)), 0.2 * (rot[:, :, 0] - [1, 0, 0]), 0.2 * (rot[:, :, 1] - [0, 1, 0])], 1
+        )
 
-    eps = 1e-5
-    for _ in range(iters):
-        r = residual(q)
-        jac = np.empty((q.shape[0], r.shape[1], len(dofs)))
-        for k, d in enumerate(dofs):
-            dq = q.copy()
-            dq[:, d] += eps
-            jac[:, :, k] = (residual(dq) - r) / eps
-        jt = jac.transpose(0, 2, 1)
-        step = np.linalg.solve(jt @ jac + 1e-6 * np.eye(len(dofs)), jt @ r[..., None])[..., 0]
-        q[:, dofs] -= step
-        if np.abs(step).max() < 1e-9:
-            break
+    gauss_newton(residual, q, dofs, iters=30, eps=1e-5, damping=1e-6, tol=1e-9)
 
 
 def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
@@ -139,7 +128,16 @@ def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
         # the foot stays at its lateral position under the hip in the default pose
         y = (tf0[0, idx, :3, :3] @ sole_offset + tf0[0, idx, :3, 3])[1]
         target = np.stack([x, np.full(f, y), z], 1)
-        _solve_leg(kin, root_pos, root_quat, q, [spec.joint_names.index(n) for n in kin.chain_joints(foot)], idx, sole_offset, target)
+        _place_foot(
+            kin,
+            root_pos,
+            root_quat,
+            q,
+            [spec.joint_names.index(n) for n in kin.chain_joints(foot)],
+            idx,
+            sole_offset,
+            target,
+        )
     q[-1] = q[0]  # the closing row repeats the first pose exactly (it already does to solver precision)
     return Clip(
         robot=robot_path(spec.urdf),
@@ -164,9 +162,16 @@ def generate_stand(spec: RobotSpec, *, seconds: float = 1.0, fps: float = 60.0) 
     lowest = sole_corners_world(kin, spec.feet, root_pos[:1], root_quat[:1], q[:1])[..., 2].min()
     root_pos[:, 2] = -lowest
     return Clip(
-        robot=robot_path(spec.urdf), fps=fps, loop="wrap", feet=tuple(spec.feet), joint_names=spec.joint_names,
-        root_pos=root_pos, root_quat=root_quat, joint_pos=q, header={"generator": "humanoid_rl.motion.gait (stand)"},
-    )  # fmt: skip
+        robot=robot_path(spec.urdf),
+        fps=fps,
+        loop="wrap",
+        feet=tuple(spec.feet),
+        joint_names=spec.joint_names,
+        root_pos=root_pos,
+        root_quat=root_quat,
+        joint_pos=q,
+        header={"generator": "humanoid_rl.motion.gait (stand)"},
+    )
 
 
 def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
@@ -228,8 +233,14 @@ def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> 
         if not ok:
             problems.append(text)
 
-    need(report["max_stance_slide_mm"] < 30.0, f"a stance foot slides {report['max_stance_slide_mm']:.1f} mm per cycle (< 30)")
-    need(report["lowest_sole_point_m"] >= -1e-4, f"a sole goes {-report['lowest_sole_point_m'] * 1e3:.1f} mm below the ground")
+    need(
+        report["max_stance_slide_mm"] < 30.0,
+        f"a stance foot slides {report['max_stance_slide_mm']:.1f} mm per cycle (< 30)",
+    )
+    need(
+        report["lowest_sole_point_m"] >= -1e-4,
+        f"a sole goes {-report['lowest_sole_point_m'] * 1e3:.1f} mm below the ground",
+    )
     need(report["min_joint_margin_rad"] >= 0.0, "a joint is outside its limits")
     if "loop_pose_gap_rad" in report:
         need(report["loop_pose_gap_rad"] < 1e-3, f"the loop does not close ({report['loop_pose_gap_rad']:.4f} rad)")

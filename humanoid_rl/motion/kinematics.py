@@ -13,20 +13,18 @@ from pathlib import Path
 import numpy as np
 import yourdfpy
 
-__all__ = ["Kinematics", "axis_angle_matrix", "euler_yxz", "euler_zxy", "quat_from_matrix", "quat_to_matrix"]
+from humanoid_rl.rotations import quat_to_matrix
 
-
-def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    """(..., 4) unit quaternions x, y, z, w -> (..., 3, 3) rotation matrices."""
-    x, y, z, w = np.moveaxis(np.asarray(q, dtype=np.float64), -1, 0)
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1),
-        ],
-        -2,
-    )
+__all__ = [
+    "Kinematics",
+    "axis_angle_matrix",
+    "euler_yxz",
+    "euler_zxy",
+    "gauss_newton",
+    "quat_from_matrix",
+    "quat_to_matrix",
+    "smooth_step",
+]
 
 
 def quat_from_matrix(m: np.ndarray) -> np.ndarray:
@@ -61,6 +59,47 @@ def euler_yxz(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(..., 3, 3) R = Ry(a) Rx(b) Rz(c) -> (a, b, c): the shoulder's pitch, roll order (and a twist)."""
     b = np.arcsin(np.clip(-r[..., 1, 2], -1, 1))
     return np.arctan2(r[..., 0, 2], r[..., 2, 2]), b, np.arctan2(r[..., 1, 0], r[..., 1, 1])
+
+
+def smooth_step(u: np.ndarray) -> np.ndarray:
+    """0 -> 1 over u in [0, 1] with zero velocity at both ends (a cycloid): the profile of a step or a blend."""
+    return u - np.sin(2 * np.pi * u) / (2 * np.pi)
+
+
+def gauss_newton(
+    residual,
+    q: np.ndarray,
+    dofs: list[int],
+    *,
+    iters: int,
+    eps: float,
+    damping: float,
+    tol: float,
+    lower: np.ndarray | None = None,
+    upper: np.ndarray | None = None,
+    max_step: float | None = None,
+) -> None:
+    """Damped Gauss-Newton on ``q[:, dofs]`` (F, J), in place, every frame at once.
+
+    ``residual`` maps joint angles (m F, J) to residuals (m F, R): the angles and their ``m - 1 =
+    len(dofs)`` finite-difference neighbours come in one batch (frame f of copy k at row k F + f), so
+    the forward kinematics runs once per iteration. ``lower``/``upper`` clip the angles of ``dofs``;
+    ``max_step`` [rad] caps a step's largest change. Stops when a step's largest change is under ``tol``.
+    """
+    f, m = q.shape[0], len(dofs) + 1
+    probe = np.zeros((m, 1, q.shape[1]))
+    probe[np.arange(1, m), 0, dofs] = eps
+    for _ in range(iters):
+        rr = residual((q[None] + probe).reshape(m * f, -1)).reshape(m, f, -1)
+        r = rr[0]
+        jac = ((rr[1:] - r) / eps).transpose(1, 2, 0)  # (F, R, dofs)
+        jt = jac.transpose(0, 2, 1)
+        step = np.linalg.solve(jt @ jac + damping * np.eye(len(dofs)), jt @ r[..., None])[..., 0]
+        if max_step is not None:
+            step *= np.minimum(1.0, max_step / np.abs(step).max(axis=1, keepdims=True).clip(1e-12))
+        q[:, dofs] = q[:, dofs] - step if lower is None else np.clip(q[:, dofs] - step, lower, upper)
+        if np.abs(step).max() < tol:
+            break
 
 
 @dataclass(frozen=True)

@@ -178,9 +178,16 @@ class ReferenceMotion:
         j, n_links = q.shape[1], len(self.link_names)
         table = np.concatenate(
             [q[:frames], jv, pos[:frames], quat[:frames], lv, av, links[:frames].reshape(frames, -1)], 1
-        )  # fmt: skip
-        widths = {"joint_pos": j, "joint_vel": j, "root_pos": 3, "root_quat": 4, "root_lin_vel": 3,
-                  "root_ang_vel": 3, "link_pos": 3 * n_links}  # fmt: skip
+        )
+        widths = {
+            "joint_pos": j,
+            "joint_vel": j,
+            "root_pos": 3,
+            "root_quat": 4,
+            "root_lin_vel": 3,
+            "root_ang_vel": 3,
+            "link_pos": 3 * n_links,
+        }
         self._cols, start = {}, 0
         for name, width in widths.items():
             self._cols[name] = slice(start, start + width)
@@ -201,7 +208,12 @@ class ReferenceMotion:
         """The clip's rows as plain lists, for a controller outside torch (``policy.json``'s
         ``reference``): what :meth:`evaluate` interpolates between, with the timing and the stride."""
         table = self._table.cpu().numpy()
-        out: dict[str, object] = {"dt": self.dt, "period": self.period, "loop": self.loop, "stride": self.stride.tolist()}
+        out: dict[str, object] = {
+            "dt": self.dt,
+            "period": self.period,
+            "loop": self.loop,
+            "stride": self.stride.tolist(),
+        }
         for name in ("joint_pos", "joint_vel", "root_pos", "root_quat", "root_lin_vel", "root_ang_vel"):
             out[name] = table[:, self._cols[name]].tolist()
         return out
@@ -238,13 +250,19 @@ class ReferenceFamily:
 
     def __init__(self, refs: Sequence[ReferenceMotion], speeds: Sequence[float]) -> None:
         if not refs or len(refs) != len(speeds):
-            raise ValueError(f"a reference family needs one speed per clip, got {len(refs)} clips and {len(speeds)} speeds")
+            raise ValueError(
+                f"a reference family needs one speed per clip, got {len(refs)} clips and {len(speeds)} speeds"
+            )
         first = refs[0]
         for r in refs[1:]:
             if (r.joint_names, r.link_names, r.dt) != (first.joint_names, first.link_names, first.dt):
-                raise ValueError(f"{r.clip.source}: a family's clips need one robot and frame rate ({first.clip.source} differs)")
+                raise ValueError(
+                    f"{r.clip.source}: a family's clips need one robot and frame rate ({first.clip.source} differs)"
+                )
         if len(refs) > 1 and not all(r.loop for r in refs):
-            raise ValueError(f"a family of clips needs looping clips (loop: wrap): {[r.clip.source for r in refs if not r.loop]}")
+            raise ValueError(
+                f"a family of clips needs looping clips (loop: wrap): {[r.clip.source for r in refs if not r.loop]}"
+            )
         if sorted(speeds) != list(speeds) or len(set(speeds)) != len(speeds) or speeds[0] < 0:
             raise ValueError(f"a family's speeds must be distinct, >= 0 and in increasing order, got {list(speeds)}")
         self.refs, self.size = tuple(refs), len(refs)
@@ -302,7 +320,10 @@ class ReferenceFamily:
         x = (t - cycles * period) / self.dt
         i0 = torch.minimum(torch.floor(x).long().clamp(min=0), self._frames[index] - 1)
         w = (x - i0).clamp(0.0, 1.0).unsqueeze(-1)
-        row = torch.lerp(self._table[index, i0], self._successor[index, i0], w) + cycles.unsqueeze(-1) * self._stride_row[index]
+        row = (
+            torch.lerp(self._table[index, i0], self._successor[index, i0], w)
+            + cycles.unsqueeze(-1) * self._stride_row[index]
+        )
         return _frame(row, self._cols, self._link_count, self.phase(t, index))
 
 

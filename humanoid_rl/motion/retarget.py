@@ -35,7 +35,7 @@ from humanoid_rl.sim.robot import RobotSpec
 
 from .clip import Clip
 from .gait import sole_corners_world
-from .kinematics import Kinematics, axis_angle_matrix, quat_from_matrix, quat_to_matrix
+from .kinematics import Kinematics, axis_angle_matrix, gauss_newton, quat_from_matrix, quat_to_matrix, smooth_step
 
 __all__ = ["ContactParams", "close_loop", "detect_stance", "plant_feet", "stance_segments"]
 
@@ -105,10 +105,6 @@ def _yaw(r: np.ndarray) -> np.ndarray:
     return np.arctan2(r[..., 1, 0], r[..., 0, 0])
 
 
-def _smooth(u: np.ndarray) -> np.ndarray:
-    return u - np.sin(2 * np.pi * u) / (2 * np.pi)
-
-
 def _foot_targets(ankle: np.ndarray, rot: np.ndarray, mask: np.ndarray, offset: np.ndarray, blend: float):
     """Per-frame ankle (foot link origin) targets (F, 3), sole rotations (F, 3, 3) and rotation weights (F,)
     for one foot whose sole centre is ``offset`` in the foot frame."""
@@ -135,14 +131,14 @@ def _foot_targets(ankle: np.ndarray, rot: np.ndarray, mask: np.ndarray, offset: 
         t = np.arange(t0, t1)
         d0 = locks[a][1] if a is not None else locks[b][0]
         d1 = locks[b][0] if b is not None else locks[a][1]
-        s = _smooth((t - t0 + 1) / (t1 - t0 + 1))[:, None]
+        s = smooth_step((t - t0 + 1) / (t1 - t0 + 1))[:, None]
         target[t] = ankle[t] + (1 - s) * d0 + s * d1
         # the sole turns from the lock it leaves to the source's orientation, and back to the lock it meets
         weight[t] = 1.0
         n = max(1.0, blend * (t1 - t0))
         for idx, frames_away in ((a, t - t0 + 1), (b, t1 - t)):
             if idx is not None:
-                w = _smooth(np.clip(1 - frames_away / (n + 1), 0, 1))
+                w = smooth_step(np.clip(1 - frames_away / (n + 1), 0, 1))
                 target_rot[t] = _nlerp(target_rot[t], locks[idx][2], w)
     return target, target_rot, weight
 
@@ -163,7 +159,7 @@ def _nlerp(r0: np.ndarray, r1: np.ndarray, w: np.ndarray) -> np.ndarray:
     return quat_to_matrix(q / np.linalg.norm(q, axis=-1, keepdims=True))
 
 
-def _solve_leg(kin, root_pos, root_quat, q, q_stay, dofs, lo, hi, foot_idx, target, target_rot, weight, params):
+def _track_foot(kin, root_pos, root_quat, q, q_stay, dofs, lo, hi, foot_idx, target, target_rot, weight, params):
     """Gauss-Newton on ``q[:, dofs]`` (in place) towards the foot targets; returns the (F,) position error [m]."""
     f, m = q.shape[0], len(dofs) + 1
     roots = np.tile(root_pos, (m, 1)), np.tile(root_quat, (m, 1))
@@ -178,22 +174,19 @@ def _solve_leg(kin, root_pos, root_quat, q, q_stay, dofs, lo, hi, foot_idx, targ
         roll = np.einsum("fi,fi->f", rot[:, :, 1], tgt_rot[:, :, 2])[:, None]
         heading = np.einsum("fi,fi->f", rot[:, :, 0], tgt_rot[:, :, 1])[:, None]
         return np.concatenate(
-            [tf[:, :3, 3] - tgt, w * params.pitch * pitch, w * params.roll * roll, w * params.roll * heading,
-             params.stay * (qq[:, dofs] - stay[:, dofs])], 1)  # fmt: skip
+            [
+                tf[:, :3, 3] - tgt,
+                w * params.pitch * pitch,
+                w * params.roll * roll,
+                w * params.roll * heading,
+                params.stay * (qq[:, dofs] - stay[:, dofs]),
+            ],
+            1,
+        )
 
-    eps = 1e-6
-    probe = np.zeros((m, 1, q.shape[1]))
-    probe[np.arange(1, m), 0, dofs] = eps
-    for _ in range(params.iters):
-        rr = residual((q[None] + probe).reshape(m * f, -1)).reshape(m, f, -1)
-        r = rr[0]
-        jac = ((rr[1:] - r) / eps).transpose(1, 2, 0)  # (F, R, dofs)
-        jt = jac.transpose(0, 2, 1)
-        step = np.linalg.solve(jt @ jac + 1e-4 * np.eye(len(dofs)), jt @ r[..., None])[..., 0]
-        step *= np.minimum(1.0, 0.2 / np.abs(step).max(axis=1, keepdims=True).clip(1e-12))  # at most 0.2 rad a step
-        q[:, dofs] = np.clip(q[:, dofs] - step, lo, hi)
-        if np.abs(step).max() < 1e-6:
-            break
+    gauss_newton(
+        residual, q, dofs, iters=params.iters, eps=1e-6, damping=1e-4, tol=1e-6, lower=lo, upper=hi, max_step=0.2
+    )
     return np.linalg.norm(residual(np.tile(q, (m, 1)))[:f, :3], axis=1)
 
 
@@ -229,8 +222,10 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
     wrap = clip.loop == "wrap"
     if wrap:  # three cycles, so that stances across the seam are whole
         r_cyc, t_cyc, n = _unroll(clip)
-        cycles = [(np.einsum("ij,fkj->fki", rk, ankle[:n]) + tk, np.einsum("ij,fkjl->fkil", rk, rot[:n]))
-                  for rk, tk in ((r_cyc.T, -r_cyc.T @ t_cyc), (np.eye(3), np.zeros(3)), (r_cyc, t_cyc))]  # fmt: skip
+        cycles = [
+            (np.einsum("ij,fkj->fki", rk, ankle[:n]) + tk, np.einsum("ij,fkjl->fkil", rk, rot[:n]))
+            for rk, tk in ((r_cyc.T, -r_cyc.T @ t_cyc), (np.eye(3), np.zeros(3)), (r_cyc, t_cyc))
+        ]
         ankle_e = np.concatenate([c[0] for c in cycles])
         rot_e = np.concatenate([c[1] for c in cycles])
         low_e = np.tile(lowest[:n], (3, 1))
@@ -265,8 +260,21 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
             dofs, (tgt, tgt_rot, w) = chains[k], targets[k]
             tgt = tgt.copy()
             for _lift in range(4):  # a swing sole below its clearance: lift its target by as much, solve again
-                err = _solve_leg(kin, root_pos, clip.root_quat, q, q_src, dofs, lo[dofs], hi[dofs], feet_idx[k],
-                                 tgt, tgt_rot, w, params)  # fmt: skip
+                err = _track_foot(
+                    kin,
+                    root_pos,
+                    clip.root_quat,
+                    q,
+                    q_src,
+                    dofs,
+                    lo[dofs],
+                    hi[dofs],
+                    feet_idx[k],
+                    tgt,
+                    tgt_rot,
+                    w,
+                    params,
+                )
                 low = sole_corners_world(kin, clip.feet[k : k + 1], root_pos, clip.root_quat, q)[:, 0, :, 2].min(-1)
                 below = np.maximum(0.0, clearance[:, k] - low)
                 if below.max() < 1e-3:
@@ -286,10 +294,15 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
     if wrap:
         q[-1] = q[0]
     out = dataclasses.replace(
-        clip, root_pos=root_pos, joint_pos=q,
-        header={**clip.header, "retarget": f"contact (stance height {params.height:g} m, speed {params.speed:g} m/s, "
-                f"pitch {params.pitch_limit:g} rad)"},
-    )  # fmt: skip
+        clip,
+        root_pos=root_pos,
+        joint_pos=q,
+        header={
+            **clip.header,
+            "retarget": f"contact (stance height {params.height:g} m, speed {params.speed:g} m/s, "
+            f"pitch {params.pitch_limit:g} rad)",
+        },
+    )
     info = {
         "left_stance_frames": float(mask[:, 0].sum()),
         "right_stance_frames": float(mask[:, 1].sum()),

@@ -1,5 +1,6 @@
 """Simulation core: Newton + Warp only (never imports torchrl)."""
 
+from .build import sim_from_config
 from .config import (
     FrictionRandomization,
     MassRandomization,
@@ -8,7 +9,6 @@ from .config import (
     SimConfig,
     TerrainConfig,
 )
-from .build import sim_from_config
 from .robot import RobotSpec
 from .simulator import HumanoidSim
 

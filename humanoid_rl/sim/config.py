@@ -89,7 +89,8 @@ class TerrainConfig:
         if self.friction <= 0 or self.height_range < 0 or self.resolution <= 0 or self.bump_size < self.resolution:
             raise ValueError(
                 "terrain needs friction > 0, height_range >= 0 and bump_size >= resolution > 0, got "
-                f"friction={self.friction} height_range={self.height_range} bump_size={self.bump_size} resolution={self.resolution}"
+                f"friction={self.friction} height_range={self.height_range} "
+                f"bump_size={self.bump_size} resolution={self.resolution}"
             )
         if self.kind not in ("flat", "rough"):
             raise ValueError(f"terrain.kind must be 'flat' or 'rough', got {self.kind!r}")
@@ -146,7 +147,8 @@ class PushRandomization:
     def __post_init__(self) -> None:
         if self.interval_s <= 0 or self.max_velocity < 0:
             raise ValueError(
-                f"randomization.push needs interval_s > 0 and max_velocity >= 0, got {self.interval_s}, {self.max_velocity}"
+                "randomization.push needs interval_s > 0 and max_velocity "
+                f">= 0, got {self.interval_s}, {self.max_velocity}"
             )
 
 
@@ -156,4 +158,3 @@ class RandomizationConfig:
     friction: FrictionRandomization = field(default_factory=FrictionRandomization)
     mass: MassRandomization = field(default_factory=MassRandomization)
     push: PushRandomization = field(default_factory=PushRandomization)
-

@@ -20,9 +20,19 @@ from humanoid_rl import PROJECT_ROOT
 __all__ = ["RobotSpec", "UrdfJoint", "read_urdf_joints"]
 
 _KEYS = {
-    "name", "urdf", "base_link", "feet", "end_effectors", "spawn_height", "action_scale",
-    "armature", "stiffness", "damping", "default_pose", "sole_spheres",
-}  # fmt: skip
+    "name",
+    "urdf",
+    "base_link",
+    "feet",
+    "end_effectors",
+    "spawn_height",
+    "action_scale",
+    "armature",
+    "stiffness",
+    "damping",
+    "default_pose",
+    "sole_spheres",
+}
 _OPTIONAL = {"default_pose", "sole_spheres"}
 
 
@@ -116,7 +126,9 @@ class RobotSpec:
     sole_spheres: tuple[int, int, float, float] | None = None
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any], *, source: str = "robot config", root: Path = PROJECT_ROOT) -> RobotSpec:
+    def from_dict(
+        cls, data: Mapping[str, Any], *, source: str = "robot config", root: Path = PROJECT_ROOT
+    ) -> RobotSpec:
         """Validate a robot yaml (as a mapping) against its URDF; ``source`` names it in errors."""
         unknown = sorted(set(data) - _KEYS)
         if unknown:
@@ -140,7 +152,9 @@ class RobotSpec:
         default = _per_joint(data.get("default_pose", {}), names, field="default_pose", source=source, default=0.0)
         for j, q in zip(urdf_joints, default):
             if not j.lower <= q <= j.upper:
-                raise ValueError(f"{source}: default_pose {q} for '{j.name}' is outside its limits [{j.lower}, {j.upper}]")
+                raise ValueError(
+                    f"{source}: default_pose {q} for '{j.name}' is outside its limits [{j.lower}, {j.upper}]"
+                )
         spec = cls(
             name=str(data["name"]),
             urdf=urdf,
@@ -170,7 +184,9 @@ class RobotSpec:
     def reordered(self, joint_names: list[str] | tuple[str, ...]) -> RobotSpec:
         """The same spec with every per-joint tuple in ``joint_names`` order (the simulator's)."""
         if sorted(joint_names) != sorted(self.joint_names):
-            raise ValueError(f"{self.urdf}: simulated joints {list(joint_names)} differ from the URDF's {list(self.joint_names)}")
+            raise ValueError(
+                f"{self.urdf}: simulated joints {list(joint_names)} differ from the URDF's {list(self.joint_names)}"
+            )
         idx = [self.joint_names.index(n) for n in joint_names]
         per_joint = ("stiffness", "damping", "default_joint_pos", "joint_lower", "joint_upper", "joint_effort")
         return dataclasses.replace(

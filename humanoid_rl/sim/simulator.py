@@ -12,14 +12,15 @@ import fnmatch
 import functools
 from dataclasses import dataclass
 
+import mujoco_warp as mjw
+import newton
 import numpy as np
 import torch
 import warp as wp
-
-import mujoco_warp as mjw
-import newton
 from newton.sensors import SensorContact
 from newton.solvers import SolverMuJoCo
+
+from humanoid_rl.rotations import quat_to_matrix
 
 from .config import RandomizationConfig, SimConfig, TerrainConfig
 from .robot import RobotSpec
@@ -218,12 +219,18 @@ class HumanoidSim:
             lo, hi = rc.mass.range
             unmatched = [p for p in rc.mass.links if not fnmatch.filter(self.body_names, p)]
             if unmatched:
-                raise ValueError(f"randomization.mass.links {unmatched} match no link; links are {list(self.body_names)}")
-            chosen = [i for i, name in enumerate(self.body_names) if any(fnmatch.fnmatchcase(name, p) for p in rc.mass.links)]
+                raise ValueError(
+                    f"randomization.mass.links {unmatched} match no link; links are {list(self.body_names)}"
+                )
+            chosen = [
+                i for i, name in enumerate(self.body_names) if any(fnmatch.fnmatchcase(name, p) for p in rc.mass.links)
+            ]
             scale = np.ones((n, self.bodies_per_world), dtype=np.float32)
             scale[:, chosen] = self._np_rng.uniform(lo, hi, size=(n, len(chosen)))
             self.set_mass_scale(torch.as_tensor(scale, device=self.device))
-        self.solver.notify_model_changed(newton.ModelFlags.SHAPE_PROPERTIES | newton.ModelFlags.BODY_INERTIAL_PROPERTIES)
+        self.solver.notify_model_changed(
+            newton.ModelFlags.SHAPE_PROPERTIES | newton.ModelFlags.BODY_INERTIAL_PROPERTIES
+        )
 
     def set_mass_scale(self, scale: torch.Tensor) -> None:
         """Scale each world's link masses and inertias by ``scale`` (N, B) relative to the URDF."""
@@ -284,7 +291,12 @@ class HumanoidSim:
             last = i == k - 1
             self.state_0.clear_forces()
             self.solver.step(
-                self.state_0, self.state_1, self.control, self.contacts, dt, observables=self.observables if last else None
+                self.state_0,
+                self.state_1,
+                self.control,
+                self.contacts,
+                dt,
+                observables=self.observables if last else None,
             )
             if last and k % 2 == 1:
                 self.state_0.assign(self.state_1)  # keep the views on state_0 valid
@@ -344,7 +356,7 @@ class HumanoidSim:
         its lower end. The ground height is taken under that point (:class:`GroundHeight`).
         """
         g = self._fall_geometry
-        body_rot = _quat_to_matrix(self.body_quat[:, g.body])  # (N, S, 3, 3)
+        body_rot = quat_to_matrix(self.body_quat[:, g.body])  # (N, S, 3, 3)
         centre = self.body_pos[:, g.body] + (body_rot @ g.pos[..., None]).squeeze(-1)  # (N, S, 3)
         rot = body_rot @ g.rot  # shape frame -> world
         down = -rot[..., 2, :]  # (N, S, 3): world -z in the shape's frame
@@ -412,7 +424,9 @@ class HumanoidSim:
         self.joint_targets.copy_(torch.where(m, joint_pos.to(dev), self.joint_targets))
         self._world_mask[:n].copy_(m.view(n))
         with self._warp_after_torch():
-            newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0, mask=self._world_mask_wp[:n])
+            newton.eval_fk(
+                self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0, mask=self._world_mask_wp[:n]
+            )
             self.solver.reset(self.state_0, world_mask=self._world_mask_wp, flags=0)  # clears MuJoCo's warm start
         keep = ~m.view(n)
         self._time_since_push.mul_(keep)
@@ -460,9 +474,10 @@ def _spheres_for_soles(b: newton.ModelBuilder, spec: RobotSpec) -> None:
     for foot in spec.feet:
         body = labels.index(foot)
         boxes = [
-            i for i, (sb, st, sf) in enumerate(zip(b.shape_body, b.shape_type, b.shape_flags, strict=True))
+            i
+            for i, (sb, st, sf) in enumerate(zip(b.shape_body, b.shape_type, b.shape_flags, strict=True))
             if sb == body and st == newton.GeoType.BOX and sf & newton.ShapeFlags.COLLIDE_SHAPES
-        ]  # fmt: skip
+        ]
         if len(boxes) != 1:
             raise ValueError(
                 f"{spec.urdf}: robot.sole_spheres needs link '{foot}' to have exactly one box collision geometry "
@@ -553,22 +568,9 @@ class _FallGeometry:
         return cls(
             body=torch.tensor([s.body for s in shapes], dtype=torch.long, device=device),
             pos=f([s.pos for s in shapes]).reshape(-1, 3),
-            rot=_quat_to_matrix(quat),
+            rot=quat_to_matrix(quat),
             half_extents=f([s.half_extents for s in shapes]).reshape(-1, 3),
             sphere_radius=f([s.sphere_radius for s in shapes]),
             disc_radius=f([s.disc_radius for s in shapes]),
             radial_mask=f([1.0, 1.0, 0.0]),
         )
-
-
-def _quat_to_matrix(q: torch.Tensor) -> torch.Tensor:
-    """(..., 4) unit quaternions (x, y, z, w) -> (..., 3, 3) rotation matrices."""
-    x, y, z, w = q.unbind(-1)
-    return torch.stack(
-        [
-            1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
-            2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-            2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y),
-        ],
-        dim=-1,
-    ).reshape(*q.shape[:-1], 3, 3)  # fmt: skip

@@ -6,10 +6,9 @@ offset at reset (paper §4.1.2) puts each one on a different patch of it.
 
 from __future__ import annotations
 
+import newton
 import numpy as np
 import torch
-
-import newton
 
 from .config import TerrainConfig
 
@@ -38,9 +37,14 @@ def add_terrain(builder: newton.ModelBuilder, cfg: TerrainConfig) -> list[int]:
     heights = rough_heights(cfg)
     n = heights.shape[0]
     field = newton.Heightfield(
-        data=heights.astype(np.float32), nrow=n, ncol=n, hx=cfg.size / 2, hy=cfg.size / 2,
-        min_z=float(heights.min()), max_z=float(heights.max()),
-    )  # fmt: skip
+        data=heights.astype(np.float32),
+        nrow=n,
+        ncol=n,
+        hx=cfg.size / 2,
+        hy=cfg.size / 2,
+        min_z=float(heights.min()),
+        max_z=float(heights.max()),
+    )
     hfield = builder.add_shape_heightfield(heightfield=field, cfg=shape_cfg, label="terrain")
     # A plane just below the lowest point catches a robot that walks off the heightfield's edge.
     plane = builder.add_ground_plane(height=-cfg.height_range - 1e-3, cfg=shape_cfg, label="ground")

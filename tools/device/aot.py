@@ -4,32 +4,58 @@
 
 Runs a tiny CPU training of each config variant and an evaluation first, so that every module (and
 generic overload) the project uses is loaded, then compiles each loaded module for the arch."""
+
 import argparse
 import os
 import tempfile
 import time
 from pathlib import Path
+
 os.environ.setdefault("WARP_CACHE_PATH", os.path.abspath(".devwheels/cache"))
 parser = argparse.ArgumentParser(description=__doc__)
 parser.add_argument("--arch", type=int, default=90, help="CUDA compute capability x 10")
 ARCH = parser.parse_args().arch
 import warp as wp
+
 wp.config.kernel_cache_dir = os.environ["WARP_CACHE_PATH"]
+import warp._src.context as c
+
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
-import warp._src.context as c
 
 # the defaults (every shape collides, sole studs), box soles, and the cheaper rough ground (feet or studs
 # alone on the heightfield at its bump grid), so that each config's modules are compiled
-for extra in ([], ["robot.sole_spheres=null"], ["sim.ground_contact=feet", "terrain.resolution=0.4"],
-              ["sim.ground_contact=studs", "terrain.resolution=0.4"]):
+for extra in (
+    [],
+    ["robot.sole_spheres=null"],
+    ["sim.ground_contact=feet", "terrain.resolution=0.4"],
+    ["sim.ground_contact=studs", "terrain.resolution=0.4"],
+):
     with tempfile.TemporaryDirectory() as d:
-        cfg = compose_config(["+experiment=ppo", "device=cpu", "env.num_envs=4", "train.max_iterations=2",
-                              "train.progress=false", "logger.backends=[csv]", "train.evaluate=false", *extra])
+        cfg = compose_config(
+            [
+                "+experiment=ppo",
+                "device=cpu",
+                "env.num_envs=4",
+                "train.max_iterations=2",
+                "train.progress=false",
+                "logger.backends=[csv]",
+                "train.evaluate=false",
+                *extra,
+            ]
+        )
         Trainer(cfg, d).train()
 from humanoid_rl.evaluate import evaluate
-ev = {"episodes": 2, "seconds": 0.2, "command": [0.8660254, 0.5], "reset_mode": None, "seed": 0, "output": None,
-      "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 0.1}}
+
+ev = {
+    "episodes": 2,
+    "seconds": 0.2,
+    "command": [0.8660254, 0.5],
+    "reset_mode": None,
+    "seed": 0,
+    "output": None,
+    "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 0.1},
+}
 with tempfile.TemporaryDirectory() as d:
     try:
         evaluate("pretrained/ppo_walk.pt", device="cpu", eval_cfg=ev, output=Path(d))
@@ -37,10 +63,12 @@ with tempfile.TemporaryDirectory() as d:
         print("evaluate failed (ignored):", e)
 mods = [m for m in list(c.user_modules.values()) if m.execs]
 print(len(mods), "modules loaded on CPU", flush=True)
-t0 = time.time(); n = 0
+t0 = time.time()
+n = 0
 for m in mods:
     try:
-        wp.compile_aot_module(m, arch=ARCH, use_ptx=False); n += 1
+        wp.compile_aot_module(m, arch=ARCH, use_ptx=False)
+        n += 1
     except Exception as e:
         print("skip", m.name, type(e).__name__, str(e)[:200])
-print(f"compiled {n} modules for sm_{ARCH} in {time.time()-t0:.0f} s")
+print(f"compiled {n} modules for sm_{ARCH} in {time.time() - t0:.0f} s")

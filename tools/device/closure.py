@@ -50,8 +50,14 @@ def main() -> None:
     p.add_argument("--have", nargs="*", default=[], help="distributions the target already has")
     p.add_argument("--skip", nargs="*", default=[], help="distributions not needed on the target")
     a = p.parse_args()
-    env = {**default_environment(), "python_version": a.python, "python_full_version": a.python + ".0",
-           "sys_platform": "linux", "platform_system": "Linux", "os_name": "posix"}  # fmt: skip
+    env = {
+        **default_environment(),
+        "python_version": a.python,
+        "python_full_version": a.python + ".0",
+        "sys_platform": "linux",
+        "platform_system": "Linux",
+        "os_name": "posix",
+    }
     found = closure(a.package, env, {canonicalize_name(n) for n in a.have}, {canonicalize_name(n) for n in a.skip})
     for name, version in sorted(found.items()):
         print(f"{name}=={version}")
