@@ -486,18 +486,7 @@ class Trainer:
         if self.iteration >= self.max_iterations:
             log.info("nothing to do: the checkpoint is at iteration %d >= train.max_iterations", self.iteration)
             return {}
-        collector = Collector(
-            self.env,
-            self.actor,
-            frames_per_batch=self.frames_per_batch,
-            total_frames=-1,
-            device=self.device,
-            storing_device=self.device,
-            auto_register_policy_transforms=False,
-            track_traj_ids=False,  # its bookkeeping asks done.any() every step (a host sync); unused here
-            compile_policy=self.tcfg.compile_policy or None,
-            cudagraph_policy=self.tcfg.cudagraph_policy or None,
-        )
+        collector = self._collector()
         if self.tcfg.stagger_episodes:
             self.base_env.stagger_episodes()  # after the collector's reset: all worlds start at t = 0
         bar = tqdm(
@@ -525,18 +514,7 @@ class Trainer:
                 self.iteration += 1
                 self.frames += self.frames_per_batch * self.dist.world_size
                 self.train_seconds += t_end - t_collect0
-                metrics.update(
-                    {
-                        "perf/collect_s": t_update0 - t_collect0,
-                        "perf/update_s": t_end - t_update0,
-                        "perf/env_steps_per_s": self.frames_per_batch * self.dist.world_size / (t_end - t_collect0),
-                        "train/lr": self.current_lr(),
-                        "train/frames": float(self.frames),
-                        "train/minutes": self.train_seconds / 60,
-                        "health/invalid_resets": float(self.base_env.invalid_resets),
-                        "health/skipped_updates": float(self.skipped_updates),
-                    }
-                )
+                metrics.update(self._progress_metrics(t_collect0, t_update0, t_end))
                 stop = self._bookkeeping(metrics)
                 bar.update(1)
                 bar.set_postfix(
@@ -556,6 +534,40 @@ class Trainer:
         finally:
             bar.close()
             collector.shutdown()
+        self._finish()
+        return metrics
+
+    def _collector(self) -> Collector:
+        """TorchRL's collector over the training env, with the actor as its policy."""
+        return Collector(
+            self.env,
+            self.actor,
+            frames_per_batch=self.frames_per_batch,
+            total_frames=-1,
+            device=self.device,
+            storing_device=self.device,
+            auto_register_policy_transforms=False,
+            track_traj_ids=False,  # its bookkeeping asks done.any() every step (a host sync); unused here
+            compile_policy=self.tcfg.compile_policy or None,
+            cudagraph_policy=self.tcfg.cudagraph_policy or None,
+        )
+
+    def _progress_metrics(self, t_collect0: float, t_update0: float, t_end: float) -> dict[str, float]:
+        """Timing, rate, progress and health of the iteration that just ended."""
+        frames = self.frames_per_batch * self.dist.world_size
+        return {
+            "perf/collect_s": t_update0 - t_collect0,
+            "perf/update_s": t_end - t_update0,
+            "perf/env_steps_per_s": frames / (t_end - t_collect0),
+            "train/lr": self.current_lr(),
+            "train/frames": float(self.frames),
+            "train/minutes": self.train_seconds / 60,
+            "health/invalid_resets": float(self.base_env.invalid_resets),
+            "health/skipped_updates": float(self.skipped_updates),
+        }
+
+    def _finish(self) -> None:
+        """The last checkpoint, the time to walk, and the continued run's log handler closed."""
         self.save("last.pt")
         if self.first_walking is not None:
             log.info(
@@ -567,7 +579,6 @@ class Trainer:
             log.removeHandler(self._log_handler)
             self._log_handler.close()
             self._log_handler = None
-        return metrics
 
     def _bookkeeping(self, m: dict[str, float]) -> bool:
         """Log, checkpoint, and decide on the early stop (the same decision on every rank).
