@@ -38,7 +38,8 @@ def main() -> None:
             raise SystemExit(f"--option {item}: wp.config has no '{name}'")
         options[name] = yaml.safe_load(value)
     from humanoid_rl import PROJECT_ROOT
-    from humanoid_rl.sim import HumanoidSim, RobotSpec, TerrainConfig
+    from humanoid_rl.robot import RobotSpec
+    from humanoid_rl.sim import HumanoidSim, TerrainConfig
 
     path = PROJECT_ROOT / "conf" / "robot" / "humanoid16.yaml"
     spec = RobotSpec.from_dict(yaml.safe_load(path.read_text()), source=str(path))

@@ -28,7 +28,7 @@ from humanoid_rl.motion import (
     plausibility_problems,
     save_clip,
 )
-from humanoid_rl.sim.robot import RobotSpec
+from humanoid_rl.robot import RobotSpec
 
 __all__ = ["main"]
 

@@ -37,19 +37,21 @@ ROBOT_GROUP, GROUND_GROUP = 1, 0  # geom groups: rays for the ground height see 
 FALL_FORCE = 1.0  # N, as training's sim.contact_force_threshold
 
 
-def _urdf_path(meta: dict) -> Path:
-    path = Path(meta["urdf"])
+def _description_path(meta: dict) -> Path:
+    """The robot's URDF or MJCF (``description``; ``urdf`` in exports made before MJCF support)."""
+    key = "description" if "description" in meta else "urdf"
+    path = Path(meta[key])
     if path.is_file():
         return path
     local = PROJECT_ROOT / "assets" / path.name  # an export made on another machine
     if local.is_file():
         return local
-    raise ValueError(f"policy.json: urdf '{meta['urdf']}' not found (nor {local})")
+    raise ValueError(f"policy.json: {key} '{meta[key]}' not found (nor {local})")
 
 
 def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limits: bool = False) -> mujoco.MjModel:
     """The robot of ``policy.json`` on a floor (``flat``) or a heightfield (``rough``), compiled by MuJoCo."""
-    spec = mujoco.MjSpec.from_file(str(_urdf_path(meta)))
+    spec = mujoco.MjSpec.from_file(str(_description_path(meta)))
     spec.compiler.fusestatic = False  # keep torso and hands as bodies: the observation has their poses
     phys = meta["physics"]
     spec.option.timestep = 1.0 / (meta["policy_hz"] * phys["substeps"])
@@ -90,10 +92,12 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
                         contype=0,
                         conaffinity=1,
                     )
-    for name, kp, kd, effort in zip(
-        meta["joint_names"], meta["stiffness"], meta["damping"], meta["joint_effort"], strict=True
+    armature = meta["armature"]  # one value for every joint in exports made before per-joint armature
+    armature = [float(armature)] * len(meta["joint_names"]) if np.isscalar(armature) else armature
+    for name, kp, kd, effort, arm in zip(
+        meta["joint_names"], meta["stiffness"], meta["damping"], meta["joint_effort"], armature, strict=True
     ):
-        spec.joint(name).armature = float(meta["armature"])
+        spec.joint(name).armature = float(arm)
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.gaintype, act.biastype = mujoco.mjtGain.mjGAIN_FIXED, mujoco.mjtBias.mjBIAS_AFFINE
         act.gainprm[0] = kp

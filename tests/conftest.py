@@ -73,7 +73,7 @@ def robot_dict() -> dict:
 def spec(robot_dict):
     from sims import ROBOT_YAML
 
-    from humanoid_rl.sim import RobotSpec
+    from humanoid_rl.robot import RobotSpec
 
     return RobotSpec.from_dict(robot_dict, source=str(ROBOT_YAML))
 

@@ -13,9 +13,9 @@ from humanoid_rl.sim import (
     MassRandomization,
     PushRandomization,
     RandomizationConfig,
-    RobotSpec,
     TerrainConfig,
 )
+from humanoid_rl.robot import RobotSpec
 
 ROBOT_YAML = PROJECT_ROOT / "conf" / "robot" / "humanoid16.yaml"
 

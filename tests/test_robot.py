@@ -10,7 +10,7 @@ import pytest
 import yourdfpy
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.sim import RobotSpec
+from humanoid_rl.robot import RobotSpec
 
 URDF = PROJECT_ROOT / "assets" / "humanoid16.urdf"
 JOINTS = [
@@ -101,7 +101,7 @@ def test_spec_resolves_patterns_per_joint(spec, robot_dict):
     "change, message",
     [
         ({"stifness": 1}, "unknown key"),
-        ({"urdf": "assets/nope.urdf"}, "not found"),
+        ({"description": "assets/nope.urdf"}, "not found"),
         ({"feet": ["left_foot", "left_toe"]}, "left_toe"),
         ({"stiffness": {"*_hip_*": 100}}, "no value for joint"),
         ({"damping": {"*": 1, "*_wrist": 2}}, "matches no joint"),
@@ -123,4 +123,4 @@ def test_urdf_without_limits_is_rejected(tmp_path, robot_dict):
     bad = tmp_path / "bad.urdf"
     bad.write_text(URDF.read_text().replace('effort="100"', 'effort="0"', 1))
     with pytest.raises(ValueError, match="effort"):
-        RobotSpec.from_dict({**robot_dict, "urdf": str(bad)}, source="test.yaml")
+        RobotSpec.from_dict({**robot_dict, "description": str(bad)}, source="test.yaml")

@@ -270,7 +270,7 @@ def test_another_urdf_and_yaml_work_without_code_changes(tmp_path, robot_dict):
     import re
 
     from humanoid_rl import PROJECT_ROOT
-    from humanoid_rl.sim import RobotSpec
+    from humanoid_rl.robot import RobotSpec
 
     text = (PROJECT_ROOT / "assets" / "humanoid16.urdf").read_text()
     joints = re.findall(r"  <joint .*?</joint>\n", text, flags=re.S)
@@ -286,7 +286,7 @@ def test_another_urdf_and_yaml_work_without_code_changes(tmp_path, robot_dict):
         {
             **robot_dict,
             "name": "variant",
-            "urdf": str(urdf),
+            "description": str(urdf),
             "stiffness": stiffness,
             "damping": damping,
             "default_pose": pose,

@@ -1,9 +1,10 @@
 # The 16-joint humanoid (assets/humanoid16.urdf, written by assets/make_humanoid16.py).
-# Per-joint entries are fnmatch patterns over the URDF's joint names; the first match wins.
+# Per-joint entries are fnmatch patterns over the URDF's joint names; the first match wins. No `roles`:
+# this robot's joint names are the role names of humanoid_rl/robot/roles.py (left_knee, right_hip_pitch, ...).
 # Sign conventions: hip/shoulder pitch > 0 swings the limb backwards; knee and elbow > 0 flex;
 # left hip/shoulder roll > 0 moves the limb outwards, the right side mirrors it.
 name: humanoid16
-urdf: assets/humanoid16.urdf
+description: assets/humanoid16.urdf   # a URDF or an MJCF
 base_link: pelvis
 feet: [left_foot, right_foot]
 end_effectors: [left_hand, right_hand, left_foot, right_foot]

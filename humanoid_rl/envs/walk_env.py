@@ -129,7 +129,7 @@ class HumanoidWalkEnv(EnvBase):
         self.ee_ids = torch.tensor(sim.end_effector_ids, device=dev)
         self.action_scale = sim.robot.action_scale
         # the paper's start stands at zero angles: its base height puts the lowest sole on the ground
-        kin = Kinematics(sim.robot.urdf, sim.joint_names)
+        kin = Kinematics(sim.robot.description, sim.joint_names)
         zero = np.zeros((1, sim.num_joints))
         lowest = sole_corners_world(kin, sim.robot.feet, np.zeros((1, 3)), np.array([[0, 0, 0, 1.0]]), zero)[
             ..., 2

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from humanoid_rl.sim.robot import RobotSpec
+from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
@@ -264,10 +264,10 @@ class _Robot:
     """Our side of the map: per group its joints, link, and the bone direction at zero angles."""
 
     def __init__(self, spec: RobotSpec) -> None:
-        self.kin = kin = Kinematics(spec.urdf, spec.joint_names)
+        self.kin = kin = Kinematics(spec.description, spec.joint_names)
         origin, upright = np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]])
         zero = kin.link_transforms(origin, upright, np.zeros((1, spec.num_joints)))[0]
-        self.joint = {j.name: j for j in kin.robot.joints}
+        self.joint = {j.name: j for j in kin.joints}
         self.link_pos = {name: zero[i, :3, 3] for i, name in enumerate(kin.link_names)}
         self.spec = spec
 
@@ -351,9 +351,7 @@ def import_bvh(
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(bvh.motion), 1))
     idx = {n: i for i, n in enumerate(spec.joint_names)}
     axes = {
-        j.name: np.asarray(j.axis, dtype=np.float64) / np.linalg.norm(j.axis)
-        for j in robot.kin.robot.joints
-        if j.name in idx
+        j.name: np.asarray(j.axis, dtype=np.float64) / np.linalg.norm(j.axis) for j in robot.kin.joints if j.name in idx
     }
     for side in ("left", "right"):
         for group in GROUPS:
@@ -399,7 +397,7 @@ def import_bvh(
         root_pos[:, 2] = 0.0
         root_pos[:, 2] = -sole_corners_world(robot.kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
     clip = Clip(
-        robot=robot_path(spec.urdf),
+        robot=robot_path(spec.description),
         fps=fps,
         loop=loop,
         feet=tuple(spec.feet),

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.sim.robot import read_urdf_joints
+from humanoid_rl.robot import read_description
 
 __all__ = ["Clip", "ClipError", "load_clip", "robot_path", "save_clip"]
 
@@ -105,7 +105,7 @@ def load_clip(
         urdf = urdf if urdf.is_absolute() else PROJECT_ROOT / urdf
         if not urdf.is_file():
             raise ClipError(f"{name}: '# robot: {header['robot']}' not found (looked for {urdf})")
-        parsed, _ = read_urdf_joints(urdf)
+        parsed, _ = read_description(urdf)
         urdf_joints = [j.name for j in parsed]
         joint_limits = {j.name: (j.lower, j.upper) for j in parsed}
     extra, absent = sorted(set(joints) - set(urdf_joints)), sorted(set(urdf_joints) - set(joints))

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from humanoid_rl.sim.robot import RobotSpec
+from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
@@ -104,7 +104,7 @@ def import_deepmimic(
     if not np.isfinite(frames).all():
         raise ClipError(f"{path}: frame {int(np.argwhere(~np.isfinite(frames))[0, 0])} has a non-finite value")
     loop = {"wrap": "wrap", "none": "none"}.get(str(data.get("Loop", "none")).lower(), "none")
-    kin = Kinematics(spec.urdf, spec.joint_names)
+    kin = Kinematics(spec.description, spec.joint_names)
 
     # 4. time: resample from the file's frame durations to ``fps``
     times = np.concatenate([[0.0], np.cumsum(frames[:-1, 0])])
@@ -128,7 +128,7 @@ def import_deepmimic(
 
     # 2. joints
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(t), 1))
-    axes = {j.name: j.axis for j in kin.robot.joints if j.name in spec.joint_names}
+    axes = {j.name: j.axis for j in kin.joints if j.name in spec.joint_names}
 
     def put(name: str, values: np.ndarray) -> None:
         if name in spec.joint_names:
@@ -159,7 +159,7 @@ def import_deepmimic(
     if scale is None:
         names = kin.chain_joints(spec.feet[0])
         tf0 = kin.link_transforms(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]), np.zeros((1, spec.num_joints)))
-        hip_child = next(j.child for j in kin.robot.joints if j.name == names[min(2, len(names) - 1)])
+        hip_child = next(j.child for j in kin.joints if j.name == names[min(2, len(names) - 1)])
         leg = abs(tf0[0, kin.link_names.index(hip_child), 2, 3] - tf0[0, kin.link_names.index(spec.feet[0]), 2, 3])
         scale = leg / DEEPMIMIC_LEG_LENGTH
     root_rot = resample_rot(m["root_quat"])
@@ -172,7 +172,7 @@ def import_deepmimic(
         root_pos[:, 2] = 0.0
         root_pos[:, 2] = -sole_corners_world(kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
     clip = Clip(
-        robot=robot_path(spec.urdf),
+        robot=robot_path(spec.description),
         fps=fps,
         loop=loop,
         feet=tuple(spec.feet),

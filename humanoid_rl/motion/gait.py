@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from humanoid_rl.sim.robot import RobotSpec
+from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip, robot_path
 from .kinematics import Kinematics, gauss_newton, quat_to_matrix, smooth_step
@@ -58,20 +58,18 @@ def _foot_track(phase: np.ndarray, swing_start: float, p: GaitParams) -> tuple[n
 
 
 def sole_corners(kin: Kinematics, link: str) -> np.ndarray:
-    """(4, 3) bottom corners of the link's box collision geometry, in the link frame."""
-    return kin.box_bottom_corners(link)
+    """(P, 3) the lowest points of the link's collision shapes (a box sole's 4 corners), in the link frame."""
+    return kin.sole_points(link)
 
 
 def sole_corners_world(kin: Kinematics, feet, root_pos, root_quat, joint_pos) -> np.ndarray:
-    """(F, len(feet), 4, 3) world positions of each foot's sole corners."""
+    """(F, len(feet), P, 3) world positions of each foot's sole points (the feet have as many each)."""
     tf = kin.link_transforms(root_pos, root_quat, joint_pos)
-    out = [
-        np.einsum("fij,cj->fci", tf[:, kin.link_names.index(foot)], np.c_[kin.box_bottom_corners(foot), np.ones(4)])[
-            ..., :3
-        ]
-        for foot in feet
-    ]
-    return np.stack(out, 1)
+    out = []
+    for foot in feet:
+        points = kin.sole_points(foot)
+        out.append(np.einsum("fij,cj->fci", tf[:, kin.link_names.index(foot)], np.c_[points, np.ones(len(points))]))
+    return np.stack(out, 1)[..., :3]
 
 
 def _place_foot(kin, root_pos, root_quat, q, dofs, foot_idx, sole_offset, target_pos) -> None:
@@ -95,7 +93,7 @@ def _place_foot(kin, root_pos, root_quat, q, dofs, foot_idx, sole_offset, target
 def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
     """One walking cycle (``period * fps + 1`` rows, the last closing the loop)."""
     p = params
-    kin = Kinematics(spec.urdf, spec.joint_names)
+    kin = Kinematics(spec.description, spec.joint_names)
     frames = int(round(p.period * p.fps))
     phase = np.arange(frames + 1) / frames  # 0 .. 1 inclusive
     f = phase.shape[0]
@@ -111,13 +109,14 @@ def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
     swing_start = {left: 0.0, right: 0.5}
     for side, foot in (("left", left), ("right", right)):
         landing = swing_start[foot] + (1 - p.duty)
-        for name, value in (
+        for role, value in (
             (f"{side}_shoulder_pitch", p.arm_swing * np.cos(2 * np.pi * (phase - landing))),
             (f"{side}_elbow", p.elbow + 0.15 * np.cos(2 * np.pi * (phase - landing - 0.5))),
             (f"{side}_shoulder_roll", np.full(f, 0.1 if side == "left" else -0.1)),
         ):
-            if name in spec.joint_names:
-                q[:, spec.joint_names.index(name)] = value
+            joint = spec.joint(role)  # a robot without the role keeps its default pose there
+            if joint is not None:
+                q[:, spec.joint_names.index(joint)] = value
 
     tf0 = kin.link_transforms(root_pos[:1], root_quat[:1], q[:1])
     for foot in (left, right):
@@ -140,7 +139,7 @@ def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
         )
     q[-1] = q[0]  # the closing row repeats the first pose exactly (it already does to solver precision)
     return Clip(
-        robot=robot_path(spec.urdf),
+        robot=robot_path(spec.description),
         fps=p.fps,
         loop="wrap",
         feet=(left, right),
@@ -154,7 +153,7 @@ def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
 
 def generate_stand(spec: RobotSpec, *, seconds: float = 1.0, fps: float = 60.0) -> Clip:
     """Standing still at the default pose, soles on the ground."""
-    kin = Kinematics(spec.urdf, spec.joint_names)
+    kin = Kinematics(spec.description, spec.joint_names)
     f = int(round(seconds * fps)) + 1
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (f, 1))
     root_quat = np.tile([0.0, 0.0, 0.0, 1.0], (f, 1))
@@ -162,7 +161,7 @@ def generate_stand(spec: RobotSpec, *, seconds: float = 1.0, fps: float = 60.0) 
     lowest = sole_corners_world(kin, spec.feet, root_pos[:1], root_quat[:1], q[:1])[..., 2].min()
     root_pos[:, 2] = -lowest
     return Clip(
-        robot=robot_path(spec.urdf),
+        robot=robot_path(spec.description),
         fps=fps,
         loop="wrap",
         feet=tuple(spec.feet),
@@ -177,7 +176,7 @@ def generate_stand(spec: RobotSpec, *, seconds: float = 1.0, fps: float = 60.0) 
 def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
     """Measured plausibility numbers of a clip (see the module docstring)."""
     spec = spec.reordered(list(clip.joint_names)) if tuple(spec.joint_names) != clip.joint_names else spec
-    kin = Kinematics(spec.urdf, clip.joint_names)
+    kin = Kinematics(spec.description, clip.joint_names)
     corners = sole_corners_world(kin, clip.feet, clip.root_pos, clip.root_quat, clip.joint_pos)  # (F, 2, 4, 3)
     out: dict[str, float] = {}
     out["period_s"] = clip.duration
@@ -205,7 +204,7 @@ def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
     out["min_joint_margin_pct"] = float((margin / (hi - lo)).min() * 100)
     corr = []
     for side in ("left", "right"):
-        a, b = f"{side}_shoulder_pitch", f"{side}_hip_pitch"
+        a, b = spec.joint(f"{side}_shoulder_pitch"), spec.joint(f"{side}_hip_pitch")
         if a in clip.joint_names and b in clip.joint_names:
             x, y = clip.joint_pos[:, clip.joint_names.index(a)], clip.joint_pos[:, clip.joint_names.index(b)]
             if x.std() > 1e-6 and y.std() > 1e-6:

@@ -1,12 +1,13 @@
-"""Forward kinematics of a URDF tree, vectorized over frames (numpy), plus quaternion helpers.
+"""Forward kinematics of a robot's tree, vectorized over frames (numpy), plus rotation helpers.
 
-The URDF is parsed by yourdfpy; the transforms are composed here so that a whole clip (every
-frame, every link) is one batched computation. Quaternions are ``x, y, z, w`` (Newton's order)
-everywhere in this package; only the clip file stores ``w, x, y, z``.
+A URDF is parsed by yourdfpy, an MJCF compiled by MuJoCo; the transforms are composed here so
+that a whole clip (every frame, every link) is one batched computation. Quaternions are ``x, y, z,
+w`` (Newton's order) everywhere in this package; only the clip file stores ``w, x, y, z``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -16,6 +17,7 @@ import yourdfpy
 from humanoid_rl.rotations import quat_to_matrix
 
 __all__ = [
+    "KinJoint",
     "Kinematics",
     "axis_angle_matrix",
     "euler_yxz",
@@ -103,49 +105,69 @@ def gauss_newton(
 
 
 @dataclass(frozen=True)
-class _Joint:
+class KinJoint:
+    """One joint of the tree: the child link's frame is ``origin @ R(axis, q) @ post`` in the parent's."""
+
+    name: str
+    parent: str  # link name
+    child: str
+    origin: np.ndarray  # (4, 4) the joint frame in the parent link frame at q = 0
+    axis: np.ndarray  # (3,) unit, in the joint frame
+    movable: bool  # a revolute (hinge) joint; else fixed
+    post: np.ndarray = dataclasses.field(default_factory=lambda: np.eye(4))  # joint frame -> child link frame
+
+
+@dataclass(frozen=True)
+class _Step:
     parent: int  # link index
     child: int
-    origin: np.ndarray  # (4, 4) child joint frame in the parent link frame at q = 0
-    axis: np.ndarray  # (3,)
+    joint: KinJoint
     dof: int  # index into the joint-angle vector, -1 for fixed joints
 
 
-class Kinematics:
-    """Link frames of a URDF for batches of root poses and joint angles.
+def _transform(pos, rot) -> np.ndarray:
+    t = np.eye(4)
+    t[:3, :3], t[:3, 3] = rot, pos
+    return t
 
-    ``joint_names`` fixes the order of the joint-angle vectors given to :meth:`link_transforms`.
+
+class Kinematics:
+    """Link frames of a robot description (URDF or MJCF) for batches of root poses and joint angles.
+
+    A URDF is read by yourdfpy, an MJCF compiled by MuJoCo; both become one tree of
+    :class:`KinJoint` (``joints``) with each link's collision shapes. ``joint_names`` fixes the order
+    of the joint-angle vectors given to :meth:`link_transforms`.
     """
 
-    def __init__(self, urdf: str | Path, joint_names: list[str] | tuple[str, ...]) -> None:
-        self.urdf = Path(urdf)
-        self.robot = robot = yourdfpy.URDF.load(str(urdf), build_scene_graph=False, load_meshes=False).robot
-        self.link_names = tuple(link.name for link in robot.links)
+    def __init__(self, description: str | Path, joint_names: list[str] | tuple[str, ...]) -> None:
+        self.description = Path(description)
         self.joint_names = tuple(joint_names)
+        if self.description.suffix.lower() == ".xml":
+            self.link_names, self.joints, self._shapes = _read_mjcf(self.description)
+        else:
+            self.link_names, self.joints, self._shapes = _read_urdf(self.description)
         index = {name: i for i, name in enumerate(self.link_names)}
-        children = {j.child for j in robot.joints}
+        children = {j.child for j in self.joints}
         roots = [name for name in self.link_names if name not in children]
         if len(roots) != 1:
-            raise ValueError(f"{urdf}: expected one root link, found {roots}")
+            raise ValueError(f"{description}: expected one root link, found {roots}")
         self.root = roots[0]
-        by_parent: dict[str, list] = {}
-        for j in robot.joints:
-            by_parent.setdefault(j.parent, []).append(j)
-        movable = {j.name for j in robot.joints if j.type in ("revolute", "continuous")}
+        movable = {j.name for j in self.joints if j.movable}
         unknown = [n for n in self.joint_names if n not in movable]
         if unknown:
-            raise ValueError(f"{urdf}: joints {unknown} are not revolute joints of this URDF")
-        self._joints: list[_Joint] = []  # parents before children
+            raise ValueError(f"{description}: joints {unknown} are not revolute joints of this robot")
+        by_parent: dict[str, list[KinJoint]] = {}
+        for j in self.joints:
+            by_parent.setdefault(j.parent, []).append(j)
+        self._steps: list[_Step] = []  # parents before children
         stack = [self.root]
         while stack:
             link = stack.pop()
             for j in by_parent.get(link, []):
-                origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=np.float64)
-                axis = np.array([1.0, 0.0, 0.0]) if j.axis is None else np.asarray(j.axis, dtype=np.float64)
                 dof = self.joint_names.index(j.name) if j.name in self.joint_names else -1
-                if dof < 0 and j.name in movable:
-                    raise ValueError(f"{urdf}: revolute joint '{j.name}' has no angle in the given joint names")
-                self._joints.append(_Joint(index[j.parent], index[j.child], origin, axis / np.linalg.norm(axis), dof))
+                if dof < 0 and j.movable:
+                    raise ValueError(f"{description}: revolute joint '{j.name}' has no angle in the given joint names")
+                self._steps.append(_Step(index[j.parent], index[j.child], j, dof))
                 stack.append(j.child)
 
     def link_transforms(self, root_pos: np.ndarray, root_quat: np.ndarray, joint_pos: np.ndarray) -> np.ndarray:
@@ -156,11 +178,12 @@ class Kinematics:
         root = self.link_names.index(self.root)
         out[:, root, :3, :3] = quat_to_matrix(root_quat)
         out[:, root, :3, 3] = root_pos
-        for j in self._joints:
+        for step in self._steps:
+            j = step.joint
             local = np.broadcast_to(j.origin, (f, 4, 4)).copy()
-            if j.dof >= 0:
-                local[:, :3, :3] = j.origin[:3, :3] @ axis_angle_matrix(j.axis, joint_pos[:, j.dof])
-            out[:, j.child] = out[:, j.parent] @ local
+            if step.dof >= 0:
+                local[:, :3, :3] = j.origin[:3, :3] @ axis_angle_matrix(j.axis, joint_pos[:, step.dof])
+            out[:, step.child] = out[:, step.parent] @ local @ j.post
         return out
 
     def link_positions(self, root_pos, root_quat, joint_pos, links: list[str] | tuple[str, ...]) -> np.ndarray:
@@ -170,7 +193,7 @@ class Kinematics:
 
     def chain_joints(self, link: str) -> list[str]:
         """Names of the listed (movable) joints from the root down to ``link``, root first."""
-        parent = {j.child: j for j in self.robot.joints}
+        parent = {j.child: j for j in self.joints}
         names = []
         while link in parent:
             j = parent[link]
@@ -179,12 +202,97 @@ class Kinematics:
             link = j.parent
         return names[::-1]
 
-    def box_bottom_corners(self, link: str) -> np.ndarray:
-        """(4, 3) corners of the bottom face of ``link``'s box collision geometry, in the link frame."""
-        boxes = [c for l_ in self.robot.links if l_.name == link for c in l_.collisions if c.geometry.box is not None]
-        if len(boxes) != 1:
-            raise ValueError(f"{self.urdf}: link '{link}' needs exactly one box collision geometry (a flat sole)")
-        sx, sy, sz = boxes[0].geometry.box.size
-        origin = np.eye(4) if boxes[0].origin is None else np.asarray(boxes[0].origin)
-        local = np.array([[x, y, -sz / 2, 1.0] for x in (-sx / 2, sx / 2) for y in (-sy / 2, sy / 2)])
-        return (origin @ local.T).T[:, :3]
+    def sole_points(self, link: str) -> np.ndarray:
+        """(P, 3) the lowest points of ``link``'s collision shapes, in the link frame: a box's bottom face
+        corners, a capsule's two end caps' bottoms, a sphere's bottom ("bottom" along the link's -z)."""
+        points = []
+        for kind, size, tf in self._shapes.get(link, []):
+            if kind == "box":
+                hx, hy, hz = size
+                local = np.array([[x, y, -hz, 1.0] for x in (-hx, hx) for y in (-hy, hy)])
+                points.extend((tf @ local.T).T[:, :3])
+            elif kind == "capsule":
+                radius, half = size
+                for z in (-half, half):
+                    points.append((tf @ [0.0, 0.0, z, 1.0])[:3] - [0.0, 0.0, radius])
+            elif kind == "sphere":
+                points.append(tf[:3, 3] - [0.0, 0.0, size[0]])
+        if not points:
+            raise ValueError(
+                f"{self.description}: link '{link}' has no box, capsule or sphere collision shape (a sole)"
+            )
+        return np.asarray(points)
+
+
+def _read_urdf(path: Path) -> tuple[tuple[str, ...], list[KinJoint], dict[str, list]]:
+    robot = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False).robot
+    joints = []
+    for j in robot.joints:
+        origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=np.float64)
+        axis = np.array([1.0, 0.0, 0.0]) if j.axis is None else np.asarray(j.axis, dtype=np.float64)
+        joints.append(
+            KinJoint(
+                j.name, j.parent, j.child, origin, axis / np.linalg.norm(axis), j.type in ("revolute", "continuous")
+            )
+        )
+    shapes: dict[str, list] = {}
+    for link in robot.links:
+        for c in link.collisions:
+            tf = np.eye(4) if c.origin is None else np.asarray(c.origin, dtype=np.float64)
+            g = c.geometry
+            if g.box is not None:
+                shapes.setdefault(link.name, []).append(("box", np.asarray(g.box.size) / 2, tf))
+            elif g.sphere is not None:
+                shapes.setdefault(link.name, []).append(("sphere", (g.sphere.radius,), tf))
+    return tuple(link.name for link in robot.links), joints, shapes
+
+
+def _read_mjcf(path: Path) -> tuple[tuple[str, ...], list[KinJoint], dict[str, list]]:
+    import mujoco
+
+    try:
+        m = mujoco.MjModel.from_xml_path(str(path))
+    except (ValueError, OSError) as e:
+        raise ValueError(f"cannot compile MJCF {path}: {e}") from e
+    name = lambda kind, i: mujoco.mj_id2name(m, kind, i)  # noqa: E731
+    links = tuple(name(mujoco.mjtObj.mjOBJ_BODY, b) for b in range(1, m.nbody))
+    wxyz = lambda q: np.asarray(q)[[1, 2, 3, 0]]  # noqa: E731
+    joints = []
+    for b in range(1, m.nbody):
+        parent = int(m.body_parentid[b])
+        if parent == 0:
+            continue  # a root body (its free joint is the base)
+        origin = _transform(m.body_pos[b], quat_to_matrix(wxyz(m.body_quat[b])))
+        count, first = int(m.body_jntnum[b]), int(m.body_jntadr[b])
+        child, parent_name = links[b - 1], links[parent - 1]
+        if count == 0:
+            joints.append(KinJoint(f"{child}_weld", parent_name, child, origin, np.array([1.0, 0, 0]), False))
+            continue
+        if count > 1 or int(m.jnt_type[first]) != int(mujoco.mjtJoint.mjJNT_HINGE):
+            raise ValueError(f"MJCF {path}: body '{child}' needs one hinge joint (or none); it has {count} joints")
+        if m.qpos0[m.jnt_qposadr[first]] != 0:
+            raise ValueError(f"MJCF {path}: joint '{name(mujoco.mjtObj.mjOBJ_JOINT, first)}' has a nonzero ref")
+        anchor = np.asarray(m.jnt_pos[first], dtype=np.float64)
+        joints.append(
+            KinJoint(
+                name(mujoco.mjtObj.mjOBJ_JOINT, first),
+                parent_name,
+                child,
+                origin @ _transform(anchor, np.eye(3)),
+                np.asarray(m.jnt_axis[first], dtype=np.float64),
+                True,
+                post=_transform(-anchor, np.eye(3)),
+            )
+        )
+    kinds = {int(mujoco.mjtGeom.mjGEOM_BOX): "box", int(mujoco.mjtGeom.mjGEOM_CAPSULE): "capsule"}
+    kinds[int(mujoco.mjtGeom.mjGEOM_SPHERE)] = "sphere"
+    shapes: dict[str, list] = {}
+    for g in range(m.ngeom):
+        colliding = m.geom_contype[g] or m.geom_conaffinity[g]
+        if m.geom_bodyid[g] == 0 or not colliding or int(m.geom_type[g]) not in kinds:
+            continue
+        kind = kinds[int(m.geom_type[g])]
+        size = {"box": m.geom_size[g][:3], "capsule": m.geom_size[g][:2], "sphere": m.geom_size[g][:1]}[kind]
+        tf = _transform(m.geom_pos[g], quat_to_matrix(wxyz(m.geom_quat[g])))
+        shapes.setdefault(links[m.geom_bodyid[g] - 1], []).append((kind, np.asarray(size, dtype=np.float64), tf))
+    return links, joints, shapes

@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from humanoid_rl.sim.robot import RobotSpec  # noqa: E402
+from humanoid_rl.robot import RobotSpec  # noqa: E402
 
 from .clip import Clip  # noqa: E402
 from .kinematics import Kinematics  # noqa: E402
@@ -22,7 +22,7 @@ def plot_clip(clip: Clip, spec: RobotSpec, out: str, *, keyframes: int = 8) -> N
     kin = Kinematics(clip.urdf_path, clip.joint_names)
     tf = kin.link_transforms(clip.root_pos, clip.root_quat, clip.joint_pos)
     pos = tf[..., :3, 3]  # (F, L, 3)
-    parent = {j.child: j.parent for j in kin.robot.joints}
+    parent = {j.child: j.parent for j in kin.joints}
     edges = [(kin.link_names.index(p), kin.link_names.index(c)) for c, p in parent.items()]
     fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(12, 8), gridspec_kw={"height_ratios": [1, 1.2]})
     frames = np.linspace(0, clip.num_frames - 1, keyframes).round().astype(int)
@@ -34,7 +34,8 @@ def plot_clip(clip: Clip, spec: RobotSpec, out: str, *, keyframes: int = 8) -> N
             ax0.plot(pos[f, [a, b], 0] + shift, pos[f, [a, b], 2], "-o", color=colour, ms=2, lw=1.5)
         for foot in clip.feet:
             i = kin.link_names.index(foot)
-            corners = np.c_[kin.box_bottom_corners(foot), np.ones(4)] @ tf[f, i].T
+            points = kin.sole_points(foot)
+            corners = np.c_[points, np.ones(len(points))] @ tf[f, i].T
             ax0.plot(corners[[0, 2], 0] + shift, corners[[0, 2], 2], "-", color="tab:green", lw=3)
         ax0.text(shift, -0.08, f"t={f / clip.fps:.2f}s", ha="center", fontsize=8)
     ax0.axhline(0.0, color="0.6", lw=1)

@@ -31,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from humanoid_rl.sim.robot import RobotSpec
+from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip
 from .gait import sole_corners_world
@@ -205,7 +205,7 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
     Returns the new clip and what was done: stance frames per foot, the root lowering [m] and the
     largest remaining stance-foot error [m]."""
     spec = spec.reordered(list(clip.joint_names)) if tuple(spec.joint_names) != clip.joint_names else spec
-    kin = Kinematics(spec.urdf, clip.joint_names)
+    kin = Kinematics(spec.description, clip.joint_names)
     q_src = clip.joint_pos.copy()
     root_pos = clip.root_pos.copy()
     if clip.loop == "wrap":
@@ -214,7 +214,7 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
     root_pos[:, 2] -= corners[..., 2].min()  # the clip's lowest sole point on the ground
     tf = kin.link_transforms(root_pos, clip.root_quat, q_src)
     feet_idx = [kin.link_names.index(foot) for foot in clip.feet]
-    offsets = [kin.box_bottom_corners(foot).mean(0) for foot in clip.feet]
+    offsets = [kin.sole_points(foot).mean(0) for foot in clip.feet]
     rot = tf[:, feet_idx, :3, :3]  # (F, 2, 3, 3)
     ankle = tf[:, feet_idx, :3, 3:].squeeze(-1)  # (F, 2, 3)
     lowest = corners[..., 2].min(-1) - corners[..., 2].min()

@@ -9,7 +9,6 @@ from .config import (
     SimConfig,
     TerrainConfig,
 )
-from .robot import RobotSpec
 from .simulator import HumanoidSim
 
 __all__ = [
@@ -18,7 +17,6 @@ __all__ = [
     "MassRandomization",
     "PushRandomization",
     "RandomizationConfig",
-    "RobotSpec",
     "SimConfig",
     "TerrainConfig",
     "sim_from_config",

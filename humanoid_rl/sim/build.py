@@ -6,9 +6,9 @@ from collections.abc import Mapping
 from typing import Any
 
 from humanoid_rl.config import dataclass_from_dict, resolve_device
+from humanoid_rl.robot import RobotSpec
 
 from .config import RandomizationConfig, SimConfig, TerrainConfig
-from .robot import RobotSpec
 from .simulator import HumanoidSim
 
 __all__ = ["sim_from_config"]

@@ -20,10 +20,10 @@ import warp as wp
 from newton.sensors import SensorContact
 from newton.solvers import SolverMuJoCo
 
+from humanoid_rl.robot import RobotSpec
 from humanoid_rl.rotations import quat_to_matrix
 
 from .config import RandomizationConfig, SimConfig, TerrainConfig
-from .robot import RobotSpec
 from .terrain import GroundHeight, add_terrain
 
 __all__ = ["HumanoidSim"]
@@ -157,14 +157,24 @@ class HumanoidSim:
     def _build_robot(self, spec: RobotSpec) -> tuple[RobotSpec, newton.ModelBuilder]:
         b = newton.ModelBuilder()
         SolverMuJoCo.register_custom_attributes(b)
-        b.default_joint_cfg = newton.ModelBuilder.JointDofConfig(armature=spec.armature)
-        b.add_urdf(
-            str(spec.urdf),
-            xform=wp.transform((0.0, 0.0, spec.spawn_height), wp.quat_identity()),
-            floating=True,
-            enable_self_collisions=False,
-            collapse_fixed_joints=False,  # keep torso and hands as bodies: their poses are observed
-        )
+        spawn = wp.transform((0.0, 0.0, spec.spawn_height), wp.quat_identity())
+        if spec.is_mjcf:
+            b.add_mjcf(
+                str(spec.description),
+                xform=spawn,
+                floating=True,
+                override_root_xform=True,  # the base at spawn_height, whatever pose the file gives it
+                enable_self_collisions=False,
+                parse_mujoco_options=False,  # the physics settings are sim.*'s
+            )
+        else:
+            b.add_urdf(
+                str(spec.description),
+                xform=spawn,
+                floating=True,
+                enable_self_collisions=False,
+                collapse_fixed_joints=False,  # keep torso and hands as bodies: their poses are observed
+            )
         # Newton orders joints depth-first; the spec follows whatever order it chose.
         dof_joints = [
             (label.split("/")[-1], b.joint_qd_start[j])
@@ -177,12 +187,13 @@ class HumanoidSim:
             _spheres_for_soles(b, spec)
         self._fall_shapes = _limit_ground_contact(b, spec, self.cfg.ground_contact)
         if b.joint_dof_count != _ROOT_DOFS + spec.num_joints:
-            raise ValueError(f"{spec.urdf}: expected a floating base and {spec.num_joints} 1-DOF joints")
+            raise ValueError(f"{spec.description}: expected a floating base and {spec.num_joints} 1-DOF joints")
         for i in range(spec.num_joints):
             dof = _ROOT_DOFS + i
             b.joint_target_ke[dof] = spec.stiffness[i]
             b.joint_target_kd[dof] = spec.damping[i]
             b.joint_target_mode[dof] = int(newton.JointTargetMode.POSITION)
+            b.joint_armature[dof] = spec.armature[i]
             b.joint_q[_ROOT_COORDS + i] = spec.default_joint_pos[i]
             b.joint_target_q[_ROOT_COORDS + i] = spec.default_joint_pos[i]
         return spec, b
@@ -480,8 +491,8 @@ def _spheres_for_soles(b: newton.ModelBuilder, spec: RobotSpec) -> None:
         ]
         if len(boxes) != 1:
             raise ValueError(
-                f"{spec.urdf}: robot.sole_spheres needs link '{foot}' to have exactly one box collision geometry "
-                f"(its sole), found {len(boxes)}; set sole_spheres: null in the robot config for other feet"
+                f"{spec.description}: robot.sole_spheres needs link '{foot}' to have exactly one box collision "
+                f"geometry (its sole), found {len(boxes)}; set sole_spheres: null in the robot config for other feet"
             )
         hx, hy, hz = (float(v) for v in b.shape_scale[boxes[0]])  # half extents
         xform = b.shape_transform[boxes[0]]  # box frame -> body frame

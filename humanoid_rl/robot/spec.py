@@ -1,27 +1,34 @@
-"""The robot description that is not in the URDF: PD gains, default pose, feet, action scale.
+"""The robot description that is not in its description file: PD gains, default pose, feet, roles.
 
-A robot is a URDF plus a yaml (``conf/robot/<name>.yaml``). Per-joint values are given as
-``fnmatch`` patterns over joint names (first match wins), so one line can set both legs. The
-joint order itself comes from the URDF as Newton imports it; nothing here repeats it.
+A robot is a description file, URDF or MJCF (meshes allowed), plus a yaml (``conf/robot/<name>.yaml``).
+Per-joint values are given as ``fnmatch`` patterns over joint names (first match wins), so one line
+can set both legs. The joint order itself comes from the description file as Newton imports it;
+nothing here repeats it. Which joint plays which part of a gait is the yaml's ``roles``
+(:mod:`humanoid_rl.robot.roles`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import fnmatch
-import xml.etree.ElementTree as ET
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import yaml
+
 from humanoid_rl import PROJECT_ROOT
 
-__all__ = ["RobotSpec", "UrdfJoint", "read_urdf_joints"]
+from .description import is_mjcf, read_description
+from .roles import resolve_roles
+
+__all__ = ["RobotSpec", "load_robot_spec"]
 
 _KEYS = {
     "name",
-    "urdf",
+    "description",
     "base_link",
     "feet",
     "end_effectors",
@@ -30,43 +37,28 @@ _KEYS = {
     "armature",
     "stiffness",
     "damping",
+    "effort",
     "default_pose",
     "sole_spheres",
+    "roles",
 }
-_OPTIONAL = {"default_pose", "sole_spheres"}
+# `urdf` is the description's key in configs written before MJCF support (checkpoints carry them)
+_ALIASES = {"urdf": "description"}
+_OPTIONAL = {"default_pose", "sole_spheres", "roles", "effort"}
 
 
-@dataclass(frozen=True)
-class UrdfJoint:
-    name: str
-    lower: float
-    upper: float
-    effort: float
-    velocity: float
-
-
-def read_urdf_joints(path: Path) -> tuple[list[UrdfJoint], set[str]]:
-    """The revolute/prismatic joints (file order) and all link names of a URDF, with limit checks."""
+def load_robot_spec(robot: str | Path) -> RobotSpec:
+    """A robot yaml by name (``conf/robot/<name>.yaml``) or by path."""
+    path = Path(robot)
+    if not path.suffix:
+        path = PROJECT_ROOT / "conf" / "robot" / f"{robot}.yaml"
     try:
-        root = ET.parse(path).getroot()
-    except (OSError, ET.ParseError) as e:
-        raise ValueError(f"cannot read URDF {path}: {e}") from e
-    links = {link.get("name") for link in root.iter("link")}
-    joints = []
-    for j in root.iter("joint"):
-        if j.get("type") not in ("revolute", "prismatic"):
-            continue
-        limit = j.find("limit")
-        if limit is None or any(limit.get(k) is None for k in ("lower", "upper", "effort", "velocity")):
-            raise ValueError(f"URDF {path}: joint '{j.get('name')}' needs <limit lower upper effort velocity>")
-        lo, hi, eff, vel = (float(limit.get(k)) for k in ("lower", "upper", "effort", "velocity"))
-        if not lo < hi or eff <= 0 or vel <= 0:
-            raise ValueError(
-                f"URDF {path}: joint '{j.get('name')}' has limits lower={lo} upper={hi} effort={eff} velocity={vel}; "
-                "expected lower < upper and positive effort and velocity"
-            )
-        joints.append(UrdfJoint(j.get("name"), lo, hi, eff, vel))
-    return joints, links
+        data = yaml.safe_load(path.read_text())
+    except (OSError, yaml.YAMLError) as e:
+        raise ValueError(f"cannot read robot config {path}: {e}") from e
+    if not isinstance(data, Mapping):
+        raise ValueError(f"robot config {path}: expected a mapping of keys, got {type(data).__name__}")
+    return RobotSpec.from_dict(data, source=str(path))
 
 
 def _per_joint(table: Any, joints: list[str], *, field: str, source: str, default: float | None) -> tuple[float, ...]:
@@ -102,12 +94,30 @@ def _sole_spheres(value: Any, source: str) -> tuple[int, int, float, float] | No
     return int(grid[0]), int(grid[1]), float(radius), float(below)
 
 
+def _efforts(table: Any, described: list, *, path: Path, source: str) -> tuple[float, ...]:
+    """Each joint's effort limit [N m]: the yaml's ``effort`` where it names the joint, else the file's."""
+    names = [j.name for j in described]
+    given = _per_joint(table, names, field="effort", source=source, default=math.nan) if table is not None else None
+    out = []
+    for i, j in enumerate(described):
+        value = given[i] if given is not None and not math.isnan(given[i]) else j.effort
+        if math.isnan(value):
+            raise ValueError(
+                f"{source}: joint '{j.name}' has no effort limit in {path} (no actuator force range); give it in "
+                "the yaml's 'effort' (N m per joint pattern)"
+            )
+        if not value > 0:
+            raise ValueError(f"{source}: effort {value} for '{j.name}' must be positive")
+        out.append(float(value))
+    return tuple(out)
+
+
 @dataclass(frozen=True)
 class RobotSpec:
     """Everything the simulation needs to know about one robot. Per-joint tuples follow ``joint_names``."""
 
     name: str
-    urdf: Path
+    description: Path  # the URDF or MJCF
     joint_names: tuple[str, ...]
     base_link: str
     feet: tuple[str, ...]
@@ -115,49 +125,54 @@ class RobotSpec:
     stiffness: tuple[float, ...]  # N m / rad
     damping: tuple[float, ...]  # N m s / rad
     default_joint_pos: tuple[float, ...]  # rad
-    joint_lower: tuple[float, ...]  # rad, from the URDF
+    joint_lower: tuple[float, ...]  # rad, from the description
     joint_upper: tuple[float, ...]
-    joint_effort: tuple[float, ...]  # N m, from the URDF
-    armature: float  # kg m^2 added to every joint
+    joint_effort: tuple[float, ...]  # N m, from the description or the yaml's `effort`
+    armature: tuple[float, ...]  # kg m^2 added to each joint (reflected rotor inertia)
     action_scale: float  # rad per unit action
     spawn_height: float  # m, base height above the ground at the default pose
     # (nx, ny, radius, below): an nx x ny grid of sphere studs under each foot's box sole, their
     # lowest points `below` metres under it (the box still collides); None: the box alone
     sole_spheres: tuple[int, int, float, float] | None = None
+    roles: Mapping[str, str] = dataclasses.field(default_factory=dict)  # role -> joint name
 
     @classmethod
     def from_dict(
         cls, data: Mapping[str, Any], *, source: str = "robot config", root: Path = PROJECT_ROOT
     ) -> RobotSpec:
-        """Validate a robot yaml (as a mapping) against its URDF; ``source`` names it in errors."""
+        """Validate a robot yaml (as a mapping) against its description file; ``source`` names it in errors."""
+        both = [(old, new) for old, new in _ALIASES.items() if old in data and new in data]
+        if both:
+            raise ValueError(f"{source}: give '{both[0][1]}' or its old name '{both[0][0]}', not both")
+        data = {_ALIASES.get(k, k): v for k, v in data.items()}
         unknown = sorted(set(data) - _KEYS)
         if unknown:
             raise ValueError(f"{source}: unknown key(s) {unknown}; known keys: {sorted(_KEYS)}")
         missing = sorted(k for k in _KEYS - _OPTIONAL if k not in data)
         if missing:
             raise ValueError(f"{source}: missing key(s) {missing}")
-        urdf = Path(data["urdf"])
-        urdf = urdf if urdf.is_absolute() else root / urdf
-        if not urdf.is_file():
-            raise ValueError(f"{source}: urdf '{data['urdf']}' not found (looked for {urdf})")
-        urdf_joints, links = read_urdf_joints(urdf)
+        path = Path(str(data["description"]))
+        path = path if path.is_absolute() else root / path
+        if not path.is_file():
+            raise ValueError(f"{source}: description '{data['description']}' not found (looked for {path})")
+        described, links = read_description(path)
         # File order here; the simulator reorders the spec to Newton's depth-first joint order.
-        names = [j.name for j in urdf_joints]
+        names = [j.name for j in described]
         if data["base_link"] not in links:
-            raise ValueError(f"{source}: base_link '{data['base_link']}' is not a link of {urdf}")
+            raise ValueError(f"{source}: base_link '{data['base_link']}' is not a link of {path}")
         for key in ("feet", "end_effectors"):
             bad = [link for link in data[key] if link not in links]
             if bad:
-                raise ValueError(f"{source}: {key} {bad} are not links of {urdf}; links are {sorted(links)}")
+                raise ValueError(f"{source}: {key} {bad} are not links of {path}; links are {sorted(links)}")
         default = _per_joint(data.get("default_pose", {}), names, field="default_pose", source=source, default=0.0)
-        for j, q in zip(urdf_joints, default):
+        for j, q in zip(described, default):
             if not j.lower <= q <= j.upper:
                 raise ValueError(
                     f"{source}: default_pose {q} for '{j.name}' is outside its limits [{j.lower}, {j.upper}]"
                 )
         spec = cls(
             name=str(data["name"]),
-            urdf=urdf,
+            description=path,
             joint_names=tuple(names),
             base_link=str(data["base_link"]),
             feet=tuple(data["feet"]),
@@ -165,17 +180,28 @@ class RobotSpec:
             stiffness=_per_joint(data["stiffness"], names, field="stiffness", source=source, default=None),
             damping=_per_joint(data["damping"], names, field="damping", source=source, default=None),
             default_joint_pos=default,
-            joint_lower=tuple(j.lower for j in urdf_joints),
-            joint_upper=tuple(j.upper for j in urdf_joints),
-            joint_effort=tuple(j.effort for j in urdf_joints),
-            armature=float(data["armature"]),
+            joint_lower=tuple(j.lower for j in described),
+            joint_upper=tuple(j.upper for j in described),
+            joint_effort=_efforts(data.get("effort"), described, path=path, source=source),
+            armature=_per_joint(data["armature"], names, field="armature", source=source, default=None),
             action_scale=float(data["action_scale"]),
             spawn_height=float(data["spawn_height"]),
             sole_spheres=_sole_spheres(data.get("sole_spheres"), source),
+            roles=resolve_roles(data.get("roles"), names, source=source),
         )
-        if min(spec.stiffness) < 0 or min(spec.damping) < 0 or spec.armature < 0:
+        if min(spec.stiffness) < 0 or min(spec.damping) < 0 or min(spec.armature) < 0:
             raise ValueError(f"{source}: stiffness, damping and armature must be >= 0")
+        if len(spec.feet) != 2:
+            raise ValueError(f"{source}: feet must name two links (left, right), got {list(spec.feet)}")
         return spec
+
+    @property
+    def is_mjcf(self) -> bool:
+        return is_mjcf(self.description)
+
+    def joint(self, role: str) -> str | None:
+        """The joint that plays ``role`` (:data:`humanoid_rl.robot.roles.ROLES`), or None if none does."""
+        return self.roles.get(role)
 
     @property
     def num_joints(self) -> int:
@@ -185,10 +211,19 @@ class RobotSpec:
         """The same spec with every per-joint tuple in ``joint_names`` order (the simulator's)."""
         if sorted(joint_names) != sorted(self.joint_names):
             raise ValueError(
-                f"{self.urdf}: simulated joints {list(joint_names)} differ from the URDF's {list(self.joint_names)}"
+                f"{self.description}: simulated joints {list(joint_names)} differ from the file's "
+                f"{list(self.joint_names)}"
             )
         idx = [self.joint_names.index(n) for n in joint_names]
-        per_joint = ("stiffness", "damping", "default_joint_pos", "joint_lower", "joint_upper", "joint_effort")
+        per_joint = (
+            "stiffness",
+            "damping",
+            "default_joint_pos",
+            "joint_lower",
+            "joint_upper",
+            "joint_effort",
+            "armature",
+        )
         return dataclasses.replace(
             self, joint_names=tuple(joint_names), **{f: tuple(getattr(self, f)[i] for i in idx) for f in per_joint}
         )
