@@ -6,7 +6,7 @@ defaults:
   - sim: default
   - terrain: rough
   - randomization: default
-  - clip: walk_fast
+  - clip: ${robot}   # each robot's own walking clip (conf/clip/<robot>.yaml); clip=... picks another
   - env: default
   - reward: paper
   - algo: ppo

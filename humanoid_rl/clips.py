@@ -28,16 +28,13 @@ from humanoid_rl.motion import (
     plausibility_problems,
     save_clip,
 )
-from humanoid_rl.robot import RobotSpec
+from humanoid_rl.robot import RobotSpec, load_robot_spec
 
 __all__ = ["main"]
 
 
 def _spec(robot: str) -> RobotSpec:
-    path = Path(robot)
-    if not path.suffix:
-        path = PROJECT_ROOT / "conf" / "robot" / f"{robot}.yaml"
-    return RobotSpec.from_dict(yaml.safe_load(path.read_text()), source=str(path))
+    return load_robot_spec(robot)
 
 
 def _print_report(report: dict[str, float]) -> None:

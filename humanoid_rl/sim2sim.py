@@ -60,10 +60,13 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
     spec.option.iterations, spec.option.ls_iterations = phys["iterations"], phys["ls_iterations"]
     base = spec.body(meta["base_link"])
-    base.add_freejoint()
+    if not any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in base.joints):  # an MJCF may bring its own
+        base.add_freejoint()
     mu = float(phys["friction"])
     for body in spec.bodies:
         for geom in body.geoms:
+            if geom.contype == 0 and geom.conaffinity == 0:
+                continue  # a visual mesh of an MJCF (MuJoCo drops a URDF's visuals)
             geom.group, geom.priority = ROBOT_GROUP, 1  # a contact takes the robot's friction
             geom.friction = [mu, 0.005, 0.0001]
             geom.contype, geom.conaffinity = 0, 1  # the ground, not the robot itself

@@ -7,6 +7,7 @@ import dataclasses
 from conftest import DEVICE
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.robot import RobotSpec
 from humanoid_rl.sim import (
     FrictionRandomization,
     HumanoidSim,
@@ -15,7 +16,6 @@ from humanoid_rl.sim import (
     RandomizationConfig,
     TerrainConfig,
 )
-from humanoid_rl.robot import RobotSpec
 
 ROBOT_YAML = PROJECT_ROOT / "conf" / "robot" / "humanoid16.yaml"
 

@@ -5,7 +5,7 @@ friction:
 mass:
   enabled: true
   range: [0.95, 1.05]
-  links: [pelvis, torso, "*_hip_*", "*_thigh", "*_shin", "*_foot"]   # base and legs
+  links: [legs]   # the base (and links welded to it) and every link below a hip joint; or link-name patterns
 push:
   enabled: true
   interval_s: 5.0

@@ -58,6 +58,7 @@ def load_robot_spec(robot: str | Path) -> RobotSpec:
         raise ValueError(f"cannot read robot config {path}: {e}") from e
     if not isinstance(data, Mapping):
         raise ValueError(f"robot config {path}: expected a mapping of keys, got {type(data).__name__}")
+    data = {k: v for k, v in data.items() if k != "defaults"}  # Hydra's (the robot's own clip), not the robot's
     return RobotSpec.from_dict(data, source=str(path))
 
 

@@ -124,7 +124,8 @@ class MassRandomization:
 
     enabled: bool = True
     range: tuple[float, float] = (0.95, 1.05)
-    links: tuple[str, ...] = ("pelvis", "torso", "*_hip_*", "*_thigh", "*_shin", "*_foot")
+    # link-name patterns, or "legs": the base, the links welded to it and every link below a hip joint
+    links: tuple[str, ...] = ("legs",)
 
     def __post_init__(self) -> None:
         _check_range(self.range, "randomization.mass.range", minimum=1e-3)

@@ -228,13 +228,17 @@ class HumanoidSim:
             self.friction.copy_(torch.as_tensor(per_world, dtype=torch.float32))
         if rc.mass.enabled:
             lo, hi = rc.mass.range
-            unmatched = [p for p in rc.mass.links if not fnmatch.filter(self.body_names, p)]
+            patterns = [p for p in rc.mass.links if p != "legs"]
+            unmatched = [p for p in patterns if not fnmatch.filter(self.body_names, p)]
             if unmatched:
                 raise ValueError(
                     f"randomization.mass.links {unmatched} match no link; links are {list(self.body_names)}"
                 )
+            legs = self.leg_links() if "legs" in rc.mass.links else set()
             chosen = [
-                i for i, name in enumerate(self.body_names) if any(fnmatch.fnmatchcase(name, p) for p in rc.mass.links)
+                i
+                for i, name in enumerate(self.body_names)
+                if i in legs or any(fnmatch.fnmatchcase(name, p) for p in patterns)
             ]
             scale = np.ones((n, self.bodies_per_world), dtype=np.float32)
             scale[:, chosen] = self._np_rng.uniform(lo, hi, size=(n, len(chosen)))
@@ -242,6 +246,22 @@ class HumanoidSim:
         self.solver.notify_model_changed(
             newton.ModelFlags.SHAPE_PROPERTIES | newton.ModelFlags.BODY_INERTIAL_PROPERTIES
         )
+
+    def leg_links(self) -> set[int]:
+        """Body indices of the base, the links welded to it, and every link below a hip joint (the
+        joints whose roles are ``{left,right}_hip_{yaw,roll,pitch}``): "the base and the legs"."""
+        parent = self.model.joint_parent.numpy()[: self.model.joint_count // self.world_count]
+        child = self.model.joint_child.numpy()[: len(parent)]
+        kind = self.model.joint_type.numpy()[: len(parent)]
+        labels = [label.split("/")[-1] for label in self.model.joint_label[: len(parent)]]
+        hips = {self.robot.joint(f"{s}_hip_{a}") for s in ("left", "right") for a in ("yaw", "roll", "pitch")} - {None}
+        out = {self.base_id}
+        out |= {int(c) for p, c, k in zip(parent, child, kind) if p == self.base_id and k == newton.JointType.FIXED}
+        below = {int(c) for c, name in zip(child, labels) if name in hips}
+        while below:
+            out |= below
+            below = {int(c) for p, c in zip(parent, child) if p in below} - out
+        return out
 
     def set_mass_scale(self, scale: torch.Tensor) -> None:
         """Scale each world's link masses and inertias by ``scale`` (N, B) relative to the URDF."""

@@ -1,0 +1,153 @@
+"""The Unitree G1 end to end on the CPU: an MJCF with meshes and 29 joints, described by roles.
+
+The robot is mjlab's G1 (``assets/g1/``, ``conf/robot/g1.yaml``); nothing here is the project's own
+robot. Each step a user takes with a new robot is checked on it: the description loads, the
+kinematics agree with MuJoCo's, it stands, it has a clip, the env passes TorchRL's spec check, it
+trains, and its exported policy runs in plain MuJoCo through the deploy controller.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.motion import clip_report, load_clip, plausibility_problems
+from humanoid_rl.motion.kinematics import Kinematics
+from humanoid_rl.robot import ROLES, RobotSpec, load_robot_spec
+
+G1_XML = PROJECT_ROOT / "assets" / "g1" / "g1.xml"
+
+
+@pytest.fixture(scope="module")
+def g1() -> RobotSpec:
+    return load_robot_spec("g1")
+
+
+def test_the_g1_loads_with_every_role_and_its_yaml_efforts(g1):
+    assert g1.is_mjcf and g1.num_joints == 29
+    assert set(g1.roles) == set(ROLES)  # legs with 2-joint ankles, a 3-joint waist, 7-joint arms
+    assert g1.joint("left_knee") == "left_knee_joint" and g1.joint("waist_pitch") == "waist_pitch_joint"
+    knee = g1.joint_names.index("left_knee_joint")
+    assert g1.joint_effort[knee] == 139 and g1.armature[knee] == pytest.approx(0.025102)
+    assert g1.joint_lower[knee] == pytest.approx(-0.087267) and g1.joint_upper[knee] == pytest.approx(2.8798)
+
+
+def test_mjcf_kinematics_match_mujocos_own(g1):
+    """Our batched forward kinematics of the MJCF tree against MuJoCo's mj_kinematics, random poses."""
+    import mujoco
+
+    kin = Kinematics(g1.description, g1.joint_names)
+    m = mujoco.MjModel.from_xml_path(str(G1_XML))
+    d = mujoco.MjData(m)
+    rng = np.random.default_rng(0)
+    lo, hi = np.array(g1.joint_lower), np.array(g1.joint_upper)
+    q = rng.uniform(lo, hi, size=(3, g1.num_joints))
+    root_pos = rng.normal(size=(3, 3))
+    root_quat = rng.normal(size=(3, 4))
+    root_quat /= np.linalg.norm(root_quat, axis=1, keepdims=True)
+    tf = kin.link_transforms(root_pos, root_quat, q)
+    for f in range(3):
+        d.qpos[:3], d.qpos[3:7] = root_pos[f], root_quat[f, [3, 0, 1, 2]]
+        for name, value in zip(g1.joint_names, q[f]):
+            d.qpos[m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)]] = value
+        mujoco.mj_kinematics(m, d)
+        for i, link in enumerate(kin.link_names):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, link)
+            np.testing.assert_allclose(tf[f, i, :3, 3], d.xpos[b], atol=1e-9)
+            np.testing.assert_allclose(tf[f, i, :3, :3], d.xmat[b].reshape(3, 3), atol=1e-9)
+    # the feet are 7 capsules each: 14 sole points, 1 cm radius under the capsules' axes at z = -0.025
+    sole = kin.sole_points("left_ankle_roll_link")
+    assert sole.shape == (14, 3) and np.allclose(sole[:, 2], -0.035)
+
+
+def test_the_g1_stands_on_its_default_pose_for_2_s(g1):
+    from sims import make_sim
+
+    sim = make_sim(g1, 2)
+    sim.reset(torch.ones(2, dtype=torch.bool))
+    start = sim.root_pos[:, 2].clone()
+    for _ in range(120):  # 2 s at 60 Hz
+        sim.set_joint_targets(sim.default_joint_pos.expand(2, -1))
+        sim.step()
+        assert not (sim.fallen | sim.invalid).any()
+    assert ((sim.root_pos[:, 2] - start).abs() < 0.02).all()  # settled on its feet, not sinking
+    assert ((sim.joint_pos - sim.default_joint_pos).abs().max() < 0.05).item()
+
+
+def test_the_g1s_generated_clip_is_plausible(g1):
+    clip = load_clip(PROJECT_ROOT / "clips" / "g1_walk.txt")
+    report = clip_report(clip, g1)
+    assert plausibility_problems(report) == []
+    assert report["speed_m_s"] == pytest.approx(1.0, abs=1e-3)
+    assert report["arm_leg_correlation"] < -0.5  # the arms swing against the legs, found by role
+
+
+@pytest.mark.duration(60)
+def test_the_g1_env_passes_its_spec_check_trains_exports_and_runs_in_mujoco(tmp_path):
+    """``robot=g1`` alone selects the G1's clip; a two-iteration run's export drives plain MuJoCo."""
+    from torchrl.envs.utils import check_env_specs
+
+    from humanoid_rl.agents import Trainer
+    from humanoid_rl.config import compose_config
+    from humanoid_rl.envs import env_from_config
+    from humanoid_rl.evaluation.export import export_policy
+    from humanoid_rl.sim2sim import main as sim2sim
+
+    overrides = ["+experiment=ppo", "robot=g1", "device=cpu", "env.num_envs=2", "train.max_iterations=2"]
+    overrides += ["train.progress=false", "logger.backends=[csv]", "train.walk_test_every=0", "terrain=flat"]
+    cfg = compose_config(overrides)
+    assert cfg["clip"]["path"] == "clips/g1_walk.txt"
+    check_env_specs(env_from_config(cfg, num_envs=2, device="cpu"))
+    Trainer(cfg, tmp_path / "run").train()
+    exported = export_policy(tmp_path / "run", tmp_path / "exported")
+    meta = json.loads(exported["metadata"].read_text())
+    assert meta["robot"] == "g1" and len(meta["joint_names"]) == 29 and meta["description"].endswith("g1.xml")
+    metrics = sim2sim([str(tmp_path / "exported"), "--episodes", "1", "--seconds", "0.5"])
+    assert metrics["episodes"] == 1 and 0 < metrics["mean_survival_s"] <= 0.5
+
+
+def test_a_role_that_matches_no_joint_or_two_is_named(g1):
+    import yaml
+
+    data = yaml.safe_load((PROJECT_ROOT / "conf" / "robot" / "g1.yaml").read_text())
+    bad = {**data, "roles": {**data["roles"], "left_knee": "left_kne_joint"}}
+    with pytest.raises(ValueError, match=r"roles.left_knee 'left_kne_joint' matches 0 joints"):
+        RobotSpec.from_dict(bad, source="g1.yaml")
+    bad = {**data, "roles": {**data["roles"], "left_knee": "left_*_joint"}}
+    with pytest.raises(ValueError, match=r"roles.left_knee 'left_\*_joint' matches \d+ joints"):
+        RobotSpec.from_dict(bad, source="g1.yaml")
+    bad = {**data, "roles": {**data["roles"], "left_tail": "left_knee_joint"}}
+    with pytest.raises(ValueError, match=r"roles \['left_tail'\] are not roles"):
+        RobotSpec.from_dict(bad, source="g1.yaml")
+    without_effort = {k: v for k, v in data.items() if k != "effort"}
+    with pytest.raises(ValueError, match=r"no effort limit in .*g1.xml.*'effort'"):
+        RobotSpec.from_dict(without_effort, source="g1.yaml")
+
+
+def test_a_robot_without_a_waist_or_two_joint_ankles_keeps_those_joints_at_its_pose(g1):
+    """The 16-joint humanoid has neither: its roles are its joint names, the rest are absent."""
+    h16 = load_robot_spec("humanoid16")
+    assert h16.joint("waist_yaw") is None and h16.joint("left_ankle_roll") is None
+    assert h16.joint("left_ankle_pitch") == "left_ankle_pitch"
+
+
+def test_a_foot_with_only_a_mesh_collider_is_refused_by_name(tmp_path, g1):
+    """A robot whose sole is a mesh: the clip tools need boxes, capsules or spheres under the feet."""
+    import re
+
+    text = G1_XML.read_text()
+    text = re.sub(r'<geom name="left_foot\d_collision"[^>]*?/>', "", text, flags=re.S)
+    text = text.replace(
+        '<geom class="visual" material="black" mesh="left_ankle_roll_link"/>',
+        '<geom class="collision" type="mesh" mesh="left_ankle_roll_link"/>',
+    )
+    xml = tmp_path / "g1_mesh_foot.xml"
+    xml.write_text(text.replace('meshdir="assets"', f'meshdir="{G1_XML.parent / "assets"}"'))
+    kin = Kinematics(xml, g1.joint_names)
+    with pytest.raises(ValueError, match=r"link 'left_ankle_roll_link' has no box, capsule or sphere"):
+        kin.sole_points("left_ankle_roll_link")
+    assert kin.sole_points("right_ankle_roll_link").shape == (14, 3)
