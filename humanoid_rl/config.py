@@ -17,6 +17,7 @@ __all__ = [
     "compose_command_line",
     "compose_config",
     "dataclass_from_dict",
+    "split_overrides",
     "register_dataclass",
     "register_resolvers",
     "resolve_device",
@@ -94,6 +95,32 @@ def compose_config(
         return OmegaConf.to_container(cfg, resolve=True)
 
 
+def split_overrides(argv: Sequence[str], *, own: Mapping[str, Any], prog: str) -> tuple[list[str], list[tuple]]:
+    """``argv``'s Hydra overrides of a command's own keys (``own``), and those of the training config
+    as (text, key path); an override of neither is an error that names it."""
+    from hydra.core.override_parser.overrides_parser import OverridesParser
+    from hydra.errors import HydraException
+
+    try:
+        parsed = OverridesParser.create().parse_overrides(list(argv))
+    except HydraException as e:
+        raise ValueError(f"{prog}: cannot parse the overrides {list(argv)}: {e}") from None
+    training_keys = set(compose_config([]))
+    mine, training = [], []
+    for text, override in zip(argv, parsed):
+        head = override.key_or_group.split(".")[0]
+        if head in own:
+            mine.append(text)
+        elif head in training_keys:
+            training.append((text, override.key_or_group.split(".")))
+        else:
+            raise ValueError(
+                f"{prog}: unknown key '{override.key_or_group}' in '{text}'; its own keys are "
+                f"{sorted(own)}, and the training config's sections are {sorted(training_keys - set(own))}"
+            )
+    return mine, training
+
+
 def compose_command_line(argv: Sequence[str], *, config_name: str, doc: str = "", prog: str = "") -> dict:
     """The config of a command that plays a checkpoint (``evaluate``, ``play``, ``view``, ``export``):
     ``conf/<config_name>.yaml`` composed with the Hydra overrides in ``argv``.
@@ -106,9 +133,6 @@ def compose_command_line(argv: Sequence[str], *, config_name: str, doc: str = ""
     then exits; an override of a key neither config has is an error that names it.
     """
     import sys
-
-    from hydra.core.override_parser.overrides_parser import OverridesParser
-    from hydra.errors import HydraException
 
     argv = list(argv)
     own = compose_config([], config_name=config_name)
@@ -126,23 +150,7 @@ def compose_command_line(argv: Sequence[str], *, config_name: str, doc: str = ""
             file=sys.stdout,
         )
         raise SystemExit(0)
-    try:
-        parsed = OverridesParser.create().parse_overrides(argv)
-    except HydraException as e:
-        raise ValueError(f"{prog or config_name}: cannot parse the overrides {argv}: {e}") from None
-    training_keys = set(compose_config([]))
-    mine, training = [], []
-    for text, override in zip(argv, parsed):
-        head = override.key_or_group.split(".")[0]
-        if head in own:
-            mine.append(text)
-        elif head in training_keys:
-            training.append((text, override.key_or_group.split(".")))
-        else:
-            raise ValueError(
-                f"{prog or config_name}: unknown key '{override.key_or_group}' in '{text}'; its own keys are "
-                f"{sorted(own)}, and the training config's sections are {sorted(training_keys - set(own))}"
-            )
+    mine, training = split_overrides(argv, own=own, prog=prog or config_name)
     cfg = compose_config(mine, config_name=config_name)
     changes: dict = {}
     if training:

@@ -1,6 +1,8 @@
 """``python -m humanoid_rl.view [checkpoint=<path>]``: drive the walking robot live in a browser.
 
-Without ``checkpoint`` it loads the shipped policy, ``pretrained/ppo_walk.pt``. It prints a URL
+Without ``checkpoint`` it loads the shipped policy, ``pretrained/ppo_walk.pt``; with ``robot=<name>``
+and no checkpoint it shows that robot (its meshes, if its description has them) holding its default
+pose under its PD gains, no policy: a look at a new robot before training it. It prints a URL
 (``http://localhost:8080`` by default); open it and steer:
 
 - **W / S** (or the speed slider): faster / slower; **A / D** (or the buttons): turn the command
@@ -32,7 +34,7 @@ import numpy as np
 import torch
 
 from humanoid_rl.cli import checkpoint_or_shipped
-from humanoid_rl.config import compose_command_line
+from humanoid_rl.config import compose_command_line, compose_config, split_overrides
 
 log = logging.getLogger("humanoid_rl.view")
 
@@ -42,19 +44,36 @@ NO_SHADOWS = {"cast_shadow": False, "receive_shadow": False}  # a software-rende
 
 
 class LiveWalk:
-    """One world of a checkpoint's training env walking under a command a person changes."""
+    """One world of a checkpoint's training env walking under a command a person changes; without a
+    checkpoint, one world of ``training_config``'s env holding the robot's default pose."""
 
-    def __init__(self, checkpoint: str | Path, *, device: str = "cpu", config_changes: dict | None = None) -> None:
+    def __init__(
+        self,
+        checkpoint: str | Path | None,
+        *,
+        device: str = "cpu",
+        config_changes: dict | None = None,
+        training_config: dict | None = None,
+    ) -> None:
         from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 
         from humanoid_rl.evaluation import load_policy
+        from humanoid_rl.evaluation.policy import build_env
 
         self._step_mdp = step_mdp
         changes = {"command": {"fixed": [1.0, 0.0], "resample_s": 0.0}, "episode_s": 1e9, "autoreset": False}
-        self.policy = load_policy(
-            checkpoint, num_envs=1, device=device, env_changes=changes, config_changes=config_changes
-        )
-        self.env, self.actor = self.policy.env, self.policy.actor
+        if checkpoint is None:  # the robot alone: zero actions about its default pose
+            self.policy = None
+            self.env, _ = build_env(
+                training_config, num_envs=1, device=device, env_changes={**changes, "action_offset": "default"}
+            )
+            zero = torch.zeros(self.env.action_spec.shape, device=self.env.device)
+            self.actor = lambda td: td.set("action", zero)
+        else:
+            self.policy = load_policy(
+                checkpoint, num_envs=1, device=device, env_changes=changes, config_changes=config_changes
+            )
+            self.env, self.actor = self.policy.env, self.policy.actor
         self.base, self.sim = self.env.base_env, self.env.base_env.sim
         self._deterministic = set_exploration_type(ExplorationType.DETERMINISTIC)
         lo, hi = self.base.cfg.command.speed_range
@@ -122,20 +141,26 @@ class LiveWalk:
 
 
 def _shape_meshes(sim) -> list[tuple[int, str, dict]]:
-    """(body index within a world, kind, parameters) of world 0's collision shapes."""
+    """(body index within a world, kind, parameters) of what world 0's robot looks like: its visual
+    meshes where the description has them (an MJCF's STL meshes), else its collision shapes."""
     import newton
 
     m = sim.model
     body, world, flags = m.shape_body.numpy(), m.shape_world.numpy(), m.shape_flags.numpy()
     types, scale, xform = m.shape_type.numpy(), m.shape_scale.numpy(), m.shape_transform.numpy()
+    ours = [s for s in range(m.shape_count) if body[s] >= 0 and world[s] == 0]
+    visual = [s for s in ours if types[s] == newton.GeoType.MESH and not flags[s] & newton.ShapeFlags.COLLIDE_SHAPES]
     out = []
-    for s in range(m.shape_count):
-        if body[s] < 0 or world[s] != 0 or not flags[s] & newton.ShapeFlags.COLLIDE_SHAPES:
-            continue
+    for s in visual or [s for s in ours if flags[s] & newton.ShapeFlags.COLLIDE_SHAPES]:
         pos, quat = xform[s][:3], xform[s][3:7]  # x, y, z, w
         params = {"position": tuple(float(v) for v in pos), "wxyz": (float(quat[3]), *(float(v) for v in quat[:3]))}
         sx, sy, sz = (float(v) for v in scale[s])
-        if types[s] == newton.GeoType.BOX:
+        if types[s] == newton.GeoType.MESH:
+            mesh = m.shape_source[s]
+            vertices = (np.asarray(mesh.vertices, dtype=np.float32) * np.float32([sx, sy, sz])).astype(np.float32)
+            faces = np.asarray(mesh.indices, dtype=np.uint32).reshape(-1, 3)
+            out.append((int(body[s]), "mesh", {**params, "vertices": vertices, "faces": faces}))
+        elif types[s] == newton.GeoType.BOX:
             out.append((int(body[s]), "box", {**params, "dimensions": (2 * sx, 2 * sy, 2 * sz)}))
         elif types[s] == newton.GeoType.SPHERE:
             out.append((int(body[s]), "sphere", {**params, "radius": sx}))
@@ -181,7 +206,9 @@ class Viewer:
         self.bodies = [scene.add_frame(f"/robot/{name}", show_axes=False) for name in sim.body_names]
         for k, (body, kind, p) in enumerate(_shape_meshes(sim)):
             name = f"/robot/{sim.body_names[body]}/shape{k}"
-            if kind == "box":
+            if kind == "mesh":
+                scene.add_mesh_simple(name, color=ROBOT_RGB, **p, **NO_SHADOWS)
+            elif kind == "box":
                 scene.add_box(name, color=ROBOT_RGB, **p, **NO_SHADOWS)
             elif kind == "sphere":
                 scene.add_icosphere(name, color=ROBOT_RGB, **p, **NO_SHADOWS)
@@ -296,15 +323,20 @@ class Viewer:
 
 
 def main(argv: list[str] | None = None) -> None:
-    cfg = compose_command_line(
-        sys.argv[1:] if argv is None else argv, config_name="view", doc=__doc__, prog="python -m humanoid_rl.view"
-    )
-    checkpoint = checkpoint_or_shipped(cfg, "view")
+    argv = sys.argv[1:] if argv is None else argv
+    cfg = compose_command_line(argv, config_name="view", doc=__doc__, prog="python -m humanoid_rl.view")
+    training = None
+    if not cfg["checkpoint"] and "robot" in cfg["changes"]:  # a robot to look at, no policy
+        _, overrides = split_overrides(argv, own=cfg, prog="python -m humanoid_rl.view")
+        training = compose_config([text for text, _ in overrides])
+        checkpoint = None
+    else:
+        checkpoint = checkpoint_or_shipped(cfg, "view")
     import warp as wp
 
     wp.config.log_level = wp.LOG_WARNING
     logging.basicConfig(level=logging.INFO, format="%(message)s")
-    walk = LiveWalk(checkpoint, device=cfg["device"], config_changes=cfg["changes"])
+    walk = LiveWalk(checkpoint, device=cfg["device"], config_changes=cfg["changes"], training_config=training)
     viewer = Viewer(walk, host=cfg["host"], port=int(cfg["port"]))
     log.info("humanoid_rl viewer: open %s (W/S speed, A/D turn, X stop, P push, R reset; Ctrl+C quits)", viewer.url)
     try:

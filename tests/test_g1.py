@@ -151,3 +151,18 @@ def test_a_foot_with_only_a_mesh_collider_is_refused_by_name(tmp_path, g1):
     with pytest.raises(ValueError, match=r"link 'left_ankle_roll_link' has no box, capsule or sphere"):
         kin.sole_points("left_ankle_roll_link")
     assert kin.sole_points("right_ankle_roll_link").shape == (14, 3)
+
+
+def test_the_angle_copying_importers_refuse_a_hip_chain_they_would_get_wrong(tmp_path, g1):
+    """DeepMimic's and BVH's importers copy hip angles as yaw, roll, pitch; the G1's hips chain pitch,
+    roll, yaw, so an import onto it is refused by name instead of written wrong."""
+    from humanoid_rl.motion.deepmimic import FRAME_SIZE, import_deepmimic
+
+    identity = [1.0, 0.0, 0.0, 0.0]
+    side = [*identity, 0.0, *identity, *identity, 0.0]  # hip, knee, ankle, shoulder, elbow
+    frame = [1.0 / 30, 0.0, 0.85, 0.0, *identity, *identity, *identity, *side, *side]  # dt, root, chest, neck
+    assert len(frame) == FRAME_SIZE
+    motion = tmp_path / "walk.txt"
+    motion.write_text(json.dumps({"Loop": "none", "Frames": [frame, frame]}))
+    with pytest.raises(ValueError, match=r"robot 'g1' chains its left hip joints as \['left_hip_pitch_joint'"):
+        import_deepmimic(motion, g1, contact=False)

@@ -38,7 +38,7 @@ from humanoid_rl.robot import RobotSpec
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
 from .kinematics import Kinematics, axis_angle_matrix, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
-from .retarget import close_loop, plant_feet
+from .retarget import close_loop, plant_feet, require_hip_order
 
 __all__ = ["Bvh", "BvhJoint", "export_bvh", "import_bvh", "load_skeleton_map", "parse_bvh"]
 
@@ -329,6 +329,7 @@ def import_bvh(
     if loop not in ("wrap", "none"):
         raise ClipError(f"loop '{loop}' must be 'wrap' or 'none'")
     m, robot = skeleton["joints"], _Robot(spec)
+    require_hip_order(spec, robot.kin, importer=f"{path}: the BVH importer")
     c = _axes(bvh, skeleton)
     g_rot, g_pos = bvh.global_transforms()
     src = {k: bvh.index(v) for k, v in m.items()}

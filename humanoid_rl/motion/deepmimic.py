@@ -39,7 +39,7 @@ from humanoid_rl.robot import RobotSpec
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
 from .kinematics import Kinematics, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
-from .retarget import close_loop, plant_feet
+from .retarget import close_loop, plant_feet, require_hip_order
 
 __all__ = ["DEEPMIMIC_LEG_LENGTH", "import_deepmimic", "joint_matrices", "C"]
 
@@ -126,12 +126,14 @@ def import_deepmimic(
             (-1,) + (1,) * (v.ndim - 1)
         )
 
+    require_hip_order(spec, kin, importer=f"{path}: the DeepMimic importer")
     # 2. joints
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(t), 1))
     axes = {j.name: j.axis for j in kin.joints if j.name in spec.joint_names}
 
-    def put(name: str, values: np.ndarray) -> None:
-        if name in spec.joint_names:
+    def put(role: str, values: np.ndarray) -> None:
+        name = spec.joint(role)  # a robot without the role keeps its default pose there
+        if name is not None:
             q[:, spec.joint_names.index(name)] = values
 
     dm_z = C @ np.array([0.0, 0.0, 1.0])
@@ -141,12 +143,10 @@ def import_deepmimic(
         put(f"{side}_hip_roll", roll)
         put(f"{side}_hip_pitch", pitch)
         for dm, ours in (("knee", "knee"), ("elbow", "elbow")):
-            name = f"{side}_{ours}"
-            if name in axes:
-                put(
-                    name,
-                    resample(m[f"{side}_{dm}"]) * float(dm_z @ (np.asarray(axes[name]) / np.linalg.norm(axes[name]))),
-                )
+            role = f"{side}_{ours}"
+            axis = axes.get(spec.joint(role))
+            if axis is not None:
+                put(role, resample(m[f"{side}_{dm}"]) * float(dm_z @ (np.asarray(axis) / np.linalg.norm(axis))))
         put(f"{side}_ankle_pitch", euler_yxz(resample_rot(m[f"{side}_ankle"]))[0])
         s_pitch, s_roll, _ = euler_yxz(resample_rot(m[f"{side}_shoulder"]))
         put(f"{side}_shoulder_pitch", s_pitch)

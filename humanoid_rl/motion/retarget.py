@@ -101,6 +101,21 @@ def detect_stance(
     return mask
 
 
+def require_hip_order(spec: RobotSpec, kin: Kinematics, *, importer: str) -> None:
+    """The importers copy a source's hip rotation as yaw, then roll, then pitch (and the knee, ankle
+    pitch and shoulder pitch/roll angles); a robot whose hip joints chain in another order (the G1's
+    are pitch, roll, yaw) would get wrong angles, so it is refused by name rather than retargeted badly."""
+    for side, foot in zip(("left", "right"), spec.feet):
+        want = [spec.joint(f"{side}_hip_{axis}") for axis in ("yaw", "roll", "pitch")]
+        chain = [name for name in kin.chain_joints(foot) if name in want]
+        if None in want or chain != want:
+            raise ValueError(
+                f"{importer}: robot '{spec.name}' chains its {side} hip joints as {chain} (roles "
+                f"{side}_hip_yaw, _roll, _pitch: {want}); this importer copies hip angles in yaw, roll, pitch "
+                "order and supports only such robots (humanoid16)"
+            )
+
+
 def _yaw(r: np.ndarray) -> np.ndarray:
     return np.arctan2(r[..., 1, 0], r[..., 0, 0])
 
