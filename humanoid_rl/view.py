@@ -2,7 +2,8 @@
 
 Without ``checkpoint`` it loads the shipped policy, ``pretrained/ppo_walk.pt``; with ``robot=<name>``
 and no checkpoint it shows that robot (its meshes, if its description has them) holding its default
-pose under its PD gains, no policy: a look at a new robot before training it. It prints a URL
+pose under its PD gains from rest, no policy and no pushes but the button's: a look at a new robot
+before training it. It prints a URL
 (``http://localhost:8080`` by default); open it and steer:
 
 - **W / S** (or the speed slider): faster / slower; **A / D** (or the buttons): turn the command
@@ -62,10 +63,15 @@ class LiveWalk:
 
         self._step_mdp = step_mdp
         changes = {"command": {"fixed": [1.0, 0.0], "resample_s": 0.0}, "episode_s": 1e9, "autoreset": False}
-        if checkpoint is None:  # the robot alone: zero actions about its default pose
+        if checkpoint is None:  # the robot alone: zero actions about its default pose, from rest, no pushes
             self.policy = None
+            still = {**changes, "action_offset": "default"}
             self.env, _ = build_env(
-                training_config, num_envs=1, device=device, env_changes={**changes, "action_offset": "default"}
+                training_config,
+                num_envs=1,
+                device=device,
+                env_changes=still,
+                config_changes={"randomization": {"push": {"enabled": False}}},
             )
             zero = torch.zeros(self.env.action_spec.shape, device=self.env.device)
             self.actor = lambda td: td.set("action", zero)
@@ -117,6 +123,8 @@ class LiveWalk:
     def reset(self) -> None:
         with self.lock:
             self.td = self.env.reset()
+            if self.policy is None:  # the robot alone starts at rest in its default pose, spawn height
+                self.sim.reset(torch.ones(1, dtype=torch.bool, device=self.base.device))
             self.direction = self.heading
             self._down_steps = 0
         self.set_command()

@@ -166,3 +166,19 @@ def test_the_angle_copying_importers_refuse_a_hip_chain_they_would_get_wrong(tmp
     motion.write_text(json.dumps({"Loop": "none", "Frames": [frame, frame]}))
     with pytest.raises(ValueError, match=r"robot 'g1' chains its left hip joints as \['left_hip_pitch_joint'"):
         import_deepmimic(motion, g1, contact=False)
+
+
+def test_the_viewer_draws_the_g1s_meshes_and_without_a_checkpoint_it_stands():
+    """``python -m humanoid_rl.view robot=g1``: the robot alone, holding its default pose, drawn with
+    its visual meshes (not its capsules)."""
+    from humanoid_rl.config import compose_config
+    from humanoid_rl.view import LiveWalk, _shape_meshes
+
+    walk = LiveWalk(None, training_config=compose_config(["robot=g1", "terrain=flat", "randomization=none"]))
+    shapes = _shape_meshes(walk.sim)
+    assert [kind for _, kind, _ in shapes].count("mesh") == 35 and {kind for _, kind, _ in shapes} == {"mesh"}
+    body, _, mesh = next(s for s in shapes if walk.sim.body_names[s[0]] == "pelvis")
+    assert mesh["faces"].max() < len(mesh["vertices"]) and 0.05 < np.ptp(mesh["vertices"], axis=0).max() < 0.5
+    for _ in range(60):
+        walk.step()
+    assert walk.falls == 0 and abs(float(walk.sim.root_pos[0, 2]) - walk.sim.robot.spawn_height) < 0.02
