@@ -182,3 +182,22 @@ def test_the_viewer_draws_the_g1s_meshes_and_without_a_checkpoint_it_stands():
     for _ in range(60):
         walk.step()
     assert walk.falls == 0 and abs(float(walk.sim.root_pos[0, 2]) - walk.sim.robot.spawn_height) < 0.02
+
+
+def test_only_the_collision_shapes_the_yaml_names_collide(g1):
+    """``collision_shapes``: the G1 with its feet alone colliding; a pattern that names nothing is named."""
+    import dataclasses
+
+    import newton
+    from sims import make_sim
+
+    sim = make_sim(dataclasses.replace(g1, collision_shapes=("*_foot?_collision",)), 1)
+    flags, body = sim.model.shape_flags.numpy(), sim.model.shape_body.numpy()
+    colliding = {
+        sim.body_names[body[i]]
+        for i in range(len(flags))
+        if body[i] >= 0 and flags[i] & newton.ShapeFlags.COLLIDE_SHAPES
+    }
+    assert colliding == {"left_ankle_roll_link", "right_ankle_roll_link"}
+    with pytest.raises(ValueError, match=r"robot.collision_shapes \['\*_fot_collision'\] name no collision shape"):
+        make_sim(dataclasses.replace(g1, collision_shapes=("*_fot_collision",)), 1)

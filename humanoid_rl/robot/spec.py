@@ -41,10 +41,11 @@ _KEYS = {
     "default_pose",
     "sole_spheres",
     "roles",
+    "collision_shapes",
 }
 # `urdf` is the description's key in configs written before MJCF support (checkpoints carry them)
 _ALIASES = {"urdf": "description"}
-_OPTIONAL = {"default_pose", "sole_spheres", "roles", "effort"}
+_OPTIONAL = {"default_pose", "sole_spheres", "roles", "effort", "collision_shapes"}
 
 
 def load_robot_spec(robot: str | Path) -> RobotSpec:
@@ -95,6 +96,14 @@ def _sole_spheres(value: Any, source: str) -> tuple[int, int, float, float] | No
     return int(grid[0]), int(grid[1]), float(radius), float(below)
 
 
+def _patterns(value: Any, *, field: str, source: str) -> tuple[str, ...] | None:
+    if value is None:
+        return None
+    if isinstance(value, str) or not isinstance(value, Sequence) or not value:
+        raise ValueError(f"{source}: '{field}' must be a non-empty list of name patterns, got {value!r}")
+    return tuple(str(v) for v in value)
+
+
 def _efforts(table: Any, described: list, *, path: Path, source: str) -> tuple[float, ...]:
     """Each joint's effort limit [N m]: the yaml's ``effort`` where it names the joint, else the file's."""
     names = [j.name for j in described]
@@ -136,6 +145,9 @@ class RobotSpec:
     # lowest points `below` metres under it (the box still collides); None: the box alone
     sole_spheres: tuple[int, int, float, float] | None = None
     roles: Mapping[str, str] = dataclasses.field(default_factory=dict)  # role -> joint name
+    # fnmatch patterns naming the collision shapes that collide (by the shape's own name, an MJCF
+    # geom's, or by its link's); None: every collision shape of the description
+    collision_shapes: tuple[str, ...] | None = None
 
     @classmethod
     def from_dict(
@@ -189,6 +201,7 @@ class RobotSpec:
             spawn_height=float(data["spawn_height"]),
             sole_spheres=_sole_spheres(data.get("sole_spheres"), source),
             roles=resolve_roles(data.get("roles"), names, source=source),
+            collision_shapes=_patterns(data.get("collision_shapes"), field="collision_shapes", source=source),
         )
         if min(spec.stiffness) < 0 or min(spec.damping) < 0 or min(spec.armature) < 0:
             raise ValueError(f"{source}: stiffness, damping and armature must be >= 0")

@@ -183,6 +183,8 @@ class HumanoidSim:
         ]
         names = [name for name, _ in sorted(dof_joints, key=lambda t: t[1])]
         spec = spec.reordered(names)
+        if spec.collision_shapes is not None:
+            _keep_collision_shapes(b, spec)
         if spec.sole_spheres is not None:
             _spheres_for_soles(b, spec)
         self._fall_shapes = _limit_ground_contact(b, spec, self.cfg.ground_contact)
@@ -553,6 +555,27 @@ def _fall_shape(body: int, xform, geo_type: int, scale) -> _FallShape:
         f"robot shape of type {newton.GeoType(geo_type).name} on body {body}: the geometric fall check handles "
         "box, sphere, capsule and cylinder collision geometry; use sim.ground_contact=all for other shapes"
     )
+
+
+def _keep_collision_shapes(b: newton.ModelBuilder, spec: RobotSpec) -> None:
+    """Only the collision shapes that ``robot.collision_shapes`` names (by their own name, an MJCF
+    geom's, or by their link's) keep colliding; the others stay as visuals. A pattern that names no
+    collision shape is an error that lists them."""
+    links = [label.split("/")[-1] for label in b.body_label]
+    colliders = [i for i, flags in enumerate(b.shape_flags) if flags & newton.ShapeFlags.COLLIDE_SHAPES]
+    names = {i: (b.shape_label[i].split("/")[-1], links[b.shape_body[i]]) for i in colliders}
+    unmatched = [
+        p for p in spec.collision_shapes if not any(fnmatch.fnmatchcase(n, p) for ns in names.values() for n in ns)
+    ]
+    if unmatched:
+        known = sorted({n for n, _ in names.values()})
+        raise ValueError(
+            f"{spec.description}: robot.collision_shapes {unmatched} name no collision shape; shapes are {known} "
+            f"(or their links' names)"
+        )
+    for i, ns in names.items():
+        if not any(fnmatch.fnmatchcase(n, p) for n in ns for p in spec.collision_shapes):
+            b.shape_flags[i] = int(b.shape_flags[i]) & ~int(newton.ShapeFlags.COLLIDE_SHAPES)
 
 
 def _limit_ground_contact(b: newton.ModelBuilder, spec: RobotSpec, mode: str) -> list[_FallShape]:
