@@ -91,7 +91,7 @@ def _first_job(args: list[str]) -> list[str]:
 
 
 class _Parsed(Exception):
-    pass
+    """Raised with the namespace once a command's argument parser has accepted its arguments."""
 
 
 def _argparse_only(module: str, args: list[str], monkeypatch) -> argparse.Namespace:
