@@ -7,23 +7,12 @@ import math
 
 import numpy as np
 import pytest
+from sims import TINY_TRAINING as TINY
 
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 from humanoid_rl.evaluate import evaluate
 from humanoid_rl.evaluate import main as evaluate_main
-
-TINY = [
-    "device=cpu",
-    "env.num_envs=4",
-    "train.steps_per_env=8",
-    "train.progress=false",
-    "terrain=flat",
-    "agent.actor_hidden=[32,32]",
-    "agent.critic_hidden=[32,32]",
-    "algo.minibatches=2",
-    "algo.epochs=1",
-]
 
 EVAL = {"episodes": 3, "seconds": 4.0, "command": [0.8660254, 0.5], "reset_mode": None, "seed": 0, "output": None}
 

@@ -9,6 +9,7 @@ import onnx
 import onnxruntime as ort
 import pytest
 import torch
+from sims import TINY_TRAINING as TINY
 from tensordict import TensorDict
 from torchrl.envs import VecNorm
 from torchrl.envs.utils import ExplorationType, set_exploration_type
@@ -17,18 +18,6 @@ from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 from humanoid_rl.evaluation.export import export_policy
 from humanoid_rl.evaluation.policy import load_policy
-
-TINY = [
-    "device=cpu",
-    "env.num_envs=4",
-    "train.steps_per_env=8",
-    "train.progress=false",
-    "terrain=flat",
-    "agent.actor_hidden=[32,32]",
-    "agent.critic_hidden=[32,32]",
-    "algo.minibatches=2",
-    "algo.epochs=1",
-]
 
 
 @pytest.fixture(scope="module")

@@ -1,4 +1,5 @@
-"""Compile Warp's CUDA kernels ahead of time on a machine without a GPU, into WARP_CACHE_PATH.
+"""Compile Warp's CUDA kernels ahead of time on a machine without a GPU, into WARP_CACHE_PATH (stage.sh
+sets it; unset, Warp's own cache folder).
 
     python tools/device/aot.py [--arch 90]     (90: H100/H200, 89: L40/RTX 4090, 80: A100)
 
@@ -11,13 +12,13 @@ import tempfile
 import time
 from pathlib import Path
 
-os.environ.setdefault("WARP_CACHE_PATH", os.path.abspath(".devwheels/cache"))
 parser = argparse.ArgumentParser(description=__doc__)
 parser.add_argument("--arch", type=int, default=90, help="CUDA compute capability x 10")
 ARCH = parser.parse_args().arch
 import warp as wp
 
-wp.config.kernel_cache_dir = os.environ["WARP_CACHE_PATH"]
+if os.environ.get("WARP_CACHE_PATH"):
+    wp.config.kernel_cache_dir = os.environ["WARP_CACHE_PATH"]
 import warp._src.context as c
 
 from humanoid_rl.agents import Trainer
