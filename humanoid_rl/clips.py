@@ -5,7 +5,7 @@ python -m humanoid_rl.clips stand --out clips/stand.txt
 python -m humanoid_rl.clips check clips/walk.txt
 python -m humanoid_rl.clips show clips/walk.txt [--out walk.png]
 python -m humanoid_rl.clips import-deepmimic humanoid3d_walk.txt --out clips/dm_walk.txt
-python -m humanoid_rl.clips import-bvh walk.bvh --skeleton cmu --out clips/mocap_walk.txt [--frames 0 120]
+python -m humanoid_rl.clips import-bvh walk.bvh --cycle auto --out clips/mocap_walk.txt [--robot g1]
 python -m humanoid_rl.clips export-bvh clips/walk.txt --out walk.bvh
 """
 
@@ -20,6 +20,7 @@ import yaml
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.motion import (
+    ClipError,
     GaitParams,
     clip_report,
     generate_stand,
@@ -91,16 +92,24 @@ def _parser() -> argparse.ArgumentParser:
     imp.add_argument("--fps", type=float, default=60.0)
     imp.add_argument("--scale", type=float, default=None, help="root path scale (default: leg-length ratio)")
     imp.add_argument("--no-contact", action="store_true", help="copy the angles only: no stance detection or foot lock")
-    bvh = sub.add_parser("import-bvh", help="retarget a BVH motion (CMU, LAFAN1, ...) onto the robot")
+    bvh = sub.add_parser("import-bvh", help="retarget a BVH motion (CMU, LAFAN1, Bandai Namco, Mixamo, ...)")
     bvh.add_argument("motion", help="BVH file")
     bvh.add_argument("--out", required=True)
-    bvh.add_argument("--skeleton", default="cmu", help="skeleton map: a name in conf/bvh or a YAML path")
+    bvh.add_argument("--skeleton", help="skeleton map naming joints the names don't tell: a name in conf/bvh or a path")
     bvh.add_argument("--robot", default="humanoid16")
     bvh.add_argument("--fps", type=float, default=60.0)
-    bvh.add_argument("--frames", type=int, nargs=2, metavar=("FIRST", "END"), help="take frames FIRST..END-1")
+    bvh.add_argument("--frames", type=int, nargs=2, metavar=("FIRST", "END"), help="take file frames FIRST..END-1")
+    bvh.add_argument("--cycle", choices=("auto",), help="auto: keep the cleanest gait cycle, as a loop")
     bvh.add_argument("--loop", choices=("none", "wrap"), default="none", help="wrap: the frames are one cycle")
+    bvh.add_argument("--up", help="the file's up axis (x, y, z, -x, ...; default: detected)")
+    bvh.add_argument("--forward", help="the file axis the subject faces at the start (default: detected)")
+    bvh.add_argument("--units", help="m, cm, mm, inch or cmu (default: detected from the leg length)")
+    bvh.add_argument(
+        "--kind", choices=("walk", "other"), default="walk", help="other: a run or a turn, no walking speed bounds"
+    )
     bvh.add_argument("--scale", type=float, default=None, help="root path scale (default: leg-length ratio)")
-    bvh.add_argument("--no-contact", action="store_true", help="copy the angles only: no stance detection or foot lock")
+    bvh.add_argument("--no-contact", action="store_true", help="limb directions only: no stance detection or foot lock")
+    bvh.add_argument("--force", action="store_true", help="write the clip even if it fails the check")
     exp = sub.add_parser("export-bvh", help="write a clip as BVH on a skeleton made from the robot's URDF")
     exp.add_argument("clip")
     exp.add_argument("--out", required=True)
@@ -150,20 +159,51 @@ def _import_deepmimic(args, spec: RobotSpec) -> int:
 def _import_bvh(args, spec: RobotSpec) -> int:
     from humanoid_rl.motion.bvh import import_bvh, load_skeleton_map
 
-    skel = Path(args.skeleton)
-    if not skel.suffix:
-        skel = PROJECT_ROOT / "conf" / "bvh" / f"{args.skeleton}.yaml"
+    skeleton = None
+    if args.skeleton:
+        skel = Path(args.skeleton)
+        skeleton = load_skeleton_map(skel if skel.suffix else PROJECT_ROOT / "conf" / "bvh" / f"{args.skeleton}.yaml")
     clip, info = import_bvh(
         args.motion,
         spec,
-        load_skeleton_map(skel),
+        skeleton,
         fps=args.fps,
         loop=args.loop,
+        cycle=args.cycle,
         scale=args.scale,
         contact=not args.no_contact,
         frames=tuple(args.frames) if args.frames else None,
+        up=args.up,
+        forward=args.forward,
+        units=args.units,
     )
-    return _write_imported(clip, info, spec, args.out, walking=args.loop == "wrap")
+    print(
+        f"{args.motion}: {info['frames_in_file']} frames at {info['file_fps']:.0f} fps; detected up {info['up']}, "
+        f"forward {info['forward']}, units {info['units']} (leg {info['source_leg_length_m']:.2f} m)"
+        f"{', mirrored (left-handed)' if info['mirrored'] else ''}; position channels {info['position_channels']}"
+    )
+    if "cycle_frames" in info:
+        first, last = info["cycle_frames"]
+        print(
+            f"  cycle: frames {first}-{last} at {args.fps:g} fps of {info['foot_strikes']} foot-strikes "
+            f"(pose gap {info['cycle_pose_gap_m'] * 100:.1f} cm, turn {info['cycle_turn_deg']:.1f} deg)"
+        )
+    walking = args.kind == "walk" and (args.loop == "wrap" or args.cycle == "auto")
+    print(f"  bounds: {'walk' if walking else 'any motion (no speed, period, clearance or arm-swing bounds)'}")
+    report = clip_report(clip, spec)
+    problems = plausibility_problems(report, walking=walking)
+    if problems and not args.force:
+        print(f"{args.motion}: not written: the imported clip fails the check:", file=sys.stderr)
+        _print_report(report)
+        for problem in problems:
+            print(f"  implausible: {problem}", file=sys.stderr)
+        print(
+            "  if a detected convention above is wrong, give it (--up, --forward, --units); name joints with "
+            "--skeleton; --force writes it anyway",
+            file=sys.stderr,
+        )
+        return 1
+    return _write_imported(clip, info, spec, args.out, walking=walking)
 
 
 def _export_bvh(args, spec: RobotSpec) -> int:
@@ -198,7 +238,11 @@ _COMMANDS = {
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    return _COMMANDS[args.command](args, _spec(args.robot))
+    try:
+        return _COMMANDS[args.command](args, _spec(args.robot))
+    except ClipError as e:  # a bad file or value: its one line says which and what was expected
+        print(f"error: {e}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

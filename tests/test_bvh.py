@@ -1,17 +1,23 @@
-"""The BVH importer: a hand-written T-pose skeleton, the round trip of our own walk, and bad files."""
+"""The BVH importer: a hand-written T-pose skeleton, our walk written in each convention real files use, real
+files from public datasets (when present in the mocap cache folder), and bad files."""
 
 from __future__ import annotations
 
+import dataclasses
+import os
+from pathlib import Path
+
 import numpy as np
 import pytest
-from test_motion import WALK
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.clips import main
-from humanoid_rl.motion import ClipError, clip_report, load_clip, plausibility_problems
-from humanoid_rl.motion.bvh import export_bvh, import_bvh, load_skeleton_map, parse_bvh
+from humanoid_rl.motion import ClipError, GaitParams, clip_report, generate_walk, load_clip, plausibility_problems
+from humanoid_rl.motion.bvh import export_bvh, find_limbs, import_bvh, joint_side, load_skeleton_map, parse_bvh
+from humanoid_rl.robot import load_robot_spec
 
 CMU = load_skeleton_map(PROJECT_ROOT / "conf" / "bvh" / "cmu.yaml")
+MOCAP = Path(os.environ.get("HUMANOID_RL_MOCAP", Path.home() / ".cache" / "humanoid_rl" / "mocap"))
 
 # Y-up, facing +Z (so the character's left is +X), centimetres, a T-pose at rest: CMU's conventions.
 HIERARCHY = """HIERARCHY
@@ -125,66 +131,137 @@ def _row(**rot):
     return row
 
 
-def test_a_t_pose_skeleton_maps_joint_by_joint(tmp_path, spec):
-    # the arms brought down from the T-pose (about the forward axis), the left knee bent 30 degrees
-    # (about the file's X, the character's left), the right hip flexed 20 degrees forward
-    pose = _row(LeftArm=(-90, 0, 0), RightArm=(90, 0, 0), LeftLeg=(0, 0, 30), RightUpLeg=(0, 0, -20))
-    clip, info = import_bvh(_bvh(tmp_path, [pose, pose]), spec, CMU, contact=False)
-    j = {n: clip.joint_pos[0, i] for i, n in enumerate(clip.joint_names)}
-    assert j["left_knee"] == pytest.approx(np.radians(30), abs=1e-6)
-    assert j["right_hip_pitch"] == pytest.approx(-np.radians(20), abs=1e-6)  # our hip pitch is negative forward
-    for name in ("left_shoulder_roll", "right_shoulder_roll", "left_shoulder_pitch", "left_hip_yaw", "left_hip_roll"):
-        assert abs(j[name]) < 1e-6, name  # arms hanging down are our zero pose
-    assert info["clamped"] == 0
-    # the T-pose itself is arms out sideways: the shoulder rolls to its limit, and the count says so
-    rest = _row()
-    clip, info = import_bvh(_bvh(tmp_path, [rest, rest]), spec, CMU, contact=False)
-    roll = clip.joint_pos[0, clip.joint_names.index("left_shoulder_roll")]
-    assert roll == pytest.approx(min(np.pi / 2, spec.joint_upper[spec.joint_names.index("left_shoulder_roll")]))
-
-
-def test_our_walk_survives_the_round_trip_through_bvh(tmp_path, spec):
-    walk = load_clip(WALK)
-    path = tmp_path / "walk.bvh"
-    skeleton = export_bvh(walk, spec, path, up="y", arms_out=True)  # Y-up, T-pose rest, as mocap files are
-    bvh = parse_bvh(path.read_text())
-    assert len(bvh.motion) == walk.num_frames and bvh.frame_time == pytest.approx(1 / 60, rel=1e-6)
-    clip, info = import_bvh(path, spec, skeleton, fps=60.0, loop="wrap", contact=False)
-    assert info["clamped"] == 0 and clip.num_frames == walk.num_frames
-    np.testing.assert_allclose(clip.joint_pos, walk.joint_pos, atol=1e-5)  # 6 decimals of degrees in the file
-    np.testing.assert_allclose(clip.root_pos[:, :2], walk.root_pos[:, :2], atol=1e-5)
-    # and through the command line, with the foot lock on: still plausible
-    out = tmp_path / "imported.txt"
-    assert main(["export-bvh", str(WALK), "--out", str(tmp_path / "cli.bvh")]) == 0  # writes cli.yaml beside it
-    assert (
-        main(
-            [
-                "import-bvh",
-                str(tmp_path / "cli.bvh"),
-                "--skeleton",
-                str(tmp_path / "cli.yaml"),
-                "--loop",
-                "wrap",
-                "--out",
-                str(out),
-            ]
-        )
-        == 0
+def test_a_t_pose_skeleton_gives_the_angles_of_its_limbs(tmp_path, spec):
+    # left thigh 20 degrees forward and knee bent 50, right thigh 20 back: the angles come back to within
+    # 3 degrees (the thigh's top is the hip roll joint, 4 cm above the pitch axis, so its direction is not
+    # quite the thigh's)
+    pose = _row(LeftUpLeg=(0, 0, -20), LeftLeg=(0, 0, 50), RightUpLeg=(0, 0, 20), RightLeg=(0, 0, 0))
+    clip, info = import_bvh(_bvh(tmp_path, [pose, pose]), spec, contact=False)
+    j = dict(zip(clip.joint_names, clip.joint_pos[0]))
+    assert j["left_knee"] == pytest.approx(np.radians(50), abs=0.05)
+    assert j["left_hip_pitch"] == pytest.approx(-np.radians(20), abs=0.05)  # a thigh forward: our hip pitch < 0
+    assert j["right_hip_pitch"] == pytest.approx(np.radians(20), abs=0.05)  # back: > 0
+    assert j["right_knee"] == pytest.approx(0.0, abs=0.05)
+    # a T-pose's arms are out sideways: our shoulder roll goes as far out as its limit lets it
+    roll = j["left_shoulder_roll"]
+    assert roll == pytest.approx(
+        min(np.pi / 2, spec.joint_upper[spec.joint_names.index("left_shoulder_roll")]), abs=2e-3
     )
-    r = clip_report(load_clip(out), spec)
-    assert plausibility_problems(r) == [] and r["max_stance_slide_mm"] < 20
+    assert (info["up"], info["forward"], info["units"], info["mirrored"]) == ("+y", "+z", "cm", False)
+
+
+@pytest.mark.parametrize(
+    "name, side, part",
+    [
+        ("LeftLeg", "left", "leg"),
+        ("LowerLeg_L", "left", "lowerleg"),
+        ("l_knee", "left", "knee"),
+        ("LHipJoint", "left", "hipjoint"),
+        ("mixamorig:RightForeArm", "right", "forearm"),
+        ("Bip01 R Calf", "right", "calf"),
+        ("Hand_R", "right", "hand"),
+        ("lowerback", None, None),
+    ],
+)
+def test_joint_names_tell_their_side(name, side, part):
+    assert joint_side(name) == (None if side is None else (side, part))
+
+
+def _long_walk(spec, fps: float, cycles: int = 3):
+    """Our walk as a long take: several cycles, starting and ending mid-stride."""
+    one = generate_walk(spec, GaitParams(fps=fps))
+    n = one.num_frames - 1
+    step = one.root_pos[-1] - one.root_pos[0]
+    rows = [np.r_[[one.joint_pos[:n]] * cycles].reshape(-1, one.joint_pos.shape[1])]
+    root = np.concatenate([one.root_pos[:n] + k * step for k in range(cycles)])
+    quat = np.tile(one.root_quat[:n], (cycles, 1))
+    cut = slice(n // 3, len(root) - n // 5)
+    return dataclasses.replace(one, loop="none", root_pos=root[cut], root_quat=quat[cut], joint_pos=rows[0][cut])
+
+
+CONVENTIONS = {
+    # what real files do: Bandai Namco's rest pose along +x, cm, 6 channels on every joint, a root above the hips
+    "bandai": dict(names="bandai", rest="x", units="cm", up="y", positions="all", root_above_hips=True),
+    "z_up_metres_t_pose": dict(names="lafan", rest="t-pose", units="m", up="z"),
+    "inches_mixamo": dict(names="mixamo", rest="down", units="inch", up="y"),
+    "cmu_units_left_handed": dict(names="cmu", rest="t-pose", units="cmu", up="y", mirror=True),
+}
+
+
+@pytest.mark.parametrize("convention", list(CONVENTIONS))
+def test_each_convention_imports_without_a_map_into_a_plausible_cycle(tmp_path, spec, convention):
+    kw = CONVENTIONS[convention]
+    path = tmp_path / f"{convention}.bvh"
+    # a human-sized subject (legs of 0.84 m): the units are told by the legs' length
+    export_bvh(_long_walk(spec, fps=30.0 if convention == "bandai" else 60.0), spec, path, size=1.5, **kw)
+    clip, info = import_bvh(path, spec, cycle="auto")
+    assert info["units"] == kw["units"] and info["up"] == ("+y" if kw["up"] == "y" else "+z")
+    assert info["mirrored"] == kw.get("mirror", False)
+    assert clip.loop == "wrap"
+    report = clip_report(clip, spec)
+    assert plausibility_problems(report) == [], report
+    assert report["max_stance_slide_mm"] < 20 and abs(report["lowest_sole_point_m"]) <= 5e-3
+    assert 0.03 <= report["swing_clearance_m"] <= 0.15
+    assert report["speed_m_s"] == pytest.approx(GaitParams().speed, rel=0.15)  # the source's own speed
+
+
+def test_the_g1_takes_the_same_file(tmp_path):
+    g1 = load_robot_spec("g1")
+    path = tmp_path / "walk.bvh"
+    export_bvh(_long_walk(load_robot_spec("humanoid16"), fps=60.0), load_robot_spec("humanoid16"), path)
+    clip, _ = import_bvh(path, g1, cycle="auto")
+    assert plausibility_problems(clip_report(clip, g1)) == []
+
+
+REAL = {
+    # file in the mocap cache folder: where it comes from (docs/results.md gives each licence; none is committed)
+    "bandai_walk_normal_001.bvh": "Bandai-Namco-Research-Motiondataset, dataset-1_walk_normal_001.bvh",
+    "cmu_131_02.bvh": "CMU Graphics Lab mocap, subject 131 trial 02 (cgspeed BVH, via yuki-koyama/bvh11)",
+    "pymo_AV_8Walk_Meredith_HVHA_Rep1.bvh": "omimo/PyMO demos/data",
+}
+
+
+@pytest.mark.parametrize("name", list(REAL))
+def test_real_walks_import_without_a_map(tmp_path, spec, name):
+    path = MOCAP / name
+    if not path.is_file():
+        pytest.skip(f"{path} is not there ({REAL[name]}; docs/results.md says where to get it)")
+    assert main(["import-bvh", str(path), "--cycle", "auto", "--out", str(tmp_path / "real.txt")]) == 0
+    assert plausibility_problems(clip_report(load_clip(tmp_path / "real.txt"), spec)) == []
+
+
+def test_an_implausible_import_is_refused_and_not_written(tmp_path, spec, capsys):
+    path = tmp_path / "walk.bvh"
+    export_bvh(_long_walk(spec, fps=60.0), spec, path, names="lafan", up="y")
+    out = tmp_path / "never.txt"
+    # told the wrong up axis, the importer makes nonsense of it: it says so and writes nothing
+    assert main(["import-bvh", str(path), "--cycle", "auto", "--up", "z", "--out", str(out)]) == 1
+    assert not out.exists()
+    err = capsys.readouterr().err
+    assert "detected up +z" in err and "--up" in err
 
 
 def test_bad_bvh_files_are_named(tmp_path, spec):
     path = tmp_path / "typo.bvh"
     path.write_text(HIERARCHY.replace("OFFSET 9 -6 0", "OFSET 9 -6 0") + "Frames: 2\n")
     with pytest.raises(ClipError, match=r"typo.bvh:8: expected 'OFFSET', found 'OFSET'"):
-        import_bvh(path, spec, CMU)
+        import_bvh(path, spec)
     with pytest.raises(ClipError, match="2 frames of 39 channels need 78 numbers, found 77"):
-        import_bvh(_bvh(tmp_path, [_row(), _row()[:-1]]), spec, CMU)
+        import_bvh(_bvh(tmp_path, [_row(), _row()[:-1]]), spec)
     with pytest.raises(ClipError, match="no joint 'Pelvis'"):
-        import_bvh(_bvh(tmp_path, [_row(), _row()]), spec, {**CMU, "joints": {**CMU["joints"], "root": "Pelvis"}})
+        import_bvh(_bvh(tmp_path, [_row(), _row()]), spec, {"joints": {"left_knee": "Pelvis"}})
+    renamed = tmp_path / "renamed.bvh"
+    renamed.write_text(_bvh(tmp_path, [_row(), _row()]).read_text().replace("LeftLeg", "Shank1"))
+    with pytest.raises(ClipError, match=r"no left knee .* name it in a skeleton map"):
+        import_bvh(renamed, spec)
     bad_map = tmp_path / "map.yaml"
-    bad_map.write_text("up: y\njoints: {root: Hips}\n")
-    with pytest.raises(ClipError, match="'joints' lacks"):
+    bad_map.write_text("up: y\njoints: {left_thigh: Hips}\n")
+    with pytest.raises(ClipError, match="'joints' keys \\['left_thigh'\\] are not keypoints"):
         load_skeleton_map(bad_map)
+
+
+def test_the_shipped_skeleton_map_names_the_same_joints_as_the_names_do(tmp_path):
+    bvh = parse_bvh(_bvh(tmp_path, [_row(), _row()]).read_text())
+    by_name = find_limbs(bvh)
+    by_map = find_limbs(bvh, CMU["joints"])
+    assert by_map == by_name

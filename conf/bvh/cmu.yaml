@@ -1,8 +1,8 @@
-# Skeleton map for BVH files with the CMU / LAFAN1 / Mixamo joint names (Hips, LeftUpLeg, LeftLeg, ...).
-# Each of our joint groups takes the rotation of the named source joint (humanoid_rl/motion/bvh.py).
-up: y
+# Skeleton map for BVH files with the LAFAN1 / Mixamo / CMU-in-BVH joint names (Hips, LeftUpLeg, LeftLeg, ...).
+# The importer finds these limbs by their names without a map; a map names joints whose names don't tell
+# (humanoid_rl/motion/bvh.py, find_limbs). Keys: {left,right}_{hip,knee,ankle,toe,shoulder,elbow,wrist},
+# each a joint of the file (hip: the thigh's top joint, shoulder: the upper arm's); `up` fixes the up axis.
 joints:
-  root: Hips
   left_hip: LeftUpLeg
   left_knee: LeftLeg
   left_ankle: LeftFoot

@@ -1,32 +1,35 @@
-"""BVH motion capture (CMU, LAFAN1, most exporters) onto this robot, and our clips out as BVH.
+"""BVH motion capture (CMU, LAFAN1, Bandai Namco, Mixamo, most exporters) onto any robot, and our clips out as BVH.
 
 A BVH file is a skeleton (``HIERARCHY``: joints with an ``OFFSET`` from their parent and
 ``CHANNELS``) and one row of channel values per frame (``MOTION``). The parser here is small on
 purpose: the format is a few keywords, and the maintained PyPI parsers add dependencies without
 doing the part that matters here, the retargeting.
 
-The retargeting, in order:
+The import works from where the file's joints are, not from its angles, so the rest pose
+(T-pose, A-pose, bones along +x), the rotation channel order and the proportions do not matter:
 
-1. **Axes.** The source's up axis (``up`` in the skeleton map) becomes our z; its left, read from
-   the rest offsets of the two hip joints, becomes our y; x = y cross z is forward.
-2. **Rest poses.** Each source joint's global rotation is measured from the source's rest pose
-   (every channel zero). Where a bone points elsewhere at rest than ours does at zero angles (a
-   T-pose's arms against our arms down), the constant rotation between the two bone directions is
-   taken out, so that the source's rest pose maps onto the pose it is, not onto our zero pose.
-3. **Joints.** Each of our joint groups takes the rotation of the source joint that the map names
-   for it, relative to the source joint mapped to its parent group: hip -> Rz(yaw) Rx(roll)
-   Ry(pitch); knee, ankle and elbow -> the twist about their axis; shoulder -> Ry(pitch) Rx(roll).
-   Angles are clamped to the joint limits and counted.
-4. **Lengths and time** as in the DeepMimic importer: the root path is scaled by the leg-length
-   ratio (source hip-knee-ankle against ours), and resampled to ``fps``.
-5. **Contact**: :func:`humanoid_rl.motion.retarget.plant_feet` plants the stance feet.
-
-A skeleton map (``conf/bvh/*.yaml``) is ``up`` and, under ``joints``, the source joint for each of
-our groups: ``root``, ``{left,right}_{hip,knee,ankle,shoulder,elbow}``.
+1. **Forward kinematics** of the file: every joint's position per frame. Position channels on
+   joints below the root are read as the joint's whole local translation when they repeat the
+   ``OFFSET`` (the usual convention), else as added to it.
+2. **Limbs by name** (:func:`find_limbs`): per side the knee (``LeftLeg``, ``LeftKnee``,
+   ``LowerLeg_L``, ``l_shin`` ...) and the elbow (``LeftForeArm``, ``LeftElbow``, ``LowerArm_L``
+   ...); the thigh's and upper arm's tops are their parents, the ankle and the wrist their
+   children, the toe the ankle's child or End Site. A skeleton map (``conf/bvh/*.yaml``) may name
+   any of them instead.
+3. **Conventions** (:func:`detect_conventions`): the up axis (the one along which the shoulders
+   stand above the ankles), the facing (the hip line's normal), the handedness (a mirrored file
+   has its toes pointing backwards against that facing) and the units (the ones that make the
+   legs human: m, cm, mm, inches or CMU's 0.0564 m). Each can be given instead.
+4. **Time**: the keypoints are resampled to ``fps``; ``cycle="auto"`` keeps one gait cycle
+   (:func:`find_cycle`).
+5. **Angles**: :func:`humanoid_rl.motion.limbs.retarget_limbs` points the robot's limbs along the
+   source's; the clip is turned to face +x at its start; then
+   :func:`humanoid_rl.motion.retarget.plant_feet` plants the stance feet.
 """
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,14 +40,25 @@ from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
-from .kinematics import Kinematics, axis_angle_matrix, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
-from .retarget import close_loop, plant_feet, require_hip_order
+from .kinematics import axis_angle_matrix, euler_zxy, quat_from_matrix
+from .limbs import KEYPOINTS, SIDES, RobotLimbs, retarget_limbs
+from .retarget import ContactParams, close_loop, detect_stance, plant_feet, stance_segments
 
-__all__ = ["Bvh", "BvhJoint", "export_bvh", "import_bvh", "load_skeleton_map", "parse_bvh"]
+__all__ = [
+    "Bvh",
+    "BvhJoint",
+    "UNITS",
+    "detect_conventions",
+    "export_bvh",
+    "find_cycle",
+    "find_limbs",
+    "import_bvh",
+    "load_skeleton_map",
+    "parse_bvh",
+]
 
-GROUPS = ("hip", "knee", "ankle", "shoulder", "elbow")
-PARENT_GROUP = {"hip": "root", "knee": "hip", "ankle": "knee", "shoulder": "root", "elbow": "shoulder"}
 AXES = {"x": 0, "y": 1, "z": 2}
+UNITS = {"m": 1.0, "cm": 0.01, "mm": 0.001, "inch": 0.0254, "cmu": 0.0254 / 0.45}  # metres per file unit
 
 
 @dataclass
@@ -71,11 +85,25 @@ class Bvh:
             f"{self.source}: no joint '{name}' in the BVH hierarchy (it has {[j.name for j in self.joints]})"
         )
 
+    def positions_replace_offsets(self) -> bool:
+        """Whether position channels below the root hold a joint's whole local translation (they repeat
+        its OFFSET, as most exporters write them) rather than a displacement added to it."""
+        col, votes = 0, []
+        for j in self.joints:
+            cols = [col + k for k, ch in enumerate(j.channels) if ch.endswith("position")]
+            col += len(j.channels)
+            if j.parent < 0 or len(cols) != 3 or np.linalg.norm(j.offset) < 1e-6:
+                continue
+            v = self.motion[:, cols]
+            votes.append(np.median(np.linalg.norm(v - j.offset, axis=1)) < np.median(np.linalg.norm(v, axis=1)))
+        return bool(votes) and sum(votes) * 2 >= len(votes)
+
     def global_transforms(self) -> tuple[np.ndarray, np.ndarray]:
         """(F, J, 3, 3) rotations and (F, J, 3) positions of every joint, in the file's axes and units."""
         f = len(self.motion)
         rot = np.zeros((f, len(self.joints), 3, 3))
         pos = np.zeros((f, len(self.joints), 3))
+        replace = self.positions_replace_offsets()
         col = 0
         for i, j in enumerate(self.joints):
             local_rot = np.broadcast_to(np.eye(3), (f, 3, 3)).copy()
@@ -85,7 +113,7 @@ class Bvh:
                 col += 1
                 axis = AXES[ch[0].lower()]
                 if ch.endswith("position"):
-                    local_pos[:, axis] = v if j.parent < 0 else local_pos[:, axis] + v
+                    local_pos[:, axis] = v if j.parent < 0 or replace else local_pos[:, axis] + v
                 else:
                     local_rot = local_rot @ axis_angle_matrix(np.eye(3)[axis], np.radians(v))
             if j.parent < 0:
@@ -94,6 +122,9 @@ class Bvh:
                 rot[:, i] = rot[:, j.parent] @ local_rot
                 pos[:, i] = pos[:, j.parent] + np.einsum("fij,fj->fi", rot[:, j.parent], local_pos)
         return rot, pos
+
+    def children(self, i: int) -> list[int]:
+        return [k for k, j in enumerate(self.joints) if j.parent == i]
 
 
 def parse_bvh(text: str, source: str = "<memory>") -> Bvh:
@@ -186,62 +217,452 @@ def _is_float(t: str) -> bool:
     return True
 
 
+# ---------------------------------------------------------------------------------------------------
+# the source's limbs, by name
+
+
+_KNEE = {"knee", "leg", "lowerleg", "lowleg", "shin", "calf", "crus"}
+_ELBOW = {"elbow", "forearm", "lowerarm", "lowarm"}
+_MAP_KEYS = tuple(f"{side}_{k}" for side in SIDES for k in KEYPOINTS)
+
+
+def joint_side(name: str) -> tuple[str, str] | None:
+    """(side, body part in lowercase letters) of a joint name, or None when it names no side: ``LeftLeg``,
+    ``LowerLeg_L``, ``l_knee``, ``LHipJoint``, ``mixamorig:LeftForeArm``, ``Bip01 L Calf``."""
+    n = re.split(r"[:|]", name)[-1]
+    n = re.sub(r"^(bip0?1|model|character|skel)[ _]", "", n, flags=re.IGNORECASE)
+    low = n.lower()
+    side = rest = None
+    for word, s in (("left", "left"), ("right", "right")):
+        if low.startswith(word):
+            side, rest = s, n[len(word) :]
+        elif low.endswith(word) and len(low) > len(word):
+            side, rest = s, n[: -len(word)]
+    if side is None:
+        m = re.match(r"^(.*?)[_. ]([LlRr])$", n) or None
+        if m:
+            side, rest = ("left" if m.group(2) in "Ll" else "right"), m.group(1)
+        elif len(n) > 1 and n[0] in "LlRr" and (n[1] in "_. " or (n[0].isupper() and n[1].isupper())):
+            side, rest = ("left" if n[0] in "Ll" else "right"), n[1:]
+    if side is None:
+        return None
+    return side, re.sub(r"[^a-z]", "", rest.lower())
+
+
+# a keypoint: (joint index, whether it is that joint's End Site rather than the joint itself)
+Keypoint = tuple[int, bool]
+
+
+def find_limbs(bvh: Bvh, hint: dict[str, str] | None = None) -> dict[str, Keypoint]:
+    """``{side}_{keypoint}`` (:data:`humanoid_rl.motion.limbs.KEYPOINTS`) -> where it is in the file (module
+    docstring, step 2). ``hint`` maps any of those keys to a joint name and wins over the names."""
+    hint = dict(hint or {})
+    unknown = sorted(set(hint) - set(_MAP_KEYS))
+    if unknown:
+        raise ClipError(f"{bvh.source}: skeleton map keys {unknown} are not keypoints; known: {list(_MAP_KEYS)}")
+    out: dict[str, Keypoint] = {key: (bvh.index(name), False) for key, name in hint.items()}
+    sides = [joint_side(j.name) for j in bvh.joints]
+
+    def by_part(side: str, parts: set[str]) -> int | None:
+        for i, s in enumerate(sides):
+            if s is not None and s[0] == side and s[1] in parts:
+                return i
+        return None
+
+    def above(i: int) -> int:
+        """The nearest ancestor some distance away (skipping zero-length joints)."""
+        p = bvh.joints[i].parent
+        while (
+            p >= 0 and np.linalg.norm(bvh.joints[_child_towards(bvh, p, i)].offset) < 1e-6 and bvh.joints[p].parent >= 0
+        ):
+            p = bvh.joints[p].parent
+        return p
+
+    def below(i: int) -> Keypoint | None:
+        """The first child some distance away, else the End Site."""
+        for c in bvh.children(i):
+            if np.linalg.norm(bvh.joints[c].offset) > 1e-6:
+                return c, False
+            deeper = below(c)
+            if deeper is not None:
+                return deeper
+        end = bvh.joints[i].end
+        return (i, True) if end is not None and np.linalg.norm(end) > 1e-6 else None
+
+    for side in SIDES:
+        for middle, top, bottom, parts, what in (
+            ("knee", "hip", "ankle", _KNEE, "knee (LeftLeg, LeftKnee, LowerLeg_L, ...)"),
+            ("elbow", "shoulder", "wrist", _ELBOW, "elbow (LeftForeArm, LeftElbow, LowerArm_L, ...)"),
+        ):
+            key = f"{side}_{middle}"
+            if key not in out:
+                i = by_part(side, parts)
+                if i is None:
+                    raise ClipError(
+                        f"{bvh.source}: no {side} {what} among the joints {[j.name for j in bvh.joints]}; name it "
+                        f"in a skeleton map ({key}: JointName, --skeleton map.yaml)"
+                    )
+                out[key] = (i, False)
+            j = out[key][0]
+            out.setdefault(f"{side}_{top}", (above(j), False))
+            end = below(j)
+            if end is None and middle == "knee":
+                raise ClipError(f"{bvh.source}: the {side} knee '{bvh.joints[j].name}' has no ankle below it")
+            if end is not None:
+                out.setdefault(f"{side}_{bottom}", end)
+        ankle = out[f"{side}_ankle"]
+        if f"{side}_toe" not in out and not ankle[1]:
+            toe = below(ankle[0])
+            if toe is not None:
+                out[f"{side}_toe"] = toe
+    return out
+
+
+def _child_towards(bvh: Bvh, parent: int, i: int) -> int:
+    while bvh.joints[i].parent != parent:
+        i = bvh.joints[i].parent
+    return i
+
+
+def keypoint_positions(bvh: Bvh, limbs: dict[str, Keypoint]) -> dict[str, np.ndarray]:
+    """(F, 3) positions of each keypoint, in the file's axes and units."""
+    rot, pos = bvh.global_transforms()
+    out = {}
+    for key, (i, end) in limbs.items():
+        out[key] = pos[:, i] + (rot[:, i] @ bvh.joints[i].end if end else 0.0)
+    return out
+
+
+# ---------------------------------------------------------------------------------------------------
+# conventions
+
+
+def _axis_name(v: np.ndarray) -> str:
+    k = int(np.argmax(np.abs(v)))
+    return ("+" if v[k] > 0 else "-") + "xyz"[k]
+
+
+def _axis_vector(name: str, what: str) -> np.ndarray:
+    m = re.fullmatch(r"([+-]?)([xyz])", name.strip().lower())
+    if not m:
+        raise ClipError(f"--{what} '{name}' must be an axis: x, y, z, -x, -y or -z")
+    return np.eye(3)[AXES[m.group(2)]] * (-1.0 if m.group(1) == "-" else 1.0)
+
+
+def detect_conventions(
+    points: dict[str, np.ndarray], *, up: str | None = None, forward: str | None = None, units: str | None = None
+) -> dict[str, object]:
+    """The file's up axis, facing, handedness and units from its keypoints (module docstring, step 3);
+    a given ``up``, ``forward`` (the file axis the subject faces at the start) or ``units`` wins.
+
+    Returns ``axes`` (3, 3) with ours = axes @ file's (rows: our x, y, z), ``metres`` per file unit, and
+    what was found, for the report."""
+    ankles = (points["left_ankle"] + points["right_ankle"]) / 2
+    shoulders = (points["left_shoulder"] + points["right_shoulder"]) / 2
+    if up is None:
+        up_v = np.eye(3)[np.argmax(np.abs((shoulders - ankles).mean(0)))]
+        up_v = up_v * np.sign((shoulders - ankles).mean(0) @ up_v)
+    else:
+        up_v = _axis_vector(up, "up")
+    n0 = max(1, len(ankles) // 10)  # the first tenth of the take
+    left = points["left_hip"] - points["right_hip"]
+    facing_each = np.cross(left, up_v)  # per frame: the subject may turn
+    facing = facing_each[:n0].mean(0)
+    facing -= up_v * (facing @ up_v)
+    mirrored = False
+    if "left_toe" in points and "right_toe" in points:
+        # the toes point behind the hips' facing in a mirrored file (its left is on the right)
+        along = [np.sum((points[f"{s}_toe"] - points[f"{s}_ankle"]) * facing_each, -1) for s in SIDES]
+        mirrored = bool(np.median(np.concatenate(along)) < 0)
+    if forward is not None:
+        fwd = _axis_vector(forward, "forward")
+        if abs(fwd @ up_v) > 0.5:
+            raise ClipError(f"--forward {forward} is the up axis {_axis_name(up_v)}")
+    else:
+        fwd = -facing if mirrored else facing
+    fwd = fwd - up_v * (fwd @ up_v)
+    fwd /= np.linalg.norm(fwd)
+    y = np.cross(up_v, fwd)
+    axes = np.stack([fwd, -y if mirrored else y, up_v])
+    leg = np.median(
+        np.mean(
+            [
+                np.linalg.norm(points[f"{s}_knee"] - points[f"{s}_hip"], axis=1)
+                + np.linalg.norm(points[f"{s}_ankle"] - points[f"{s}_knee"], axis=1)
+                for s in SIDES
+            ],
+            axis=0,
+        )
+    )
+    if units is None:
+        units = min(UNITS, key=lambda u: abs(np.log(leg * UNITS[u] / 0.85)))  # a human's hip-knee-ankle: ~0.85 m
+    elif units not in UNITS:
+        raise ClipError(f"--units '{units}' must be one of {list(UNITS)}")
+    return {
+        "axes": axes,
+        "metres": UNITS[units],
+        "up": _axis_name(up_v),
+        "forward": _axis_name(fwd),
+        "mirrored": mirrored,
+        "units": units,
+        "leg_length_m": float(leg * UNITS[units]),
+    }
+
+
+# ---------------------------------------------------------------------------------------------------
+# one gait cycle from a long take
+
+
+def find_cycle(
+    points: dict[str, np.ndarray],
+    fps: float,
+    *,
+    min_period: float = 0.4,
+    max_period: float = 2.0,
+    min_speed: float = 0.2,
+):
+    """(first, last) frames of the cleanest gait cycle in ``points`` (keypoints in our axes, robot-scaled
+    metres, at ``fps``): two successive foot-strikes of the same foot whose poses (keypoints relative to the
+    hips, in the heading frame) and velocities differ least, and which moves at ``min_speed`` [m/s] at
+    least (a walk, not a shuffle on the spot). Also returns how many strikes were found and
+    the chosen pair's pose and velocity gaps."""
+    f = len(points["left_hip"])
+    hips = (points["left_hip"] + points["right_hip"]) / 2
+    left = points["left_hip"] - points["right_hip"]
+    yaw = np.arctan2(-left[:, 0], left[:, 1])  # the heading: left turned a quarter turn clockwise
+    c, s = np.cos(-yaw), np.sin(-yaw)
+    rel = np.stack([p - hips for p in points.values()], 1)  # (F, K, 3)
+    local = np.stack(
+        [
+            c[:, None] * rel[..., 0] - s[:, None] * rel[..., 1],
+            s[:, None] * rel[..., 0] + c[:, None] * rel[..., 1],
+            rel[..., 2],
+        ],
+        -1,
+    )
+    pose = local.reshape(f, -1)
+    vel = np.gradient(pose, axis=0) * fps
+    hv = np.gradient(hips, axis=0) * fps
+    root_vel = np.stack([c * hv[:, 0] - s * hv[:, 1], s * hv[:, 0] + c * hv[:, 1], hv[:, 2]], -1)
+    feet = [f"{side}_{'toe' if f'{side}_toe' in points else 'ankle'}" for side in SIDES]
+    low = np.stack([np.minimum(points[f"{side}_ankle"][:, 2], points[k][:, 2]) for side, k in zip(SIDES, feet)], 1)
+    low -= low.min()
+    centre = np.stack([points[f"{side}_ankle"][:, :2] for side in SIDES], 1)
+    mask = detect_stance(low, centre, np.zeros((f, 2)), fps, ContactParams(height=0.03))
+    best, strikes = None, 0
+    for k in range(2):
+        starts = [a for a, _ in stance_segments(mask[:, k]) if a > 0]
+        strikes += len(starts)
+        for a, b in zip(starts, starts[1:]):
+            if not min_period * fps <= b - a <= max_period * fps:
+                continue
+            if np.linalg.norm(hips[b, :2] - hips[a, :2]) * fps / (b - a) < min_speed:
+                continue
+            pose_gap = float(np.sqrt(np.mean((pose[a] - pose[b]) ** 2)))
+            vel_gap = float(np.sqrt(np.mean((vel[a] - vel[b]) ** 2) + np.mean((root_vel[a] - root_vel[b]) ** 2)))
+            turn = float(abs(np.angle(np.exp(1j * (yaw[b] - yaw[a])))))
+            # 0.1 s: a velocity gap as the pose gap it makes in that time; 0.1 m per radian of turn
+            score = pose_gap + 0.1 * vel_gap + 0.1 * turn
+            if best is None or score < best[0]:
+                best = (score, a, b, pose_gap, vel_gap, turn)
+    if best is None:
+        raise ClipError(
+            f"no gait cycle found: {strikes} foot-strikes, none followed by the same foot's next within "
+            f"{min_period}-{max_period} s at {min_speed} m/s or more; give the cycle's frames (--frames FIRST END "
+            "--loop wrap) instead"
+        )
+    found = {"foot_strikes": strikes, "cycle_pose_gap_m": best[3], "cycle_velocity_gap_m_s": best[4]}
+    return best[1], best[2], found | {"cycle_turn_deg": float(np.degrees(best[5]))}
+
+
+# ---------------------------------------------------------------------------------------------------
+# the import
+
+
 def load_skeleton_map(path: str | Path) -> dict:
-    """A skeleton map: ``{"up": "y", "joints": {"root": ..., "left_hip": ..., ...}}`` (module docstring)."""
+    """A skeleton map: ``{"up": "y", "joints": {"left_knee": "LeftLeg", ...}}``, every entry optional: the
+    keys are :data:`_MAP_KEYS`, plus the older ``root``, ``{side}_hip``, ``_knee``, ``_ankle``, ``_shoulder``
+    (the upper arm) and ``_elbow`` (the root is no longer needed and is ignored)."""
     path = Path(path)
     try:
         data = yaml.safe_load(path.read_text())
     except (OSError, yaml.YAMLError) as e:
         raise ClipError(f"{path}: cannot read the skeleton map: {e}") from e
-    need = ["root"] + [f"{s}_{g}" for s in ("left", "right") for g in GROUPS]
-    if not isinstance(data, dict) or not isinstance(data.get("joints"), dict):
-        raise ClipError(f"{path}: expected 'up' and a 'joints' mapping of {need}")
-    missing = [k for k in need if k not in data["joints"]]
-    if missing:
-        raise ClipError(f"{path}: 'joints' lacks {missing}")
-    if str(data.get("up", "y")).lower() not in AXES:
-        raise ClipError(f"{path}: 'up: {data.get('up')}' must be x, y or z")
-    return {"up": str(data.get("up", "y")).lower(), "joints": {k: str(v) for k, v in data["joints"].items()}}
+    if not isinstance(data, dict) or not isinstance(data.get("joints", {}), dict):
+        raise ClipError(f"{path}: expected a mapping with 'up' and 'joints' (keypoint: joint name); got {data!r}")
+    joints = {str(k): str(v) for k, v in (data.get("joints") or {}).items() if k != "root"}
+    unknown = sorted(set(joints) - set(_MAP_KEYS))
+    if unknown:
+        raise ClipError(f"{path}: 'joints' keys {unknown} are not keypoints; known: {list(_MAP_KEYS)}")
+    up = data.get("up")
+    if up is not None and not re.fullmatch(r"[+-]?[xyz]", str(up).lower()):
+        raise ClipError(f"{path}: 'up: {up}' must be x, y or z (or -x, -y, -z)")
+    return {"up": None if up is None else str(up).lower(), "joints": joints}
 
 
-def _axes(bvh: Bvh, skeleton: dict) -> np.ndarray:
-    """C with ours = C @ file's: the file's up -> z, its left (right hip -> left hip at rest) -> y."""
-    up = np.eye(3)[AXES[skeleton["up"]]]
-    j = skeleton["joints"]
-    left = _rest_position(bvh, bvh.index(j["left_hip"])) - _rest_position(bvh, bvh.index(j["right_hip"]))
-    left = left - up * (left @ up)
-    if np.linalg.norm(left) < 1e-9:
-        raise ClipError(
-            f"{bvh.source}: the hips ('{j['left_hip']}', '{j['right_hip']}') do not lie side by side at rest"
-        )
-    left /= np.linalg.norm(left)
-    return np.stack([np.cross(left, up), left, up])  # rows: our x, y, z in the file's axes
+def _resample(x: np.ndarray, src_dt: float, fps: float) -> np.ndarray:
+    """(F, D) samples every ``src_dt`` seconds -> samples at ``fps``, on Catmull-Rom cubics (so that a 30 fps
+    source gives smooth velocities at 60 fps, not steps)."""
+    t = np.linspace(0.0, (len(x) - 1) * src_dt, int(round((len(x) - 1) * src_dt * fps)) + 1) / src_dt
+    i = np.clip(np.floor(t).astype(int), 0, len(x) - 2)
+    u = (t - i)[:, None]
+    p0, p1, p2, p3 = (x[np.clip(i + k, 0, len(x) - 1)] for k in (-1, 0, 1, 2))
+    return 0.5 * (2 * p1 + (p2 - p0) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u**2 + (3 * p1 - p0 - 3 * p2 + p3) * u**3)
 
 
-def _rest_position(bvh: Bvh, i: int) -> np.ndarray:
-    p = np.zeros(3)
-    while i >= 0:
-        p = p + bvh.joints[i].offset
-        i = bvh.joints[i].parent
-    return p
+def _face_forward(root_pos: np.ndarray, root_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The clip turned about z so that its first frame faces +x, and moved to start above the origin."""
+    heading = np.arctan2(root_rot[0, 1, 0], root_rot[0, 0, 0])
+    turn = axis_angle_matrix(np.array([0.0, 0.0, 1.0]), -heading)
+    pos = (root_pos - root_pos[0] * [1.0, 1.0, 0.0]) @ turn.T
+    return pos, turn @ root_rot
 
 
-def _bone(bvh: Bvh, i: int, towards: int | None) -> np.ndarray:
-    """The rest direction of joint i's bone: to its child on the way to joint ``towards``, else to its
-    first child, else to its End Site."""
-    if towards is not None:
-        child = towards
-        while bvh.joints[child].parent != i:
-            child = bvh.joints[child].parent
-            if child < 0:
-                raise ClipError(f"{bvh.source}: '{bvh.joints[towards].name}' is not below '{bvh.joints[i].name}'")
-        d = bvh.joints[child].offset
+def import_bvh(
+    path: str | Path,
+    spec: RobotSpec,
+    skeleton: dict | None = None,
+    *,
+    fps: float = 60.0,
+    loop: str = "none",
+    cycle: str | None = None,
+    scale: float | None = None,
+    contact: bool = True,
+    frames: tuple[int, int] | None = None,
+    up: str | None = None,
+    forward: str | None = None,
+    units: str | None = None,
+) -> tuple[Clip, dict[str, object]]:
+    """Read a BVH file and retarget it onto ``spec``'s robot (module docstring).
+
+    ``frames`` (first, end) takes a slice of the file; ``loop="wrap"`` when that slice is one cycle
+    whose last frame repeats the first; ``cycle="auto"`` finds one cycle and wraps it. ``skeleton`` is a
+    map (:func:`load_skeleton_map`) to name joints that the names do not tell. ``up``/``forward``/``units``
+    override what :func:`detect_conventions` finds. Returns the clip and what was found and done."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as e:
+        raise ClipError(f"{path}: cannot read: {e}") from e
+    bvh = parse_bvh(text, str(path))
+    if loop not in ("wrap", "none"):
+        raise ClipError(f"loop '{loop}' must be 'wrap' or 'none'")
+    if cycle not in (None, "auto"):
+        raise ClipError(f"cycle '{cycle}' must be 'auto' or not given")
+    total = len(bvh.motion)
+    if frames is not None:
+        bvh.motion = bvh.motion[frames[0] : frames[1]]
+        if len(bvh.motion) < 2:
+            raise ClipError(f"{path}: frames {list(frames)} leave fewer than 2 of its {total} frames")
+    skeleton = skeleton or {}
+    points = keypoint_positions(bvh, find_limbs(bvh, skeleton.get("joints")))
+    conv = detect_conventions(points, up=up or skeleton.get("up"), forward=forward, units=units)
+    axes, metres = conv["axes"], conv["metres"]
+    limbs = RobotLimbs(spec)
+    human_leg = conv["leg_length_m"]
+    size = limbs.leg_length / human_leg if scale is None else scale
+    # our axes, robot-sized metres, at fps
+    ours = {k: _resample(v @ axes.T * metres * size, bvh.frame_time, fps) for k, v in points.items()}
+    info: dict[str, object] = {
+        "frames_in_file": total,
+        "file_fps": 1.0 / bvh.frame_time,
+        "up": conv["up"],
+        "forward": conv["forward"],
+        "mirrored": conv["mirrored"],
+        "units": conv["units"],
+        "source_leg_length_m": human_leg,
+        "scale": size,
+        "position_channels": _position_channels(bvh),
+    }
+    if cycle == "auto":
+        try:
+            first, last, found = find_cycle(ours, fps)
+        except ClipError as e:
+            raise ClipError(
+                f"{path}: {e} (detected up {conv['up']}, forward {conv['forward']}, units {conv['units']}; "
+                "if one is wrong, give --up, --forward or --units)"
+            ) from None
+        ours = {k: v[first : last + 1] for k, v in ours.items()}
+        loop = "wrap"
+        info.update(found, cycle_frames=(first, last))
+    q, root_pos, root_rot, solved = retarget_limbs(limbs, ours, scale=1.0)
+    info.update({k: v for k, v in solved.items() if k != "scale"})
+    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
+    info["clamped"] = int(((q <= lo + 1e-9) | (q >= hi - 1e-9)).sum())
+    root_pos, root_rot = _face_forward(root_pos, root_rot)
+    if loop == "wrap":  # the slice's last frame repeats its first up to noise
+        q, root_pos, root_quat = close_loop(q, root_pos, root_rot, lo, hi, straighten=True)
     else:
-        kids = [j.offset for j in bvh.joints if j.parent == i]
-        d = kids[0] if kids else bvh.joints[i].end if bvh.joints[i].end is not None else np.zeros(3)
-    if np.linalg.norm(d) < 1e-9:
-        raise ClipError(f"{bvh.source}: joint '{bvh.joints[i].name}' has no bone (no child or End Site offset)")
-    return d / np.linalg.norm(d)
+        root_quat = quat_from_matrix(root_rot)
+    if not contact:  # each frame's lowest sole point on the ground
+        root_pos[:, 2] -= sole_corners_world(limbs.kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
+    clip = Clip(
+        robot=robot_path(spec.description),
+        fps=fps,
+        loop=loop,
+        feet=tuple(spec.feet),
+        joint_names=tuple(spec.joint_names),
+        root_pos=root_pos,
+        root_quat=root_quat,
+        joint_pos=q,
+        header={
+            "source": f"BVH {path.name}",
+            "retarget": "limb directions",
+            "retarget_scale": f"{size:.4f}",
+            "conventions": f"up {conv['up']}, forward {conv['forward']}, units {conv['units']}"
+            + (", mirrored" if conv["mirrored"] else ""),
+        },
+        source=str(path),
+    )
+    if contact:
+        clip, planted = plant_feet(clip, spec)
+        info.update(planted)
+    return clip, info
+
+
+def _position_channels(bvh: Bvh) -> str:
+    below = [j for j in bvh.joints if j.parent >= 0 and any(c.endswith("position") for c in j.channels)]
+    if not below:
+        return "root only"
+    how = "whole translation" if bvh.positions_replace_offsets() else "added to the offset"
+    return f"on {len(below)} joints below the root ({how})"
+
+
+# ---------------------------------------------------------------------------------------------------
+# our clips out as BVH, in any of the conventions above
+
+NAME_STYLES = {
+    # Hips, spine, neck; per side (left, right) thigh, shin, foot, toe, upper arm, forearm, hand
+    "lafan": (
+        "Hips",
+        "Spine",
+        "Neck",
+        ("Left{}", "Right{}"),
+        ("UpLeg", "Leg", "Foot", "Toe", "Arm", "ForeArm", "Hand"),
+    ),
+    "cmu": (
+        "Hips",
+        "Chest",
+        "Neck",
+        ("Left{}", "Right{}"),
+        ("Hip", "Knee", "Ankle", "Toe", "Shoulder", "Elbow", "Wrist"),
+    ),
+    "bandai": (
+        "Hips",
+        "Spine",
+        "Neck",
+        ("{}_L", "{}_R"),
+        ("UpperLeg", "LowerLeg", "Foot", "Toes", "UpperArm", "LowerArm", "Hand"),
+    ),
+    "mixamo": (
+        "mixamorig:Hips",
+        "mixamorig:Spine",
+        "mixamorig:Neck",
+        ("mixamorig:Left{}", "mixamorig:Right{}"),
+        ("UpLeg", "Leg", "Foot", "ToeBase", "Arm", "ForeArm", "Hand"),
+    ),
+}
+_UP = {"y": np.array([[0.0, 0, 1], [1, 0, 0], [0, 1, 0]]), "z": np.eye(3)}  # ours = c @ file's
 
 
 def _align(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -254,253 +675,157 @@ def _align(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return axis_angle_matrix(v / np.linalg.norm(v), np.arctan2(np.linalg.norm(v), c))
 
 
-def _twist(r: np.ndarray, axis: np.ndarray) -> np.ndarray:
-    """The angle of the twist of rotations r (F, 3, 3) about unit ``axis`` (swing-twist decomposition)."""
-    q = quat_from_matrix(r)
-    return 2 * np.arctan2(q[:, :3] @ axis, q[:, 3])
-
-
-class _Robot:
-    """Our side of the map: per group its joints, link, and the bone direction at zero angles."""
-
-    def __init__(self, spec: RobotSpec) -> None:
-        self.kin = kin = Kinematics(spec.description, spec.joint_names)
-        origin, upright = np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]])
-        zero = kin.link_transforms(origin, upright, np.zeros((1, spec.num_joints)))[0]
-        self.joint = {j.name: j for j in kin.joints}
-        self.link_pos = {name: zero[i, :3, 3] for i, name in enumerate(kin.link_names)}
-        self.spec = spec
-
-    def names(self, side: str, group: str) -> list[str]:
-        prefix = f"{side}_{group}"
-        return [n for n in self.spec.joint_names if n == prefix or n.startswith(prefix + "_")]
-
-    def link(self, side: str, group: str) -> str:
-        """The link a group moves: the child of its last joint."""
-        return self.joint[self.names(side, group)[-1]].child
-
-    def bone(self, side: str, group: str) -> np.ndarray | None:
-        """The group's bone at zero angles: to the next group's link, else to its link's child link (the
-        hand); None for the foot, whose rest pose is flat in every skeleton."""
-        here = self.link(side, group)
-        child_group = CHILD_GROUP[group]
-        if child_group is not None:
-            there = self.link(side, child_group)
-        elif group == "ankle":
-            return None
-        else:
-            kids = [j.child for j in self.joint.values() if j.parent == here]
-            if not kids:
-                return None
-            there = kids[0]
-        d = self.link_pos[there] - self.link_pos[here]
-        return d / np.linalg.norm(d)
-
-
-CHILD_GROUP = {"hip": "knee", "knee": "ankle", "ankle": None, "shoulder": "elbow", "elbow": None}
-
-
-def import_bvh(
-    path: str | Path,
+def export_bvh(
+    clip: Clip,
     spec: RobotSpec,
-    skeleton: dict,
+    path: str | Path,
     *,
-    fps: float = 60.0,
-    loop: str = "none",
-    scale: float | None = None,
-    contact: bool = True,
-    frames: tuple[int, int] | None = None,
-) -> tuple[Clip, dict[str, float]]:
-    """Read a BVH file and retarget it onto ``spec``'s robot (module docstring).
+    up: str = "y",
+    units: str = "cm",
+    rest: str = "t-pose",
+    names: str = "lafan",
+    positions: str = "root",
+    root_above_hips: bool = False,
+    mirror: bool = False,
+    size: float = 1.0,
+) -> dict:
+    """Write ``clip`` as BVH on a skeleton made of the robot's keypoints, and return a skeleton map for it.
 
-    ``frames`` (first, end) takes a slice of the file; ``loop="wrap"`` when that slice is one cycle
-    whose last frame repeats the first. Returns the clip and ``{"clamped": ...}`` plus what
-    :func:`~humanoid_rl.motion.retarget.plant_feet` did."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as e:
-        raise ClipError(f"{path}: cannot read: {e}") from e
-    bvh = parse_bvh(text, str(path))
-    if frames is not None:
-        bvh.motion = bvh.motion[frames[0] : frames[1]]
-        if len(bvh.motion) < 2:
-            raise ClipError(f"{path}: frames {frames} leave fewer than 2 frames of {len(parse_bvh(text).motion)}")
-    if loop not in ("wrap", "none"):
-        raise ClipError(f"loop '{loop}' must be 'wrap' or 'none'")
-    m, robot = skeleton["joints"], _Robot(spec)
-    require_hip_order(spec, robot.kin, importer=f"{path}: the BVH importer")
-    c = _axes(bvh, skeleton)
-    g_rot, g_pos = bvh.global_transforms()
-    src = {k: bvh.index(v) for k, v in m.items()}
-
-    def ours(r: np.ndarray) -> np.ndarray:
-        return c @ r @ c.T
-
-    # each group's global rotation in our axes, with the rest-pose bone offset taken out
-    glob = {"root": ours(g_rot[:, src["root"]])}
-    for side in ("left", "right"):
-        for group in GROUPS:
-            key, child = f"{side}_{group}", CHILD_GROUP[group]
-            mine = robot.bone(side, group)
-            if mine is None:
-                align = np.eye(3)
-            else:
-                align = _align(mine, c @ _bone(bvh, src[key], src[f"{side}_{child}"] if child else None))
-            glob[key] = ours(g_rot[:, src[key]]) @ align
-
-    q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(bvh.motion), 1))
-    idx = {n: i for i, n in enumerate(spec.joint_names)}
-    axes = {
-        j.name: np.asarray(j.axis, dtype=np.float64) / np.linalg.norm(j.axis) for j in robot.kin.joints if j.name in idx
-    }
-    for side in ("left", "right"):
-        for group in GROUPS:
-            parent = "root" if PARENT_GROUP[group] == "root" else f"{side}_{PARENT_GROUP[group]}"
-            local = np.swapaxes(glob[parent], -1, -2) @ glob[f"{side}_{group}"]
-            names = robot.names(side, group)
-            if group == "hip":  # R = Rz(yaw) Rx(roll) Ry(pitch)
-                yaw, roll, pitch = euler_zxy(local)
-                values = {"yaw": yaw, "roll": roll, "pitch": pitch}
-            elif group == "shoulder":  # R = Ry(pitch) Rx(roll) Rz(twist, dropped)
-                pitch, roll, _ = euler_yxz(local)
-                values = {"pitch": pitch, "roll": roll}
-            else:  # knee, ankle, elbow: the twist about the joint's own axis
-                values = {n.rsplit("_", 1)[1]: _twist(local, axes[n]) for n in names}
-            for n in names:
-                q[:, idx[n]] = values[n.rsplit("_", 1)[1]]
-    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
-    clamped = int(((q < lo) | (q > hi)).sum())
-    q = np.clip(q, lo, hi)
-
-    # lengths: our hip-pitch-to-ankle length over the source's hip-knee-ankle
-    if scale is None:
-        src_leg = sum(np.linalg.norm(bvh.joints[src[f"left_{g}"]].offset) for g in ("knee", "ankle"))
-        pos = [robot.link_pos[robot.link("left", g)] for g in ("hip", "knee", "ankle")]
-        scale = (np.linalg.norm(pos[0] - pos[1]) + np.linalg.norm(pos[1] - pos[2])) / src_leg
-    root_pos = g_pos[:, src["root"]] @ c.T * scale
-    root_rot = glob["root"]
-
-    # time: resample from the file's frame time to fps
-    times = np.arange(len(q)) * bvh.frame_time
-    t = np.linspace(0.0, times[-1], int(round(times[-1] * fps)) + 1)
-    i = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
-    w = ((t - times[i]) / bvh.frame_time)[:, None]
-    q = q[i] * (1 - w) + q[i + 1] * w
-    root_pos = root_pos[i] * (1 - w) + root_pos[i + 1] * w
-    q0, q1 = quat_from_matrix(root_rot[i]), quat_from_matrix(root_rot[i + 1])
-    q1 = np.where((q0 * q1).sum(-1, keepdims=True) < 0, -q1, q1)
-    root_quat = q0 * (1 - w) + q1 * w
-    root_quat /= np.linalg.norm(root_quat, axis=-1, keepdims=True)
-    if loop == "wrap":  # the slice's last frame repeats its first up to noise
-        q, root_pos, root_quat = close_loop(q, root_pos, quat_to_matrix(root_quat), lo, hi)
-    if not contact:  # each frame's lowest sole point on the ground
-        root_pos[:, 2] = 0.0
-        root_pos[:, 2] = -sole_corners_world(robot.kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
-    clip = Clip(
-        robot=robot_path(spec.description),
-        fps=fps,
-        loop=loop,
-        feet=tuple(spec.feet),
-        joint_names=tuple(spec.joint_names),
-        root_pos=root_pos,
-        root_quat=root_quat,
-        joint_pos=q,
-        header={"source": f"BVH {path.name}", "retarget_scale": f"{scale:.4f}"},
-        source=str(path),
-    )
-    info: dict[str, float] = {"clamped": clamped}
-    if contact:
-        clip, planted = plant_feet(clip, spec)
-        info.update(planted)
-    return clip, info
-
-
-def export_bvh(clip: Clip, spec: RobotSpec, path: str | Path, *, up: str = "y", arms_out: bool = True) -> dict:
-    """Write ``clip`` as BVH on a skeleton made from the robot's own URDF, and return its skeleton map.
-
-    The file is ``up``-up (x forward becomes the file's horizontal axis after up), in centimetres,
-    with Zrotation Xrotation Yrotation channels. With ``arms_out`` the skeleton's rest pose holds
-    the arms out sideways (a T-pose, as mocap skeletons do) while ours hangs them down, so a round
-    trip exercises the rest-pose alignment too."""
-    robot = _Robot(spec)
-    kin = robot.kin
-    c = {"y": np.array([[0.0, 0, 1], [1, 0, 0], [0, 1, 0]]), "z": np.eye(3)}[up]  # ours = c @ file's
+    The skeleton is hips, spine, neck and per side thigh, shin, foot, toe, upper arm, forearm and
+    hand, named in one of :data:`NAME_STYLES`; ``up`` is ``y`` (forward +z, left +x) or ``z``;
+    ``units`` one of :data:`UNITS`. ``rest`` is the pose at zero channels: ``down`` (ours: limbs
+    down), ``t-pose`` (arms out sideways, as most mocap skeletons) or ``x`` (every bone along the
+    file's +x, as some exporters write). ``positions="all"`` writes position channels on every joint
+    (holding its offset); ``root_above_hips`` adds a still root joint on the ground above which the
+    hips move; ``mirror`` writes a left-handed file (the file's first axis negated); ``size`` scales the
+    skeleton and its path (1.5 makes the 16-joint humanoid a human's size)."""
+    if names not in NAME_STYLES or up not in _UP or units not in UNITS or rest not in ("down", "t-pose", "x"):
+        raise ValueError(f"names {names}, up {up}, units {units} or rest {rest} is not one export_bvh writes")
+    limbs = RobotLimbs(spec)
+    kin = limbs.kin
+    to_file = (np.diag([-1.0, 1.0, 1.0]) if mirror else np.eye(3)) @ _UP[up].T  # file = to_file @ ours
+    per_unit = size / UNITS[units]
+    hips_name, spine_name, neck_name, side_fmt, parts = NAME_STYLES[names]
     tf = kin.link_transforms(clip.root_pos, clip.root_quat, clip.joint_pos)
-    link = {name: i for i, name in enumerate(kin.link_names)}
-    units = 100.0  # centimetres
-    # the skeleton: root = pelvis, then per side the hip, knee, ankle, shoulder, elbow groups' links
-    order = [("root", None, kin.root)]
-    for side in ("left", "right"):
-        for group in GROUPS:
-            parent = "root" if PARENT_GROUP[group] == "root" else f"{side}_{PARENT_GROUP[group]}"
-            order.append((f"{side}_{group}", parent, robot.link(side, group)))
-    names = {key: f"{key}_joint" if key != "root" else "pelvis_root" for key, _, _ in order}
-    rest = {}  # each joint's rest bone direction in the file's skeleton (our axes), and its align rotation
-    for key, _, _ in order:
-        if key == "root":
-            rest[key] = np.eye(3)
-            continue
-        side, group = key.split("_", 1)
-        mine = robot.bone(side, group)
-        if mine is not None and arms_out and group in ("shoulder", "elbow"):
-            out = np.array([0.0, 1.0 if side == "left" else -1.0, 0.0])
-            rest[key] = _align(mine, out)  # the file's rest bone = align @ ours
-        else:
-            rest[key] = np.eye(3)
-    pos0 = {key: robot.link_pos[lk] for key, _, lk in order}
-
-    def offset(key: str, parent: str | None) -> np.ndarray:
-        if parent is None:
-            return np.zeros(3)
-        d = pos0[key] - pos0[parent]
-        # in a T-pose the elbow lies out along the upper arm's rest direction
-        if key.endswith("elbow"):
-            d = rest[parent] @ d
-        return c.T @ d * units
-
-    glob = {}
-    for key, _, lk in order:
-        glob[key] = tf[:, link[lk], :3, :3] @ rest[key].T  # the file's bone frame, in our axes
-    lines = ["HIERARCHY"]
-    depth = 0
-
-    def emit(key: str, parent: str | None) -> None:
-        nonlocal depth
-        pad = "  " * depth
-        lines.append(f"{pad}{'ROOT' if parent is None else 'JOINT'} {names[key]}")
-        lines.append(f"{pad}{{")
-        o = offset(key, parent)
-        lines.append(f"{pad}  OFFSET {o[0]:.6f} {o[1]:.6f} {o[2]:.6f}")
-        chans = (
-            "Xposition Yposition Zposition Zrotation Xrotation Yrotation"
-            if parent is None
-            else "Zrotation Xrotation Yrotation"
+    zero = limbs._zero
+    torso = (
+        kin.link_names.index(
+            next(j.parent for j in kin.joints if j.child == kin.link_names[limbs.points["left_shoulder"].link])
         )
-        lines.append(f"{pad}  CHANNELS {6 if parent is None else 3} {chans}")
-        kids = [k for k, p, _ in order if p == key]
-        depth += 1
-        for k in kids:
-            emit(k, key)
-        if not kids:
-            side, group = key.split("_", 1)
-            hand = robot.bone(side, group)
-            tip = np.array([0.1, 0.0, 0.0]) if hand is None else rest[key] @ hand * 0.1
-            e = c.T @ tip * units
+        if "left_shoulder" in limbs.points
+        else kin.link_names.index(kin.root)
+    )
+    # nodes: (name, parent name, link index, point in the link frame, end site direction or None, side of an arm)
+    root = kin.link_names.index(kin.root)
+    sh = [zero[limbs.points[f"{s}_shoulder"].link, :3, 3] for s in SIDES if f"{s}_shoulder" in limbs.points]
+    neck = (np.mean(sh, 0) if sh else zero[torso, :3, 3] + [0.0, 0.0, 0.3]) + [0.0, 0.0, 0.05]
+    neck_local = zero[torso, :3, :3].T @ (neck - zero[torso, :3, 3])
+    nodes = [
+        (hips_name, None, root, np.zeros(3), None, None),
+        (spine_name, hips_name, torso, np.zeros(3), None, None),
+        (neck_name, spine_name, torso, neck_local, np.array([0.0, 0.0, 0.15]), None),
+    ]
+    for k, side in enumerate(SIDES):
+        n = [side_fmt[k].format(p) for p in parts]
+        sole = kin.sole_points(spec.feet[k])
+        toe_local = np.array([sole[:, 0].max() * 0.7, sole[:, 1].mean(), sole[:, 2].min() + 0.03])
+        nodes += [
+            (n[0], hips_name, limbs.points[f"{side}_hip"].link, np.zeros(3), None, None),
+            (n[1], n[0], limbs.points[f"{side}_knee"].link, np.zeros(3), None, None),
+            (n[2], n[1], limbs.points[f"{side}_ankle"].link, np.zeros(3), None, None),
+            (n[3], n[2], limbs.points[f"{side}_foot"].link, toe_local, np.array([0.05, 0.0, 0.0]), None),
+        ]
+        if f"{side}_shoulder" in limbs.points:
+            nodes += [
+                (n[4], spine_name, limbs.points[f"{side}_shoulder"].link, np.zeros(3), None, side),
+                (n[5], n[4], limbs.points[f"{side}_elbow"].link, np.zeros(3), np.array([0.0, 0.0, -0.2]), side),
+            ]
+            if f"{side}_wrist" in limbs.points:
+                nodes[-1] = nodes[-1][:4] + (None, side)
+                nodes.append(
+                    (n[6], n[5], limbs.points[f"{side}_wrist"].link, np.zeros(3), np.array([0.0, 0.0, -0.08]), side)
+                )
+    parent_of = {name: parent for name, parent, *_ in nodes}
+    link_of = {name: link for name, _, link, *_ in nodes}
+    children = {name: [c for c, p, *_ in nodes if p == name] for name, *_ in nodes}
+
+    def world(link: int, local: np.ndarray, t: np.ndarray) -> np.ndarray:
+        return t[..., link, :3, :3] @ local + t[..., link, :3, 3]
+
+    x0 = {name: world(link, p, zero) for name, _, link, p, *_ in nodes}  # at the zero pose (ours axes)
+    x = {name: world(link, p, tf) for name, _, link, p, *_ in nodes}
+    end0 = {name: zero[link, :3, :3] @ e for name, _, link, _, e, _ in nodes if e is not None}
+    file_x = to_file.T @ np.array([1.0, 0.0, 0.0])  # the file's +x in our axes
+    align = {}  # the rest pose: each node's bone there = align @ its bone at our zero pose
+    for name, parent, _, _, _, arm_side in nodes:
+        kids = children[name]
+        bone = x0[kids[0]] - x0[name] if kids else end0[name]
+        bone = bone / np.linalg.norm(bone)
+        if rest == "x" and parent is not None:
+            align[name] = _align(bone, file_x)
+        elif rest == "t-pose" and arm_side is not None:
+            align[name] = _align(bone, np.array([0.0, 1.0 if arm_side == "left" else -1.0, 0.0]))
+        else:
+            align[name] = np.eye(3)
+    # each node's frame: its link's rotation since the zero pose, after the rest pose's
+    glob = {name: tf[:, link_of[name], :3, :3] @ zero[link_of[name], :3, :3].T @ align[name].T for name in link_of}
+
+    def offset(name: str) -> np.ndarray:
+        p = parent_of[name]
+        return np.zeros(3) if p is None else to_file @ (align[p] @ (x0[name] - x0[p])) * per_unit
+
+    lines = ["HIERARCHY"]
+    rows: list[list[np.ndarray]] = []
+    f = clip.num_frames
+    rot_names = "Zrotation Xrotation Yrotation"
+    pos_names = "Xposition Yposition Zposition"
+    if root_above_hips:
+        lines += ["ROOT Root", "{", "  OFFSET 0.000000 0.000000 0.000000", f"  CHANNELS 6 {pos_names} {rot_names}"]
+        rows.append(np.zeros((f, 6)))
+
+    def emit(name: str, depth: int) -> None:
+        pad = "  " * depth
+        parent = parent_of[name]
+        is_root = parent is None and not root_above_hips
+        keyword = "ROOT" if is_root else "JOINT"
+        lines.append(f"{pad}{keyword} {name}")
+        lines.append(f"{pad}{{")
+        o = np.zeros(3) if parent is None else offset(name)
+        lines.append(f"{pad}  OFFSET {o[0]:.6f} {o[1]:.6f} {o[2]:.6f}")
+        local = glob[name] if parent is None else np.swapaxes(glob[parent], -1, -2) @ glob[name]
+        angles = np.degrees(np.stack(euler_zxy(to_file @ local @ to_file.T), -1))
+        if parent is None:
+            chans, values = 6, np.concatenate([x[name] @ to_file.T * per_unit, angles], 1)
+        elif positions == "all":
+            chans, values = 6, np.concatenate([np.tile(o, (f, 1)), angles], 1)
+        else:
+            chans, values = 3, angles
+        lines.append(f"{pad}  CHANNELS {chans} {pos_names + ' ' if chans == 6 else ''}{rot_names}")
+        rows.append(values)
+        for kid in children[name]:
+            emit(kid, depth + 1)
+        if not children[name]:
+            e = to_file @ (align[name] @ end0[name]) * per_unit
             lines.extend(
-                [f"{pad}  End Site", f"{pad}  {{", f"{pad}    OFFSET {e[0]:.6f} {e[1]:.6f} {e[2]:.6f}", f"{pad}  }}"]
+                [
+                    f"{pad}  End Site",
+                    f"{pad}  {{",
+                    f"{pad}    OFFSET {e[0]:.6f} {e[1]:.6f} {e[2]:.6f}",
+                    f"{pad}  }}",
+                ]
             )
-        depth -= 1
         lines.append(f"{pad}}}")
 
-    emit("root", None)
-    rows = []
-    for f in range(clip.num_frames):
-        row = list(c.T @ tf[f, link[kin.root], :3, 3] * units)
-        for key, parent, _ in order:
-            local = glob[key][f] if parent is None else glob[parent][f].T @ glob[key][f]
-            row += list(np.degrees(euler_zxy(c.T @ local @ c)))  # in the file's axes, its Z X Y channels
-        rows.append(" ".join(f"{v:.6f}" for v in row))
-    lines += ["MOTION", f"Frames: {clip.num_frames}", f"Frame Time: {1.0 / clip.fps:.8f}", *rows]
+    emit(hips_name, 1 if root_above_hips else 0)
+    if root_above_hips:
+        lines.append("}")
+    motion = np.concatenate(rows, 1)
+    lines += ["MOTION", f"Frames: {f}", f"Frame Time: {1.0 / clip.fps:.8f}"]
+    lines += [" ".join(f"{v:.6f}" for v in row) for row in motion]
     Path(path).write_text("\n".join(lines) + "\n")
-    return {"up": up, "joints": {key: names[key] for key, _, _ in order}}
+    joints = {
+        f"{s}_{key}": side_fmt[k].format(parts[i])
+        for k, s in enumerate(SIDES)
+        for key, i in (("knee", 1), ("elbow", 5))
+    }
+    return {"up": up, "joints": joints}

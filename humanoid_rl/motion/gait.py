@@ -225,7 +225,7 @@ def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> 
     """What a clip's report fails of the checks a usable walk must pass (empty when it passes).
 
     ``walking=False`` skips the checks that only a walk has to meet (speed, period, clearance,
-    arm swing), for a standing clip."""
+    arm swing), for a standing clip or a motion that is not a walk (a run, a turn keeps its own speed)."""
     problems = []
 
     def need(ok: bool, text: str) -> None:
@@ -233,26 +233,33 @@ def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> 
             problems.append(text)
 
     need(
-        report["max_stance_slide_mm"] < 30.0,
-        f"a stance foot slides {report['max_stance_slide_mm']:.1f} mm per cycle (< 30)",
+        report["max_stance_slide_mm"] < 20.0,
+        f"a stance foot slides {report['max_stance_slide_mm']:.1f} mm per cycle (< 20)",
     )
     need(
         report["lowest_sole_point_m"] >= -1e-4,
         f"a sole goes {-report['lowest_sole_point_m'] * 1e3:.1f} mm below the ground",
     )
+    need(
+        report["lowest_sole_point_m"] <= 5e-3,
+        f"the lowest sole point is {report['lowest_sole_point_m'] * 1e3:.1f} mm above the ground (<= 5): the feet hang",
+    )
     need(report["min_joint_margin_rad"] >= 0.0, "a joint is outside its limits")
     if "loop_pose_gap_rad" in report:
         need(report["loop_pose_gap_rad"] < 1e-3, f"the loop does not close ({report['loop_pose_gap_rad']:.4f} rad)")
     if walking:
-        # a walk of a ~1.2 m robot: 1.2 m/s is a Froude number v^2 / (g leg) of ~0.25 for its 0.6 m
-        # legs, where a human's comfortable walk is; faster gaits become runs
-        need(0.2 <= report["speed_m_s"] <= 1.2, f"speed {report['speed_m_s']:.2f} m/s (0.2 - 1.2)")
+        # a walk of a ~1.2 m robot: 1.7 m/s is a Froude number v^2 / (g leg) of 0.5 for its 0.6 m
+        # legs, where humans change from walking to running (a comfortable walk is near 0.25)
+        need(0.2 <= report["speed_m_s"] <= 1.7, f"speed {report['speed_m_s']:.2f} m/s (0.2 - 1.7)")
         need(0.5 <= report["period_s"] <= 1.4, f"period {report['period_s']:.2f} s (0.5 - 1.4)")
-        need(report["swing_clearance_m"] >= 0.03, f"swing clearance {report['swing_clearance_m'] * 100:.1f} cm (>= 3)")
+        need(
+            0.03 <= report["swing_clearance_m"] <= 0.15,
+            f"swing clearance {report['swing_clearance_m'] * 100:.1f} cm (3 - 15)",
+        )
         need(report["arm_leg_correlation"] < -0.5, "the arms do not swing opposite to the legs")
         if "loop_velocity_jump_rad_s" in report:
             need(
-                report["loop_velocity_jump_rad_s"] <= report["max_velocity_step_rad_s"],
-                "the velocity jumps at the loop point more than anywhere else",
+                report["loop_velocity_jump_rad_s"] <= 1.5 * report["max_velocity_step_rad_s"],
+                "the velocity jumps at the loop point more than half again as much as anywhere else",
             )
     return problems

@@ -56,15 +56,29 @@ class ContactParams:
 
 
 def close_loop(
-    q: np.ndarray, root_pos: np.ndarray, root_rot: np.ndarray, lo: np.ndarray, hi: np.ndarray
+    q: np.ndarray,
+    root_pos: np.ndarray,
+    root_rot: np.ndarray,
+    lo: np.ndarray,
+    hi: np.ndarray,
+    *,
+    straighten: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """A recorded cycle whose last frame repeats the first only up to noise, made to close exactly:
     the joint angles' and the root height's mismatch and the root's turn over the cycle are taken
-    out linearly in time, so the loop has no jump. Returns (q, root_pos, root_quat x y z w)."""
+    out linearly in time, so the loop has no jump. With ``straighten`` the turn is taken out of the
+    root's path too (each step turned with the root), so a cycle cut from a curving walk becomes a
+    straight one. Returns (q, root_pos, root_quat x y z w)."""
     ramp = np.linspace(0.0, 1.0, len(q))
     q = np.clip(q - ramp[:, None] * (q[-1] - q[0]), lo, hi)
     root_pos = root_pos.copy()
     root_pos[:, 2] -= ramp * (root_pos[-1, 2] - root_pos[0, 2])
+    if straighten:  # the turn about the vertical, out of the path's steps
+        yaw = np.angle(np.exp(1j * (_yaw(root_rot[-1]) - _yaw(root_rot[0]))))
+        steps = np.einsum(
+            "fij,fj->fi", axis_angle_matrix(np.array([0.0, 0.0, 1.0]), -yaw * ramp[1:]), np.diff(root_pos, axis=0)
+        )
+        root_pos = np.concatenate([root_pos[:1], root_pos[0] + np.cumsum(steps, axis=0)])
     drift = quat_from_matrix(root_rot[-1] @ root_rot[0].T)
     angle = 2 * np.arctan2(np.linalg.norm(drift[:3]), drift[3])
     if angle > 1e-9:

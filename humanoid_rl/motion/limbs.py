@@ -1,0 +1,265 @@
+"""Retargeting by limb directions: a source's joint positions onto the robot's joint angles.
+
+A source (a BVH file's forward kinematics, turned into our axes: z up, metres) gives per frame
+the positions of a few keypoints per side: ``hip`` (the thigh's top), ``knee``, ``ankle``,
+``toe`` (optional), ``shoulder`` (the upper arm's top), ``elbow`` and ``wrist`` (optional). The
+robot's joint roles give the same points on the robot: the hip_roll joint (else hip_pitch,
+hip_yaw: on the G1 the roll joint is the one straight above the knee), the knee, the ankle_pitch
+joint (else ankle_roll, else the foot link); the shoulder_roll joint (else shoulder_pitch,
+shoulder_yaw), the elbow, and the first wrist joint (else the arm's end-effector link).
+
+Only directions are matched, never lengths, so the source's proportions, rest pose and the
+order of its rotation channels do not matter:
+
+1. **Root**: the pelvis frame of the source, left along the hip line, up along the trunk (hips'
+   midpoint to the shoulders' midpoint).
+2. **Chains**, each solved by Gauss-Newton for all frames at once within the joint limits:
+   the waist (the shoulder line), each arm (upper arm and forearm directions) and each leg
+   (thigh and shin directions and the foot's forward axis). The source foot's ankle-to-toe
+   direction points down at rest; its pitch at stance (the median over the frames where the ankle
+   is lowest) is taken out, so a flat source foot is a flat robot foot.
+3. **Root path**: the source's hip midpoint scaled by the leg-length ratio (robot hip-knee-ankle
+   over the source's), less the robot's own hip midpoint offset.
+
+Joints without a role hold the default pose.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from humanoid_rl.robot import RobotSpec
+
+from .kinematics import Kinematics, gauss_newton, quat_from_matrix
+
+__all__ = ["KEYPOINTS", "RobotLimbs", "foot_pitch_at_stance", "pelvis_frames", "retarget_limbs"]
+
+KEYPOINTS = ("hip", "knee", "ankle", "toe", "shoulder", "elbow", "wrist")
+SIDES = ("left", "right")
+
+
+@dataclass(frozen=True)
+class _Point:
+    link: int  # index into Kinematics.link_names: the point is that link frame's origin
+    name: str  # what it is on the robot, for messages
+
+
+class RobotLimbs:
+    """The robot's side of the retargeting: keypoints and chains from the joint roles."""
+
+    def __init__(self, spec: RobotSpec) -> None:
+        self.spec = spec
+        self.kin = kin = Kinematics(spec.description, spec.joint_names)
+        self.default = np.asarray(spec.default_joint_pos, dtype=np.float64)
+        zero = kin.link_transforms(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]), np.zeros((1, spec.num_joints)))
+        self._zero = zero[0]
+        child = {j.name: j.child for j in kin.joints}
+        link = {name: i for i, name in enumerate(kin.link_names)}
+
+        def role_point(side: str, roles: tuple[str, ...]) -> _Point | None:
+            for role in roles:
+                name = spec.joint(f"{side}_{role}")
+                if name is not None:
+                    return _Point(link[child[name]], name)
+            return None
+
+        self.points: dict[str, _Point] = {}
+        self.dofs: dict[str, list[int]] = {}
+        self.foot_forward: dict[str, np.ndarray] = {}
+        index = {n: i for i, n in enumerate(spec.joint_names)}
+        for side, foot in zip(SIDES, spec.feet):
+            knee = role_point(side, ("knee",))
+            if knee is None:
+                raise ValueError(
+                    f"robot '{spec.name}' ({spec.description.name}) has no {side}_knee role; "
+                    f"retargeting needs the roles {side}_knee and at least one {side}_hip_* (conf/robot/*.yaml 'roles')"
+                )
+            hip = role_point(side, ("hip_roll", "hip_pitch", "hip_yaw"))
+            if hip is None:
+                raise ValueError(f"robot '{spec.name}' ({spec.description.name}) has no {side}_hip_roll/pitch/yaw role")
+            ankle = role_point(side, ("ankle_pitch", "ankle_roll")) or _Point(link[foot], foot)
+            self.points.update({f"{side}_hip": hip, f"{side}_knee": knee, f"{side}_ankle": ankle})
+            self.points[f"{side}_foot"] = _Point(link[foot], foot)
+            # the foot's forward axis in its own frame: the world's x at the zero pose
+            self.foot_forward[side] = self._zero[link[foot], :3, :3].T @ np.array([1.0, 0.0, 0.0])
+            self.dofs[f"{side}_leg"] = [
+                index[n]
+                for role in ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
+                if (n := spec.joint(f"{side}_{role}")) is not None
+            ]
+            elbow = role_point(side, ("elbow",))
+            shoulder = role_point(side, ("shoulder_roll", "shoulder_pitch", "shoulder_yaw"))
+            if elbow is None or shoulder is None:
+                continue  # an armless robot (or one whose arms have no roles): the arms hold the default pose
+            hand = role_point(side, ("wrist_roll", "wrist_pitch", "wrist_yaw")) or self._hand(side, elbow, link)
+            self.points.update({f"{side}_shoulder": shoulder, f"{side}_elbow": elbow})
+            if hand is not None:
+                self.points[f"{side}_wrist"] = hand
+            self.dofs[f"{side}_arm"] = [
+                index[n]
+                for role in ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow")
+                if (n := spec.joint(f"{side}_{role}")) is not None
+            ]
+        self.dofs["waist"] = [
+            index[n] for role in ("waist_yaw", "waist_roll", "waist_pitch") if (n := spec.joint(role))
+        ]
+        hips = np.stack([self._zero[self.points[f"{s}_hip"].link, :3, 3] for s in SIDES])
+        self.hip_offset = hips.mean(0)  # the hips' midpoint in the root frame
+        self.leg_length = float(
+            np.mean(
+                [self._distance(f"{s}_hip", f"{s}_knee") + self._distance(f"{s}_knee", f"{s}_ankle") for s in SIDES]
+            )
+        )
+
+    def _distance(self, a: str, b: str) -> float:
+        return float(np.linalg.norm(self._zero[self.points[a].link, :3, 3] - self._zero[self.points[b].link, :3, 3]))
+
+    def _hand(self, side: str, elbow: _Point, link: dict[str, int]) -> _Point | None:
+        """The end effector below the elbow (a hand link with no wrist joint), if the yaml names one."""
+        parent = {j.child: j.parent for j in self.kin.joints}
+        forearm = self.kin.link_names[elbow.link]
+        for ee in self.spec.end_effectors:
+            node = ee
+            while node in parent and node != forearm:
+                node = parent[node]
+            if node == forearm and ee != forearm:
+                return _Point(link[ee], ee)
+        return None
+
+
+def pelvis_frames(left_hip: np.ndarray, right_hip: np.ndarray, trunk_top: np.ndarray) -> np.ndarray:
+    """(F, 3, 3) pelvis rotations from the hip joints and the trunk's top (F, 3) each: y along the hip
+    line (right to left), z along the trunk made square to it, x = y cross z forward."""
+    mid = (left_hip + right_hip) / 2
+    up = _unit(trunk_top - mid)
+    left = left_hip - right_hip
+    left = _unit(left - up * np.sum(left * up, -1, keepdims=True))
+    return np.stack([np.cross(left, up), left, up], axis=-1)
+
+
+def foot_pitch_at_stance(ankle: np.ndarray, toe: np.ndarray) -> float:
+    """The median pitch [rad] (positive down) of the ankle-to-toe direction over the frames where the
+    ankle is in the lowest fifth of its height range: what a flat foot looks like in this source."""
+    d = _unit(toe - ankle)
+    h = ankle[:, 2]
+    low = h <= h.min() + 0.2 * (h.max() - h.min())
+    return float(np.median(-np.arcsin(np.clip(d[low, 2], -1, 1))))
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True).clip(1e-9)
+
+
+def _level(d: np.ndarray, pitch: float) -> np.ndarray:
+    """Directions (F, 3) turned up by ``pitch`` [rad] about their horizontal normal (an ankle-to-toe line
+    into a foot's forward axis)."""
+    elevation = np.arcsin(np.clip(d[:, 2], -1, 1)) + pitch
+    heading = _unit(d * [1.0, 1.0, 0.0])
+    return heading * np.cos(elevation)[:, None] + np.array([0.0, 0.0, 1.0]) * np.sin(elevation)[:, None]
+
+
+def retarget_limbs(
+    limbs: RobotLimbs,
+    source: dict[str, np.ndarray],
+    *,
+    scale: float | None = None,
+    iters: int = 40,
+    stay: float = 0.05,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, float]]:
+    """Joint angles (F, J), root positions (F, 3) and root rotations (F, 3, 3) that point the robot's
+    limbs along the source's (module docstring). ``source`` maps ``{side}_{keypoint}`` to (F, 3)
+    positions in our axes and metres. Also returns what was measured: the scale, the foot pitch
+    calibration and each chain's mean direction error [deg]. ``scale`` multiplies the source's positions
+    (default: the robot's leg length over the source's)."""
+    spec, kin = limbs.spec, limbs.kin
+    f = len(source["left_hip"])
+    shoulders = [source.get(f"{s}_shoulder") for s in SIDES]
+    trunk_top = (shoulders[0] + shoulders[1]) / 2 if all(s is not None for s in shoulders) else None
+    if trunk_top is None:
+        raise ValueError("the source has no shoulders: the trunk's direction is unknown")
+    rot = pelvis_frames(source["left_hip"], source["right_hip"], trunk_top)
+    src_leg = np.median(
+        np.mean(
+            [
+                np.linalg.norm(source[f"{s}_knee"] - source[f"{s}_hip"], axis=-1)
+                + np.linalg.norm(source[f"{s}_ankle"] - source[f"{s}_knee"], axis=-1)
+                for s in SIDES
+            ],
+            axis=0,
+        )
+    )
+    scale = limbs.leg_length / float(src_leg) if scale is None else scale
+    hip_mid = (source["left_hip"] + source["right_hip"]) / 2
+    root_pos = hip_mid * scale - rot @ limbs.hip_offset
+    root_quat = quat_from_matrix(rot)
+
+    q = np.tile(limbs.default, (f, 1))
+    lo, hi = np.asarray(spec.joint_lower, dtype=np.float64), np.asarray(spec.joint_upper, dtype=np.float64)
+    info: dict[str, float] = {"scale": scale}
+    bones: dict[str, list] = {}
+    for side in SIDES:
+        leg = [(f"{side}_hip", f"{side}_knee", 1.0), (f"{side}_knee", f"{side}_ankle", 1.0)]
+        targets = [
+            _unit(source[f"{side}_knee"] - source[f"{side}_hip"]),
+            _unit(source[f"{side}_ankle"] - source[f"{side}_knee"]),
+        ]
+        foot = None
+        if source.get(f"{side}_toe") is not None:
+            pitch = foot_pitch_at_stance(source[f"{side}_ankle"], source[f"{side}_toe"])
+            info[f"{side}_foot_pitch_at_stance_deg"] = float(np.degrees(pitch))
+            foot = _level(_unit(source[f"{side}_toe"] - source[f"{side}_ankle"]), pitch)
+        bones[f"{side}_leg"] = [leg, targets, foot, side]
+        if f"{side}_arm" in limbs.dofs and source.get(f"{side}_elbow") is not None:
+            arm = [(f"{side}_shoulder", f"{side}_elbow", 1.0)]
+            arm_targets = [_unit(source[f"{side}_elbow"] - source[f"{side}_shoulder"])]
+            if f"{side}_wrist" in limbs.points and source.get(f"{side}_wrist") is not None:
+                arm.append((f"{side}_elbow", f"{side}_wrist", 1.0))
+                arm_targets.append(_unit(source[f"{side}_wrist"] - source[f"{side}_elbow"]))
+            bones[f"{side}_arm"] = [arm, arm_targets, None, side]
+    if limbs.dofs["waist"] and all(f"{s}_shoulder" in limbs.points for s in SIDES):
+        bones = {
+            "waist": [[("right_shoulder", "left_shoulder", 1.0)], [_unit(shoulders[0] - shoulders[1])], None, None],
+            **bones,
+        }
+
+    zero = np.zeros((1, 3))
+    for chain, (pairs, targets, foot, side) in bones.items():
+        dofs = limbs.dofs[chain]
+        if not dofs:
+            continue
+        m = len(dofs) + 1
+        roots = np.tile(zero, (m * f, 1)), np.tile(root_quat, (m, 1))
+        tgt = [np.tile(t, (m, 1)) for t in targets]
+        foot_tgt = None if foot is None else np.tile(foot, (m, 1))
+        default = limbs.default[dofs]
+
+        def residual(qq, pairs=pairs, tgt=tgt, foot_tgt=foot_tgt, side=side, dofs=dofs, default=default, roots=roots):
+            tf = kin.link_transforms(*roots, qq)
+            parts = []
+            for (a, b, w), t in zip(pairs, tgt):
+                d = tf[:, limbs.points[b].link, :3, 3] - tf[:, limbs.points[a].link, :3, 3]
+                parts.append(w * (_unit(d) - t))
+            if foot_tgt is not None:
+                r_foot = tf[:, limbs.points[f"{side}_foot"].link, :3, :3]
+                parts.append(0.5 * (r_foot @ limbs.foot_forward[side] - foot_tgt))
+            parts.append(stay * (qq[:, dofs] - default))
+            return np.concatenate(parts, 1)
+
+        gauss_newton(
+            residual,
+            q,
+            dofs,
+            iters=iters,
+            eps=1e-6,
+            damping=1e-3,
+            tol=1e-6,
+            lower=lo[dofs],
+            upper=hi[dofs],
+            max_step=0.3,
+        )
+        r = residual(np.tile(q, (m, 1)))[:f, : 3 * len(pairs)].reshape(f, len(pairs), 3)
+        chord = np.linalg.norm(r, axis=-1).clip(0, 2)
+        info[f"{chain}_direction_error_deg"] = float(np.degrees(2 * np.arcsin(chord / 2)).mean())
+    return q, root_pos, rot, info
