@@ -85,6 +85,7 @@ def _parser() -> argparse.ArgumentParser:
     show.add_argument("clip")
     show.add_argument("--out", help="PNG path (default: next to the clip)")
     show.add_argument("--robot", default="humanoid16")
+    show.add_argument("--source", help="the BVH file an imported clip came from: drawn above it")
     imp = sub.add_parser("import-deepmimic", help="retarget a DeepMimic humanoid3d motion onto the robot")
     imp.add_argument("motion", help="DeepMimic JSON motion file (Loop, Frames)")
     imp.add_argument("--out", required=True)
@@ -220,7 +221,13 @@ def _show(args, spec: RobotSpec) -> int:
     from humanoid_rl.motion.plot import plot_clip
 
     out = args.out or str(Path(args.clip).with_suffix(".png"))
-    plot_clip(load_clip(args.clip), spec, out)
+    clip = load_clip(args.clip)
+    source = None
+    if args.source:
+        from humanoid_rl.motion.bvh import source_keypoints
+
+        source = source_keypoints(args.source, clip)
+    plot_clip(clip, spec, out, source=source)
     print(f"wrote {out}")
     return 0
 

@@ -222,12 +222,15 @@ REAL = {
 
 
 @pytest.mark.parametrize("name", list(REAL))
-def test_real_walks_import_without_a_map(tmp_path, spec, name):
+def test_real_walks_import_without_a_map(tmp_path, name):
     path = MOCAP / name
     if not path.is_file():
         pytest.skip(f"{path} is not there ({REAL[name]}; docs/results.md says where to get it)")
-    assert main(["import-bvh", str(path), "--cycle", "auto", "--out", str(tmp_path / "real.txt")]) == 0
-    assert plausibility_problems(clip_report(load_clip(tmp_path / "real.txt"), spec)) == []
+    for robot in ("humanoid16", "g1"):  # through the command line, as a user would
+        out = tmp_path / f"{robot}.txt"
+        assert main(["import-bvh", str(path), "--cycle", "auto", "--robot", robot, "--out", str(out)]) == 0
+        spec = load_robot_spec(robot)
+        assert plausibility_problems(clip_report(load_clip(out), spec)) == [], robot
 
 
 def test_an_implausible_import_is_refused_and_not_written(tmp_path, spec, capsys):
@@ -258,6 +261,15 @@ def test_bad_bvh_files_are_named(tmp_path, spec):
     bad_map.write_text("up: y\njoints: {left_thigh: Hips}\n")
     with pytest.raises(ClipError, match="'joints' keys \\['left_thigh'\\] are not keypoints"):
         load_skeleton_map(bad_map)
+
+
+def test_the_source_is_drawn_above_the_clip(tmp_path, spec):
+    path = tmp_path / "walk.bvh"
+    export_bvh(_long_walk(spec, fps=60.0), spec, path, size=1.5)
+    out = tmp_path / "walk.txt"
+    assert main(["import-bvh", str(path), "--cycle", "auto", "--out", str(out)]) == 0
+    assert main(["show", str(out), "--source", str(path), "--out", str(tmp_path / "walk.png")]) == 0
+    assert (tmp_path / "walk.png").stat().st_size > 10_000
 
 
 def test_the_shipped_skeleton_map_names_the_same_joints_as_the_names_do(tmp_path):

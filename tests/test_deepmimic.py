@@ -114,3 +114,21 @@ def test_bad_deepmimic_files_are_named(tmp_path, spec):
     p.write_text("{not json")
     with pytest.raises(ClipError, match="not a DeepMimic motion file"):
         import_deepmimic(p, spec)
+
+
+def test_deepmimics_own_walk_goes_onto_both_robots(tmp_path, spec):
+    """humanoid3d_walk.txt from DeepMimic's repository (data/motions), when it is in the mocap cache."""
+    import os
+    from pathlib import Path
+
+    from humanoid_rl.robot import load_robot_spec
+
+    path = (
+        Path(os.environ.get("HUMANOID_RL_MOCAP", Path.home() / ".cache" / "humanoid_rl" / "mocap"))
+        / "humanoid3d_walk.txt"
+    )
+    if not path.is_file():
+        pytest.skip(f"{path} is not there (xbpeng/DeepMimic, data/motions/humanoid3d_walk.txt)")
+    for robot in (spec, load_robot_spec("g1")):
+        clip, _ = import_deepmimic(path, robot)
+        assert plausibility_problems(clip_report(clip, robot)) == [], robot.name

@@ -153,19 +153,22 @@ def test_a_foot_with_only_a_mesh_collider_is_refused_by_name(tmp_path, g1):
     assert kin.sole_points("right_ankle_roll_link").shape == (14, 3)
 
 
-def test_the_angle_copying_importers_refuse_a_hip_chain_they_would_get_wrong(tmp_path, g1):
-    """DeepMimic's and BVH's importers copy hip angles as yaw, roll, pitch; the G1's hips chain pitch,
-    roll, yaw, so an import onto it is refused by name instead of written wrong."""
-    from humanoid_rl.motion.deepmimic import FRAME_SIZE, import_deepmimic
+def test_deepmimic_motion_goes_onto_the_g1_by_limb_directions(tmp_path, g1):
+    """The G1's hips chain pitch, roll, yaw, so humanoid3d's hip angles cannot be copied onto them: the
+    importer places humanoid3d's joints and points the G1's limbs along them. Our walk written as DeepMimic
+    frames comes out a plausible G1 walk at its own speed."""
+    from test_deepmimic import _to_deepmimic, _write
+    from test_motion import WALK
 
-    identity = [1.0, 0.0, 0.0, 0.0]
-    side = [*identity, 0.0, *identity, *identity, 0.0]  # hip, knee, ankle, shoulder, elbow
-    frame = [1.0 / 30, 0.0, 0.85, 0.0, *identity, *identity, *identity, *side, *side]  # dt, root, chest, neck
-    assert len(frame) == FRAME_SIZE
-    motion = tmp_path / "walk.txt"
-    motion.write_text(json.dumps({"Loop": "none", "Frames": [frame, frame]}))
-    with pytest.raises(ValueError, match=r"robot 'g1' chains its left hip joints as \['left_hip_pitch_joint'"):
-        import_deepmimic(motion, g1, contact=False)
+    from humanoid_rl.motion.deepmimic import import_deepmimic
+
+    walk = load_clip(WALK)
+    path = _write(tmp_path, _to_deepmimic(walk, 0.56 / 0.831), loop="wrap")
+    clip, info = import_deepmimic(path, g1)
+    report = clip_report(clip, g1)
+    assert plausibility_problems(report) == [], report
+    assert clip.header["retarget_method"] == "limb directions"
+    assert report["speed_m_s"] == pytest.approx(0.4 * 0.606 / 0.56, rel=0.1)  # scaled by the legs' lengths
 
 
 def test_the_viewer_draws_the_g1s_meshes_and_without_a_checkpoint_it_stands():

@@ -38,11 +38,10 @@ import yaml
 
 from humanoid_rl.robot import RobotSpec
 
-from .clip import Clip, ClipError, robot_path
-from .gait import sole_corners_world
-from .kinematics import axis_angle_matrix, euler_zxy, quat_from_matrix
-from .limbs import KEYPOINTS, SIDES, RobotLimbs, retarget_limbs
-from .retarget import ContactParams, close_loop, detect_stance, plant_feet, stance_segments
+from .clip import Clip, ClipError
+from .kinematics import axis_angle_matrix, euler_zxy
+from .limbs import KEYPOINTS, SIDES, RobotLimbs, clip_from_keypoints
+from .retarget import ContactParams, detect_stance, stance_segments
 
 __all__ = [
     "Bvh",
@@ -55,6 +54,7 @@ __all__ = [
     "import_bvh",
     "load_skeleton_map",
     "parse_bvh",
+    "source_keypoints",
 ]
 
 AXES = {"x": 0, "y": 1, "z": 2}
@@ -510,14 +510,6 @@ def _resample(x: np.ndarray, src_dt: float, fps: float) -> np.ndarray:
     return 0.5 * (2 * p1 + (p2 - p0) * u + (2 * p0 - 5 * p1 + 4 * p2 - p3) * u**2 + (3 * p1 - p0 - 3 * p2 + p3) * u**3)
 
 
-def _face_forward(root_pos: np.ndarray, root_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The clip turned about z so that its first frame faces +x, and moved to start above the origin."""
-    heading = np.arctan2(root_rot[0, 1, 0], root_rot[0, 0, 0])
-    turn = axis_angle_matrix(np.array([0.0, 0.0, 1.0]), -heading)
-    pos = (root_pos - root_pos[0] * [1.0, 1.0, 0.0]) @ turn.T
-    return pos, turn @ root_rot
-
-
 def import_bvh(
     path: str | Path,
     spec: RobotSpec,
@@ -555,6 +547,8 @@ def import_bvh(
         if len(bvh.motion) < 2:
             raise ClipError(f"{path}: frames {list(frames)} leave fewer than 2 of its {total} frames")
     skeleton = skeleton or {}
+    offset = frames[0] if frames is not None else 0
+    first_file, last_file = offset, offset + len(bvh.motion) - 1
     points = keypoint_positions(bvh, find_limbs(bvh, skeleton.get("joints")))
     conv = detect_conventions(points, up=up or skeleton.get("up"), forward=forward, units=units)
     axes, metres = conv["axes"], conv["metres"]
@@ -584,40 +578,38 @@ def import_bvh(
             ) from None
         ours = {k: v[first : last + 1] for k, v in ours.items()}
         loop = "wrap"
+        first_file = offset + int(round(first / fps / bvh.frame_time))
+        last_file = offset + int(round(last / fps / bvh.frame_time))
         info.update(found, cycle_frames=(first, last))
-    q, root_pos, root_rot, solved = retarget_limbs(limbs, ours, scale=1.0)
-    info.update({k: v for k, v in solved.items() if k != "scale"})
-    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
-    info["clamped"] = int(((q <= lo + 1e-9) | (q >= hi - 1e-9)).sum())
-    root_pos, root_rot = _face_forward(root_pos, root_rot)
-    if loop == "wrap":  # the slice's last frame repeats its first up to noise
-        q, root_pos, root_quat = close_loop(q, root_pos, root_rot, lo, hi, straighten=True)
-    else:
-        root_quat = quat_from_matrix(root_rot)
-    if not contact:  # each frame's lowest sole point on the ground
-        root_pos[:, 2] -= sole_corners_world(limbs.kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
-    clip = Clip(
-        robot=robot_path(spec.description),
-        fps=fps,
-        loop=loop,
-        feet=tuple(spec.feet),
-        joint_names=tuple(spec.joint_names),
-        root_pos=root_pos,
-        root_quat=root_quat,
-        joint_pos=q,
-        header={
-            "source": f"BVH {path.name}",
-            "retarget": "limb directions",
-            "retarget_scale": f"{size:.4f}",
-            "conventions": f"up {conv['up']}, forward {conv['forward']}, units {conv['units']}"
-            + (", mirrored" if conv["mirrored"] else ""),
-        },
-        source=str(path),
+    header = {
+        "source": f"BVH {path.name}",
+        "source_frames": f"{first_file}-{last_file}",
+        "retarget_scale": f"{size:.4f}",
+        "conventions": f"up {conv['up']}, forward {conv['forward']}, units {conv['units']}"
+        + (", mirrored" if conv["mirrored"] else ""),
+    }
+    clip, solved = clip_from_keypoints(
+        limbs, ours, fps=fps, loop=loop, contact=contact, header=header, source=str(path), scale=1.0
     )
-    if contact:
-        clip, planted = plant_feet(clip, spec)
-        info.update(planted)
-    return clip, info
+    return clip, info | solved
+
+
+def source_keypoints(path: str | Path, clip: Clip, skeleton: dict | None = None) -> dict[str, np.ndarray]:
+    """The keypoints of the BVH file an imported ``clip`` came from, over the frames it took (its
+    ``source_frames``), in our axes and metres and turned to face +x at the start, as the clip is: for a
+    picture of the source beside the clip."""
+    path = Path(path)
+    bvh = parse_bvh(path.read_text(), str(path))
+    first, last = (int(v) for v in clip.header.get("source_frames", f"0-{len(bvh.motion) - 1}").split("-"))
+    bvh.motion = bvh.motion[first : last + 1]
+    points = keypoint_positions(bvh, find_limbs(bvh, (skeleton or {}).get("joints")))
+    found = dict(re.findall(r"(up|forward|units) (\S+?)(?:,|$)", clip.header.get("conventions", "")))
+    conv = detect_conventions(points, up=found.get("up"), forward=found.get("forward"), units=found.get("units"))
+    ours = {k: v @ conv["axes"].T * conv["metres"] for k, v in points.items()}
+    left = ours["left_hip"][0] - ours["right_hip"][0]
+    turn = axis_angle_matrix(np.array([0.0, 0.0, 1.0]), -np.arctan2(-left[0], left[1]))
+    start = (ours["left_hip"][0] + ours["right_hip"][0]) / 2 * [1.0, 1.0, 0.0]
+    return {k: (v - start) @ turn.T for k, v in ours.items()}
 
 
 def _position_channels(bvh: Bvh) -> str:

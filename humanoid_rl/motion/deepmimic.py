@@ -21,6 +21,11 @@ The retargeting, in order:
 4. Time: resampled by linear interpolation (slerp for the root) from the file's ``dt`` to ``fps``.
    A ``wrap`` clip's closing frame repeats the first up to noise; the difference is spread
    linearly over the cycle, so the loop closes without a jump.
+A robot whose hip joints chain in another order than yaw, roll, pitch (the G1's pitch, roll, yaw)
+cannot take copied hip angles: for it, humanoid3d's joint positions (its forward kinematics, from
+the joint offsets of DeepMimic's ``humanoid3d.txt``) go through the limb-direction retargeting
+that the BVH importer uses (:mod:`humanoid_rl.motion.limbs`) instead of steps 2 and 3.
+
 5. Contact (``contact=True``, the default): :func:`humanoid_rl.motion.retarget.plant_feet` re-solves
    the legs so that stance feet stay planted. With ``contact=False`` the copied angles are kept
    and the root height is set per frame so that the lowest sole corner touches the ground; the
@@ -38,14 +43,27 @@ from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
-from .kinematics import Kinematics, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
-from .retarget import close_loop, plant_feet, require_hip_order
+from .kinematics import Kinematics, axis_angle_matrix, euler_yxz, euler_zxy, quat_from_matrix, quat_to_matrix
+from .limbs import RobotLimbs, clip_from_keypoints
+from .retarget import close_loop, copies_hip_angles, plant_feet
 
 __all__ = ["DEEPMIMIC_LEG_LENGTH", "import_deepmimic", "joint_matrices", "C"]
 
 C = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])  # DeepMimic y-up -> ours z-up
 DEEPMIMIC_LEG_LENGTH = 0.831  # m, humanoid3d hip -> knee (0.4215) + knee -> ankle (0.4099)
 FRAME_SIZE = 44
+# humanoid3d's joint offsets from their parent joints (data/characters/humanoid3d.txt), DeepMimic axes, the
+# right side (z points to the character's right); the toe is the front bottom edge of its foot box
+OFFSETS = {
+    "chest": (0.0, 0.236151, 0.0),
+    "hip": (0.0, 0.0, 0.084887),
+    "knee": (0.0, -0.421546, 0.0),
+    "ankle": (0.0, -0.409870, 0.0),
+    "toe": (0.1335, -0.05, 0.0),
+    "shoulder": (-0.02405, 0.24350, 0.18311),
+    "elbow": (0.0, -0.274788, 0.0),
+    "wrist": (0.0, -0.258947, 0.0),
+}
 # (name, offset, size) of a humanoid3d frame after dt
 LAYOUT = (
     ("root_pos", 1, 3),
@@ -126,7 +144,13 @@ def import_deepmimic(
             (-1,) + (1,) * (v.ndim - 1)
         )
 
-    require_hip_order(spec, kin, importer=f"{path}: the DeepMimic importer")
+    if not copies_hip_angles(spec, kin):
+        points = _keypoints(resample_rot, resample, m)
+        header = {"source": f"DeepMimic {path.name}"}
+        clip, info = clip_from_keypoints(
+            RobotLimbs(spec), points, fps=fps, loop=loop, contact=contact, header=header, source=str(path), scale=scale
+        )
+        return clip, info
     # 2. joints
     q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(t), 1))
     axes = {j.name: j.axis for j in kin.joints if j.name in spec.joint_names}
@@ -188,3 +212,38 @@ def import_deepmimic(
         clip, planted = plant_feet(clip, spec)
         info.update(planted)
     return clip, info
+
+
+def _keypoints(resample_rot, resample, m: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """humanoid3d's joint positions (F, 3) in our axes, named as :mod:`humanoid_rl.motion.limbs` wants them."""
+
+    def offset(name: str, sign: float = 1.0) -> np.ndarray:
+        return C @ (np.asarray(OFFSETS[name]) * [1.0, 1.0, sign])
+
+    hinge = C @ np.array([0.0, 0.0, 1.0])  # knees and elbows turn about DeepMimic's z
+    root_rot, root = resample_rot(m["root_quat"]), resample(m["root_pos"])
+    chest = root_rot @ resample_rot(m["chest"])
+    out = {}
+    for side, sign in (("right", 1.0), ("left", -1.0)):
+        hip = root + root_rot @ offset("hip", sign)
+        thigh = root_rot @ resample_rot(m[f"{side}_hip"])
+        knee = hip + thigh @ offset("knee")
+        shin = thigh @ axis_angle_matrix(hinge, resample(m[f"{side}_knee"]))
+        ankle = knee + shin @ offset("ankle")
+        foot = shin @ resample_rot(m[f"{side}_ankle"])
+        shoulder = root + root_rot @ offset("chest") + chest @ offset("shoulder", sign)
+        upper = chest @ resample_rot(m[f"{side}_shoulder"])
+        elbow = shoulder + upper @ offset("elbow")
+        fore = upper @ axis_angle_matrix(hinge, resample(m[f"{side}_elbow"]))
+        out.update(
+            {
+                f"{side}_hip": hip,
+                f"{side}_knee": knee,
+                f"{side}_ankle": ankle,
+                f"{side}_toe": ankle + foot @ offset("toe"),
+                f"{side}_shoulder": shoulder,
+                f"{side}_elbow": elbow,
+                f"{side}_wrist": elbow + fore @ offset("wrist"),
+            }
+        )
+    return out

@@ -21,7 +21,9 @@ order of its rotation channels do not matter:
 3. **Root path**: the source's hip midpoint scaled by the leg-length ratio (robot hip-knee-ankle
    over the source's), less the robot's own hip midpoint offset.
 
-Joints without a role hold the default pose.
+Joints without a role hold the default pose. :func:`clip_from_keypoints` then makes the clip: turned
+to face +x at its start, a ``wrap`` cycle closed (its turn taken out of the path too) and the stance
+feet planted (:func:`humanoid_rl.motion.retarget.plant_feet`).
 """
 
 from __future__ import annotations
@@ -32,9 +34,19 @@ import numpy as np
 
 from humanoid_rl.robot import RobotSpec
 
-from .kinematics import Kinematics, gauss_newton, quat_from_matrix
+from .clip import Clip, robot_path
+from .gait import sole_corners_world
+from .kinematics import Kinematics, axis_angle_matrix, gauss_newton, quat_from_matrix
+from .retarget import close_loop, plant_feet
 
-__all__ = ["KEYPOINTS", "RobotLimbs", "foot_pitch_at_stance", "pelvis_frames", "retarget_limbs"]
+__all__ = [
+    "KEYPOINTS",
+    "RobotLimbs",
+    "clip_from_keypoints",
+    "foot_pitch_at_stance",
+    "pelvis_frames",
+    "retarget_limbs",
+]
 
 KEYPOINTS = ("hip", "knee", "ankle", "toe", "shoulder", "elbow", "wrist")
 SIDES = ("left", "right")
@@ -263,3 +275,52 @@ def retarget_limbs(
         chord = np.linalg.norm(r, axis=-1).clip(0, 2)
         info[f"{chain}_direction_error_deg"] = float(np.degrees(2 * np.arcsin(chord / 2)).mean())
     return q, root_pos, rot, info
+
+
+def _face_forward(root_pos: np.ndarray, root_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The motion turned about z so that its first frame faces +x, and moved to start above the origin."""
+    heading = np.arctan2(root_rot[0, 1, 0], root_rot[0, 0, 0])
+    turn = axis_angle_matrix(np.array([0.0, 0.0, 1.0]), -heading)
+    return (root_pos - root_pos[0] * [1.0, 1.0, 0.0]) @ turn.T, turn @ root_rot
+
+
+def clip_from_keypoints(
+    limbs: RobotLimbs,
+    points: dict[str, np.ndarray],
+    *,
+    fps: float,
+    loop: str,
+    contact: bool,
+    header: dict[str, str],
+    source: str = "<memory>",
+    scale: float | None = None,
+) -> tuple[Clip, dict[str, float]]:
+    """A clip of ``limbs.spec``'s robot from source keypoints (our axes, metres, at ``fps``; see
+    :func:`retarget_limbs`), and what was measured and done (module docstring)."""
+    spec = limbs.spec
+    q, root_pos, root_rot, info = retarget_limbs(limbs, points, scale=scale)
+    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
+    info["clamped"] = int(((q <= lo + 1e-9) | (q >= hi - 1e-9)).sum())  # angles held at a joint limit
+    root_pos, root_rot = _face_forward(root_pos, root_rot)
+    if loop == "wrap":  # the cycle's last frame repeats its first up to noise
+        q, root_pos, root_quat = close_loop(q, root_pos, root_rot, lo, hi, straighten=True)
+    else:
+        root_quat = quat_from_matrix(root_rot)
+    if not contact:  # each frame's lowest sole point on the ground
+        root_pos[:, 2] -= sole_corners_world(limbs.kin, spec.feet, root_pos, root_quat, q)[..., 2].min(axis=(1, 2))
+    clip = Clip(
+        robot=robot_path(spec.description),
+        fps=fps,
+        loop=loop,
+        feet=tuple(spec.feet),
+        joint_names=tuple(spec.joint_names),
+        root_pos=root_pos,
+        root_quat=root_quat,
+        joint_pos=q,
+        header={**header, "retarget_method": "limb directions"},
+        source=source,
+    )
+    if contact:
+        clip, planted = plant_feet(clip, spec)
+        info.update(planted)
+    return clip, info

@@ -16,15 +16,55 @@ from .kinematics import Kinematics  # noqa: E402
 __all__ = ["plot_clip"]
 
 
-def plot_clip(clip: Clip, spec: RobotSpec, out: str, *, keyframes: int = 8) -> None:
+def _plot_source(ax, points: dict[str, np.ndarray], keyframes: int, duration: float) -> None:
+    n = len(points["left_hip"])
+    ground = min(points[k][:, 2].min() for k in points if k.endswith(("ankle", "toe")))
+    for k, f in enumerate(np.linspace(0, n - 1, keyframes).round().astype(int)):
+        hips = (points["left_hip"][f] + points["right_hip"][f]) / 2
+        shift = k * 0.9 - hips[0]
+        for a, b in SOURCE_BONES:
+            if a in points and b in points:
+                colour = "tab:blue" if b.startswith("left") and a.startswith("left") else "tab:red"
+                colour = "k" if a.split("_")[0] != b.split("_")[0] else colour
+                x = [points[a][f, 0] + shift, points[b][f, 0] + shift]
+                ax.plot(x, [points[a][f, 2] - ground, points[b][f, 2] - ground], "-o", color=colour, ms=2, lw=1.5)
+        ax.plot(
+            [hips[0] + shift] * 2,
+            [hips[2] - ground, (points["left_shoulder"][f, 2] + points["right_shoulder"][f, 2]) / 2 - ground],
+            "k-",
+            lw=1.5,
+        )
+        ax.text(shift + hips[0], -0.1, f"t={f / max(n - 1, 1) * duration:.2f}s", ha="center", fontsize=8)
+    ax.axhline(0.0, color="0.6", lw=1)
+    ax.set_aspect("equal")
+    ax.set_title("the source: its joints seen from the side (x-z), left blue, right red")
+    ax.set_ylabel("z [m]")
+
+
+SOURCE_BONES = [
+    (f"{side}_{a}", f"{side}_{b}")
+    for side in ("left", "right")
+    for a, b in (("hip", "knee"), ("knee", "ankle"), ("ankle", "toe"), ("shoulder", "elbow"), ("elbow", "wrist"))
+] + [("left_hip", "right_hip"), ("left_shoulder", "right_shoulder")]
+
+
+def plot_clip(
+    clip: Clip, spec: RobotSpec, out: str, *, keyframes: int = 8, source: dict[str, np.ndarray] | None = None
+) -> None:
     """Write a PNG: top, ``keyframes`` side views (x-z) of the link skeleton across the cycle, each
-    shifted to the right so they don't overlap; bottom, every joint angle against the phase."""
+    shifted to the right so they don't overlap; bottom, every joint angle against the phase. With
+    ``source`` (keypoints (F, 3) by name, as :func:`humanoid_rl.motion.bvh.source_keypoints` gives them)
+    the source's skeleton at the same moments comes first."""
     kin = Kinematics(clip.urdf_path, clip.joint_names)
     tf = kin.link_transforms(clip.root_pos, clip.root_quat, clip.joint_pos)
     pos = tf[..., :3, 3]  # (F, L, 3)
     parent = {j.child: j.parent for j in kin.joints}
     edges = [(kin.link_names.index(p), kin.link_names.index(c)) for c, p in parent.items()]
-    fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(12, 8), gridspec_kw={"height_ratios": [1, 1.2]})
+    if source is not None:
+        fig, (axs, ax0, ax1) = plt.subplots(3, 1, figsize=(12, 11), gridspec_kw={"height_ratios": [1, 1, 1.2]})
+        _plot_source(axs, source, keyframes, clip.duration)
+    else:
+        fig, (ax0, ax1) = plt.subplots(2, 1, figsize=(12, 8), gridspec_kw={"height_ratios": [1, 1.2]})
     frames = np.linspace(0, clip.num_frames - 1, keyframes).round().astype(int)
     left = {kin.link_names.index(n) for n in kin.link_names if n.startswith("left")}
     for k, f in enumerate(frames):

@@ -1,8 +1,9 @@
 """Retargeting with contact: stance feet stay planted while the rest of the motion follows the source.
 
-An importer first copies the source's joint angles onto the robot (`deepmimic.py`, `bvh.py`) and
-scales the root path to the robot's leg length. Copied angles alone make the feet slide: the
-robot's legs are not the source's, so a planted source foot becomes a skating robot foot.
+An importer first poses the robot like the source (`deepmimic.py` copies angles, `bvh.py` and
+`limbs.py` point the limbs along the source's) and scales the root path to the robot's leg length.
+That alone makes the feet slide: the robot's legs are not the source's, so a planted source foot
+becomes a skating robot foot.
 :func:`plant_feet` then, in order:
 
 1. **Detects stance** per foot, on the source motion as the robot's skeleton replays it: a foot is
@@ -37,7 +38,7 @@ from .clip import Clip
 from .gait import sole_corners_world
 from .kinematics import Kinematics, axis_angle_matrix, gauss_newton, quat_from_matrix, quat_to_matrix, smooth_step
 
-__all__ = ["ContactParams", "close_loop", "detect_stance", "plant_feet", "stance_segments"]
+__all__ = ["ContactParams", "close_loop", "copies_hip_angles", "detect_stance", "plant_feet", "stance_segments"]
 
 
 @dataclass(frozen=True)
@@ -115,19 +116,15 @@ def detect_stance(
     return mask
 
 
-def require_hip_order(spec: RobotSpec, kin: Kinematics, *, importer: str) -> None:
-    """The importers copy a source's hip rotation as yaw, then roll, then pitch (and the knee, ankle
-    pitch and shoulder pitch/roll angles); a robot whose hip joints chain in another order (the G1's
-    are pitch, roll, yaw) would get wrong angles, so it is refused by name rather than retargeted badly."""
+def copies_hip_angles(spec: RobotSpec, kin: Kinematics) -> bool:
+    """Whether a robot's hip joints chain yaw, then roll, then pitch (humanoid16's order), so that an
+    importer can copy a source's hip rotation angle by angle; for another order (the G1's pitch, roll,
+    yaw) the importers retarget by limb directions instead (:mod:`humanoid_rl.motion.limbs`)."""
     for side, foot in zip(("left", "right"), spec.feet):
         want = [spec.joint(f"{side}_hip_{axis}") for axis in ("yaw", "roll", "pitch")]
-        chain = [name for name in kin.chain_joints(foot) if name in want]
-        if None in want or chain != want:
-            raise ValueError(
-                f"{importer}: robot '{spec.name}' chains its {side} hip joints as {chain} (roles "
-                f"{side}_hip_yaw, _roll, _pitch: {want}); this importer copies hip angles in yaw, roll, pitch "
-                "order and supports only such robots (humanoid16)"
-            )
+        if None in want or [name for name in kin.chain_joints(foot) if name in want] != want:
+            return False
+    return True
 
 
 def _yaw(r: np.ndarray) -> np.ndarray:
