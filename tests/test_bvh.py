@@ -211,6 +211,13 @@ def test_the_g1_takes_the_same_file(tmp_path):
     export_bvh(_long_walk(load_robot_spec("humanoid16"), fps=60.0), load_robot_spec("humanoid16"), path)
     clip, _ = import_bvh(path, g1, cycle="auto")
     assert plausibility_problems(clip_report(clip, g1)) == []
+    assert _largest_spike(clip) < 0.5  # no leg solve took another branch for a frame (the G1's hips turn 158 deg)
+
+
+def _largest_spike(clip) -> float:
+    """rad: the largest distance of an angle from the mean of its two neighbours' (a frame that flipped)."""
+    q = clip.joint_pos
+    return float(np.abs(q[1:-1] - (q[:-2] + q[2:]) / 2).max())
 
 
 REAL = {
@@ -231,6 +238,7 @@ def test_real_walks_import_without_a_map(tmp_path, name):
         assert main(["import-bvh", str(path), "--cycle", "auto", "--robot", robot, "--out", str(out)]) == 0
         spec = load_robot_spec(robot)
         assert plausibility_problems(clip_report(load_clip(out), spec)) == [], robot
+        assert _largest_spike(load_clip(out)) < 0.5, robot
 
 
 def test_an_implausible_import_is_refused_and_not_written(tmp_path, spec, capsys):

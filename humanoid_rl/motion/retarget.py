@@ -54,6 +54,8 @@ class ContactParams:
     pitch: float = 0.1  # weight [m] of a level sole pitch in stance (per unit of sin(pitch))
     roll: float = 0.05  # weight [m] of a level sole roll and of the lock's heading in stance
     stay: float = 0.003  # weight [m/rad] of staying near the copied angles, against the foot position error [m]
+    spike: float = 0.5  # rad: a leg angle this far from its two neighbours' mean is solved again from that mean
+    window: float = 1.5  # rad: the legs stay this close to the source's pose (no turning into another branch)
 
 
 def close_loop(
@@ -285,6 +287,8 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
         for k in range(2):
             dofs, (tgt, tgt_rot, w) = chains[k], targets[k]
             tgt = tgt.copy()
+            low_k = np.maximum(lo[dofs], q_src[:, dofs] - params.window)
+            high_k = np.minimum(hi[dofs], q_src[:, dofs] + params.window)
             for _lift in range(4):  # a swing sole below its clearance: lift its target by as much, solve again
                 err = _track_foot(
                     kin,
@@ -293,14 +297,40 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
                     q,
                     q_src,
                     dofs,
-                    lo[dofs],
-                    hi[dofs],
+                    low_k,
+                    high_k,
                     feet_idx[k],
                     tgt,
                     tgt_rot,
                     w,
                     params,
                 )
+                # a frame whose solve took another branch than its neighbours' (a leg flipped for one
+                # frame): start it again from their mean
+                for _retry in range(3):
+                    bad = 1 + np.flatnonzero(
+                        np.abs(q[1:-1, dofs] - (q[:-2, dofs] + q[2:, dofs]) / 2).max(1) > params.spike
+                    )
+                    if not len(bad):
+                        break
+                    qb = q[bad].copy()
+                    qb[:, dofs] = (q[bad - 1][:, dofs] + q[bad + 1][:, dofs]) / 2
+                    err[bad] = _track_foot(
+                        kin,
+                        root_pos[bad],
+                        clip.root_quat[bad],
+                        qb,
+                        qb.copy(),
+                        dofs,
+                        low_k[bad],
+                        high_k[bad],
+                        feet_idx[k],
+                        tgt[bad],
+                        tgt_rot[bad],
+                        w[bad],
+                        params,
+                    )
+                    q[bad] = qb
                 low = sole_corners_world(kin, clip.feet[k : k + 1], root_pos, clip.root_quat, q)[:, 0, :, 2].min(-1)
                 below = np.maximum(0.0, clearance[:, k] - low)
                 if below.max() < 1e-3:
