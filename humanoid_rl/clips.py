@@ -19,8 +19,8 @@ from pathlib import Path
 import yaml
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.errors import reported
 from humanoid_rl.motion import (
-    ClipError,
     GaitParams,
     clip_report,
     generate_stand,
@@ -243,13 +243,10 @@ _COMMANDS = {
 }
 
 
+@reported
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    try:
-        return _COMMANDS[args.command](args, _spec(args.robot))
-    except ClipError as e:  # a bad file or value: its one line says which and what was expected
-        print(f"error: {e}", file=sys.stderr)
-        return 1
+    return _COMMANDS[args.command](args, _spec(args.robot))
 
 
 if __name__ == "__main__":

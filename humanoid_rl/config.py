@@ -11,6 +11,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any, TypeVar
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.errors import ConfigError
 
 __all__ = [
     "CONFIG_DIR",
@@ -46,7 +47,7 @@ def dataclass_from_dict(cls: type[T], data: Mapping[str, Any] | None, *, where: 
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(data) - set(fields))
     if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in config section '{where}'; known keys: {sorted(fields)}")
+        raise ConfigError(f"unknown key(s) {unknown} in config section '{where}'; known keys: {sorted(fields)}")
     kwargs = {}
     for name, value in data.items():
         ftype = fields[name].type
@@ -104,7 +105,7 @@ def split_overrides(argv: Sequence[str], *, own: Mapping[str, Any], prog: str) -
     try:
         parsed = OverridesParser.create().parse_overrides(list(argv))
     except HydraException as e:
-        raise ValueError(f"{prog}: cannot parse the overrides {list(argv)}: {e}") from None
+        raise ConfigError(f"{prog}: cannot parse the overrides {list(argv)}: {e}") from None
     training_keys = set(compose_config([]))
     mine, training = [], []
     for text, override in zip(argv, parsed):
@@ -114,7 +115,7 @@ def split_overrides(argv: Sequence[str], *, own: Mapping[str, Any], prog: str) -
         elif head in training_keys:
             training.append((text, override.key_or_group.split(".")))
         else:
-            raise ValueError(
+            raise ConfigError(
                 f"{prog}: unknown key '{override.key_or_group}' in '{text}'; its own keys are "
                 f"{sorted(own)}, and the training config's sections are {sorted(training_keys - set(own))}"
             )

@@ -21,6 +21,7 @@ import numpy as np
 
 from humanoid_rl.cli import required_checkpoint
 from humanoid_rl.config import compose_command_line
+from humanoid_rl.errors import reported
 
 log = logging.getLogger("humanoid_rl.evaluate")
 
@@ -59,6 +60,7 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, chan
     return metrics
 
 
+@reported
 def main(argv: list[str] | None = None) -> None:
     import warp as wp
 

@@ -18,8 +18,10 @@ from pathlib import Path
 
 from humanoid_rl.cli import required_checkpoint
 from humanoid_rl.config import compose_command_line
+from humanoid_rl.errors import reported
 
 
+@reported
 def main(argv: list[str] | None = None) -> None:
     cfg = compose_command_line(
         sys.argv[1:] if argv is None else argv, config_name="export", doc=__doc__, prog="python -m humanoid_rl.export"

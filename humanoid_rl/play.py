@@ -19,10 +19,13 @@ import sys
 
 from humanoid_rl.cli import checkpoint_or_shipped
 from humanoid_rl.config import compose_command_line
+from humanoid_rl.deploy.controller import PolicyFileError
+from humanoid_rl.errors import reported
 
 log = logging.getLogger("humanoid_rl.play")
 
 
+@reported(also=(PolicyFileError,))
 def main(argv: list[str] | None = None) -> None:
     cfg = compose_command_line(
         sys.argv[1:] if argv is None else argv, config_name="play", doc=__doc__, prog="python -m humanoid_rl.play"

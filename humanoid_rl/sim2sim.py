@@ -29,7 +29,8 @@ import numpy as np
 import yaml
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.deploy.controller import RobotState, WalkController
+from humanoid_rl.deploy.controller import PolicyFileError, RobotState, WalkController
+from humanoid_rl.errors import InputError, reported
 
 __all__ = ["MujocoWalk", "build_model", "main", "run_episodes"]
 
@@ -46,7 +47,7 @@ def _description_path(meta: dict) -> Path:
     local = PROJECT_ROOT / "assets" / path.name  # an export made on another machine
     if local.is_file():
         return local
-    raise ValueError(f"policy.json: {key} '{meta[key]}' not found (nor {local})")
+    raise InputError(f"policy.json: {key} '{meta[key]}' not found (nor {local})")
 
 
 def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limits: bool = False) -> mujoco.MjModel:
@@ -76,7 +77,7 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
             body = spec.body(foot)
             boxes = [g for g in body.geoms if g.type == mujoco.mjtGeom.mjGEOM_BOX]
             if len(boxes) != 1:
-                raise ValueError(f"sole_spheres: link '{foot}' has {len(boxes)} box geoms, expected one sole")
+                raise InputError(f"sole_spheres: link '{foot}' has {len(boxes)} box geoms, expected one sole")
             box = boxes[0]
             rot = np.zeros(9)
             mujoco.mju_quat2Mat(rot, np.asarray(box.quat, float))
@@ -148,7 +149,7 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
             conaffinity=0,
         )  # the catch plane beyond its edge
     else:
-        raise ValueError(f"--terrain must be flat or rough, got {terrain!r}")
+        raise InputError(f"--terrain must be flat or rough, got {terrain!r}")
     return spec.compile()
 
 
@@ -350,6 +351,7 @@ def _follow_camera(width: int, height: int):
     return draw
 
 
+@reported(also=(PolicyFileError,))
 def main(argv: list[str] | None = None) -> dict:
     p = argparse.ArgumentParser(
         prog="python -m humanoid_rl.sim2sim", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter

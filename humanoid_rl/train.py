@@ -15,11 +15,13 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from humanoid_rl.config import CONFIG_DIR, register_resolvers
+from humanoid_rl.errors import reported
 
 register_resolvers()
 
 
 @hydra.main(config_path=str(CONFIG_DIR), config_name="config", version_base="1.3")
+@reported
 def main(cfg: DictConfig) -> float:
     import warp as wp
 

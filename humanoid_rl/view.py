@@ -36,6 +36,7 @@ import torch
 
 from humanoid_rl.cli import checkpoint_or_shipped
 from humanoid_rl.config import compose_command_line, compose_config, split_overrides
+from humanoid_rl.errors import reported
 
 log = logging.getLogger("humanoid_rl.view")
 
@@ -330,6 +331,7 @@ class Viewer:
         self.server.stop()
 
 
+@reported
 def main(argv: list[str] | None = None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     cfg = compose_command_line(argv, config_name="view", doc=__doc__, prog="python -m humanoid_rl.view")

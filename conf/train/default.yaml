@@ -10,7 +10,7 @@ checkpoint_every: 100    # iterations between iter_NNNNNN.pt and last.pt (last.p
                          #   the mean episode return beats its record (§4.2)
 log_every: 10            # iterations between lines in train.log
 progress: true           # progress bar on stderr
-resume: null             # a run directory (or checkpoint file) to continue from; auto: the run directory's own last.pt if it has one
+resume: null             # a run directory (or checkpoint file) to continue from; auto: the run directory's newest checkpoint if it has one
                          #   (a sweep with a fixed hydra.sweep.dir then goes on where each job stopped)
 init_policy: null        # a new run's actor and observation normalization start from this checkpoint's (fine-tuning,
                          #   e.g. pretrained/ppo_walk.pt); its critic, optimizers and progress start fresh

@@ -21,6 +21,9 @@ from typing import Any
 
 import torch
 
+from humanoid_rl.errors import InputError
+from humanoid_rl.faults import kill_point
+
 __all__ = [
     "FORMAT",
     "CheckpointError",
@@ -54,7 +57,7 @@ ADDED_KEYS = {
 }
 
 
-class CheckpointError(ValueError):
+class CheckpointError(InputError):
     """A checkpoint that cannot be used: unreadable, not ours, or made for another setup."""
 
 
@@ -68,6 +71,7 @@ def save_checkpoint(path: str | os.PathLike, payload: Mapping[str, Any]) -> Path
             torch.save({"format": FORMAT, **payload}, f)
             f.flush()
             os.fsync(f.fileno())
+        kill_point("checkpoint_write")
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

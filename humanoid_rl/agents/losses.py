@@ -23,6 +23,8 @@ from torchrl.modules import ProbabilisticActor, ValueOperator
 from torchrl.objectives import ClipPPOLoss, LossModule, ReinforceLoss
 from torchrl.objectives.value import GAE
 
+from humanoid_rl.errors import ConfigError
+
 __all__ = ["ALGOS", "CRITIC_LOSS_KEYS", "AlgoConfig", "compute_advantage", "critic_loss", "make_loss"]
 
 ALGOS = ("ppo", "vpg")
@@ -45,13 +47,13 @@ class AlgoConfig:
 
     def __post_init__(self) -> None:
         if self.name not in ALGOS:
-            raise ValueError(f"algo.name must be one of {list(ALGOS)}, got {self.name!r}")
+            raise ConfigError(f"algo.name must be one of {list(ALGOS)}, got {self.name!r}")
         if self.update not in ("critic_first", "joint"):
-            raise ValueError(f"algo.update must be 'critic_first' or 'joint', got {self.update!r}")
+            raise ConfigError(f"algo.update must be 'critic_first' or 'joint', got {self.update!r}")
         if not 0 < self.gamma <= 1 or not 0 <= self.lmbda <= 1:
-            raise ValueError(f"algo.gamma must be in (0, 1] and algo.lmbda in [0, 1], got {self.gamma}, {self.lmbda}")
+            raise ConfigError(f"algo.gamma must be in (0, 1] and algo.lmbda in [0, 1], got {self.gamma}, {self.lmbda}")
         if self.epochs < 1 or self.minibatches < 1:
-            raise ValueError(f"algo.epochs and algo.minibatches must be >= 1, got {self.epochs}, {self.minibatches}")
+            raise ConfigError(f"algo.epochs and algo.minibatches must be >= 1, got {self.epochs}, {self.minibatches}")
 
 
 def make_loss(

@@ -18,6 +18,7 @@ from torchrl.data import TensorSpec
 from torchrl.modules import MLP, IndependentNormal, ProbabilisticActor, ValueOperator
 
 from humanoid_rl.config import register_dataclass
+from humanoid_rl.errors import ConfigError
 
 __all__ = ["ACTIVATIONS", "NetworkConfig", "StdConfig", "make_actor", "make_critic"]
 
@@ -32,9 +33,9 @@ class StdConfig:
 
     def __post_init__(self) -> None:
         if self.mode not in ("fixed", "learned"):
-            raise ValueError(f"agent.std.mode must be 'fixed' or 'learned', got {self.mode!r}")
+            raise ConfigError(f"agent.std.mode must be 'fixed' or 'learned', got {self.mode!r}")
         if not self.init > 0:
-            raise ValueError(f"agent.std.init must be > 0, got {self.init}")
+            raise ConfigError(f"agent.std.init must be > 0, got {self.init}")
 
 
 @dataclass(frozen=True)
@@ -46,7 +47,7 @@ class NetworkConfig:
 
     def __post_init__(self) -> None:
         if self.activation not in ACTIVATIONS:
-            raise ValueError(f"agent.activation must be one of {sorted(ACTIVATIONS)}, got {self.activation!r}")
+            raise ConfigError(f"agent.activation must be one of {sorted(ACTIVATIONS)}, got {self.activation!r}")
 
 
 class FixedScale(nn.Module):

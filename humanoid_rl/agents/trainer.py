@@ -18,6 +18,8 @@ import functools
 import logging
 import math
 import os
+import signal
+import threading
 import time
 import warnings
 from collections.abc import Callable, Sequence
@@ -36,6 +38,8 @@ from tqdm import tqdm
 
 from humanoid_rl.config import dataclass_from_dict, register_dataclass, resolve_device
 from humanoid_rl.envs import env_from_config, resolve_num_envs
+from humanoid_rl.errors import ConfigError
+from humanoid_rl.faults import kill_point
 
 from .checkpoint import CheckpointError, check_compatible, load_checkpoint, save_checkpoint
 from .distributed import DistInfo, all_reduce_grads, broadcast_params, init_distributed, max_over_ranks, mean_over_ranks
@@ -97,21 +101,21 @@ class TrainConfig:
 
     def __post_init__(self) -> None:
         if self.lr_schedule not in ("constant", "linear", "adaptive"):
-            raise ValueError(f"train.lr_schedule must be 'constant', 'linear' or 'adaptive', got {self.lr_schedule!r}")
+            raise ConfigError(f"train.lr_schedule must be 'constant', 'linear' or 'adaptive', got {self.lr_schedule!r}")
         if not self.desired_kl > 0:
-            raise ValueError(f"train.desired_kl must be > 0, got {self.desired_kl}")
+            raise ConfigError(f"train.desired_kl must be > 0, got {self.desired_kl}")
         if not (self.max_iterations == "auto" or (isinstance(self.max_iterations, int) and self.max_iterations >= 1)):
-            raise ValueError(f"train.max_iterations must be 'auto' or an int >= 1, got {self.max_iterations!r}")
+            raise ConfigError(f"train.max_iterations must be 'auto' or an int >= 1, got {self.max_iterations!r}")
         if self.max_minutes is not None and not self.max_minutes > 0:
-            raise ValueError(f"train.max_minutes must be > 0 or null, got {self.max_minutes!r}")
+            raise ConfigError(f"train.max_minutes must be > 0 or null, got {self.max_minutes!r}")
         if self.steps_per_env < 1:
-            raise ValueError(f"train.steps_per_env must be >= 1, got {self.steps_per_env}")
+            raise ConfigError(f"train.steps_per_env must be >= 1, got {self.steps_per_env}")
         if self.critic_warmup < 0:
-            raise ValueError(f"train.critic_warmup must be >= 0, got {self.critic_warmup}")
+            raise ConfigError(f"train.critic_warmup must be >= 0, got {self.critic_warmup}")
         if self.walk_test_every < 0:
-            raise ValueError(f"train.walk_test_every must be >= 0, got {self.walk_test_every}")
+            raise ConfigError(f"train.walk_test_every must be >= 0, got {self.walk_test_every}")
         if self.stop_after_walking is not None and (self.stop_after_walking < 0 or self.walk_test_every == 0):
-            raise ValueError(
+            raise ConfigError(
                 f"train.stop_after_walking must be null or >= 0 with train.walk_test_every > 0, got "
                 f"{self.stop_after_walking} (walk_test_every={self.walk_test_every})"
             )
@@ -126,7 +130,7 @@ class LoggerConfig:
     def __post_init__(self) -> None:
         bad = sorted(set(self.backends) - {"tensorboard", "csv", "wandb"})
         if bad:
-            raise ValueError(f"logger.backends: unknown {bad}; known: ['csv', 'tensorboard', 'wandb']")
+            raise ConfigError(f"logger.backends: unknown {bad}; known: ['csv', 'tensorboard', 'wandb']")
 
 
 # The env's info entries the trainer reads (its logs); the others feed the reward transform only.
@@ -201,7 +205,7 @@ class Trainer:
         self.log_cfg = dataclass_from_dict(LoggerConfig, cfg.get("logger"), where="logger")
         on_gpu = self.device.type == "cuda"
         if self.tcfg.cudagraph_policy and not on_gpu:
-            raise ValueError(f"train.cudagraph_policy=true needs a CUDA device; this run is on {self.device}")
+            raise ConfigError(f"train.cudagraph_policy=true needs a CUDA device; this run is on {self.device}")
         self.num_envs = resolve_num_envs(cfg["env"].get("num_envs", "auto"), device)
         mi = self.tcfg.max_iterations
         self.max_iterations = (30000 if on_gpu else 60) if mi == "auto" else int(mi)
@@ -297,8 +301,11 @@ class Trainer:
     def _start_or_resume(self) -> None:
         """Continue from ``train.resume``, or start afresh (from ``train.init_policy``'s actor if given)."""
         resume = self.tcfg.resume
-        if resume == "auto":  # continue this run directory if it has a last.pt, else start it
-            resume = str(self.run_dir) if (self.run_dir / "checkpoints" / "last.pt").is_file() else None
+        for stale in (self.run_dir / "checkpoints").glob(".*.tmp"):  # a write a killed run never finished
+            log.info("removing %s, a checkpoint write that never finished", stale)
+            stale.unlink(missing_ok=True)
+        if resume == "auto":  # continue this run directory from its newest checkpoint, else start it
+            resume = _newest_checkpoint(self.run_dir / "checkpoints")
         if resume:
             self._resume(resume)  # a continued run already holds what init_policy gave it
         elif list((self.run_dir / "checkpoints").glob("*.pt")):
@@ -321,7 +328,10 @@ class Trainer:
             handler.setFormatter(logging.Formatter("[%(asctime)s][%(name)s][%(levelname)s] - %(message)s"))
             log.addHandler(handler)
             self._log_handler = handler
-        return make_loggers(self.log_cfg, self.run_dir, exp_name=self.run_dir.name, config=cfg)
+        loggers = make_loggers(self.log_cfg, self.run_dir, exp_name=self.run_dir.name, config=cfg)
+        if self.resumed_from:
+            _continue_logs(loggers, self.run_dir, self.iteration)
+        return loggers
 
     # ------------------------------------------------------------------ checkpoints
     def state(self) -> dict[str, Any]:
@@ -499,42 +509,54 @@ class Trainer:
         )
         metrics: dict[str, float] = {}
         t_start = t_collect0 = time.perf_counter()
-        try:
-            for batch in collector:
-                t_update0 = time.perf_counter()
-                metrics = self._batch_metrics(batch)
-                metrics.update(self._update(batch))
-                with warnings.catch_warnings():  # the actor's optimizer has not stepped during train.critic_warmup
-                    warnings.filterwarnings("ignore", message=r"Detected call of `lr_scheduler.step\(\)` before")
-                    for s in self.schedulers:
-                        s.step()
-                if self.device.type == "cuda":
-                    torch.cuda.synchronize(self.device)
-                t_end = time.perf_counter()
-                self.iteration += 1
-                self.frames += self.frames_per_batch * self.dist.world_size
-                self.train_seconds += t_end - t_collect0
-                metrics.update(self._progress_metrics(t_collect0, t_update0, t_end))
-                stop = self._bookkeeping(metrics)
-                bar.update(1)
-                bar.set_postfix(
-                    ret=f"{metrics['episode/return_mean']:.2f}", sps=f"{metrics['perf/env_steps_per_s']:,.0f}"
-                )
-                budget = self.tcfg.max_minutes
-                out_of_time = (
-                    budget is not None and max_over_ranks(t_end - t_start, self.dist, self.device) >= 60 * budget
-                )
-                if out_of_time:
-                    log.info(
-                        "stopping at iteration %d: train.max_minutes=%g reached", self.iteration, self.tcfg.max_minutes
-                    )
-                if stop or out_of_time or self.iteration >= self.max_iterations:
-                    break
-                t_collect0 = time.perf_counter()
-        finally:
-            bar.close()
-            collector.shutdown()
+        with _StopOnSignal() as stop:
+            try:
+                metrics = self._run(collector, bar, t_start, t_collect0, stop)
+            finally:
+                bar.close()
+                collector.shutdown()
         self._finish()
+        if stop.signum is not None:
+            raise SystemExit(128 + stop.signum)  # the shell's code for a job ended by that signal
+        return metrics
+
+    def _run(self, collector, bar, t_start: float, t_collect0: float, signals: _StopOnSignal) -> dict[str, float]:
+        """The iterations: collect, update, log and checkpoint, until a stop (the last iteration, the time
+        budget, the early stop, or SIGTERM / Ctrl-C at the end of the iteration they came in); returns
+        the last iteration's metrics."""
+        metrics: dict[str, float] = {}
+        for batch in collector:
+            kill_point("after_collect")
+            t_update0 = time.perf_counter()
+            metrics = self._batch_metrics(batch)
+            metrics.update(self._update(batch))
+            with warnings.catch_warnings():  # the actor's optimizer has not stepped during train.critic_warmup
+                warnings.filterwarnings("ignore", message=r"Detected call of `lr_scheduler.step\(\)` before")
+                for s in self.schedulers:
+                    s.step()
+            if self.device.type == "cuda":
+                torch.cuda.synchronize(self.device)
+            t_end = time.perf_counter()
+            self.iteration += 1
+            self.frames += self.frames_per_batch * self.dist.world_size
+            self.train_seconds += t_end - t_collect0
+            metrics.update(self._progress_metrics(t_collect0, t_update0, t_end))
+            stop = self._bookkeeping(metrics)
+            bar.update(1)
+            bar.set_postfix(ret=f"{metrics['episode/return_mean']:.2f}", sps=f"{metrics['perf/env_steps_per_s']:,.0f}")
+            budget = self.tcfg.max_minutes
+            out_of_time = budget is not None and max_over_ranks(t_end - t_start, self.dist, self.device) >= 60 * budget
+            if out_of_time:
+                log.info(
+                    "stopping at iteration %d: train.max_minutes=%g reached", self.iteration, self.tcfg.max_minutes
+                )
+            if signals.signum is not None:
+                log.warning(
+                    "%s at iteration %d: stopping with last.pt", signal.Signals(signals.signum).name, self.iteration
+                )
+            if stop or out_of_time or self.iteration >= self.max_iterations or signals.signum is not None:
+                break
+            t_collect0 = time.perf_counter()
         return metrics
 
     def _collector(self) -> Collector:
@@ -563,6 +585,7 @@ class Trainer:
             "train/frames": float(self.frames),
             "train/minutes": self.train_seconds / 60,
             "health/invalid_resets": float(self.base_env.invalid_resets),
+            "health/invalid_actions": float(self.base_env.invalid_actions),
             "health/skipped_updates": float(self.skipped_updates),
         }
 
@@ -656,6 +679,7 @@ class Trainer:
         t0 = time.perf_counter()
         obs_norm = self._obs_norm()
         r = self.walk_test(self.actor, obs_norm.state_dict() if obs_norm is not None else None)
+        kill_point("walking_test")
         nan = lambda v: math.nan if v is None else float(v)  # noqa: E731  (None: every robot fell before settling)
         out = {
             "walk/passed": float(r["walking"]),
@@ -731,6 +755,14 @@ class Trainer:
         algo = self.algo
         if self.autoreset:  # done steps' next observations are NaN: GAE multiplies their value by 0
             batch.set(("next", "observation"), torch.nan_to_num(batch.get(("next", "observation"))))
+        action = batch.get("action")
+        if not torch.isfinite(action).all():  # one sync an iteration; true only for a broken policy output
+            # the env held such a world at its offset pose (action 0): learn from what was applied
+            bad = ~torch.isfinite(action).all(-1)
+            batch.set("action", torch.where(bad[..., None], torch.zeros_like(action), action))
+            with torch.no_grad():
+                applied = self.actor.get_dist(batch.select("observation")).log_prob(batch.get("action"))
+            batch.set("action_log_prob", torch.where(bad, applied, batch.get("action_log_prob")))
         compute_advantage(algo, self.estimator, batch)
         value, target = batch["state_value"], batch["value_target"]
         explained = 1 - (target - value).var() / target.var().clamp_min(1e-8)
@@ -830,6 +862,68 @@ class Trainer:
         for o in optims:
             o.found_inf = found_inf  # fused Adam leaves weights, moments and step count alone where it is 1
             o.step()
+
+
+def _newest_checkpoint(folder: Path) -> str | None:
+    """The training checkpoint of the highest iteration in ``folder`` (``last.pt``, ``iter_*.pt``, or the
+    ``best.pt`` a run killed before its first ``last.pt`` leaves), or None if it holds none."""
+    newest, best = None, -1
+    for path in sorted(folder.glob("*.pt")):
+        try:
+            ckpt = load_checkpoint(path)
+        except CheckpointError as e:
+            log.warning("train.resume=auto passes over %s: %s", path, e)
+            continue
+        if ckpt.get("kind", "training") == "training" and int(ckpt["iteration"]) > best:
+            newest, best = str(path), int(ckpt["iteration"])
+    return newest
+
+
+def _continue_logs(loggers: list[Logger], run_dir: Path, iteration: int) -> None:
+    """A run continued at ``iteration`` logs one row per iteration, as if never stopped: the rows a stopped
+    run wrote after its last checkpoint are dropped (CSV), or hidden (TensorBoard's purge_step)."""
+    for path in (run_dir / "csv" / "scalars").rglob("*.csv"):
+        keep = []
+        for line in path.read_text().splitlines():
+            step, _, value = line.partition(",")
+            try:  # a row a killed run left half-written is dropped too
+                if int(step) <= iteration and value:
+                    float(value)
+                    keep.append(line)
+            except ValueError:
+                continue
+        path.write_text("".join(f"{line}\n" for line in keep))
+    for lg in loggers:
+        if type(lg).__name__ == "TensorboardLogger":
+            from torch.utils.tensorboard import SummaryWriter
+
+            log_dir = lg.experiment.log_dir
+            lg.experiment.close()
+            lg.experiment = SummaryWriter(log_dir=log_dir, purge_step=iteration + 1)
+
+
+class _StopOnSignal:
+    """While training, the first SIGTERM or SIGINT (Ctrl-C) asks the run to stop at the end of the
+    iteration under way, so that its last checkpoint and its logs agree; a second one interrupts at
+    once (the checkpoints on disk stay whole: their writes are atomic). Only the main thread can set
+    signal handlers; elsewhere the signals keep their usual effect."""
+
+    def __enter__(self) -> _StopOnSignal:
+        self.signum: int | None = None
+        self.previous: dict[int, Any] = {}
+        if threading.current_thread() is threading.main_thread():
+            for sig in (signal.SIGTERM, signal.SIGINT):
+                self.previous[sig] = signal.signal(sig, self._on_signal)
+        return self
+
+    def _on_signal(self, signum, frame) -> None:
+        if self.signum is not None:
+            raise KeyboardInterrupt
+        self.signum = signum
+
+    def __exit__(self, *exc) -> None:
+        for sig, handler in self.previous.items():
+            signal.signal(sig, handler)
 
 
 def _loggable(losses: TensorDictBase, phase: str) -> dict[str, torch.Tensor]:

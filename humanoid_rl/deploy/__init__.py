@@ -1,5 +1,5 @@
 """Deployment: the standalone controller of an exported policy (numpy + onnxruntime only)."""
 
-from .controller import Reference, RobotState, WalkController, references
+from .controller import PolicyFileError, Reference, RobotState, WalkController, references
 
-__all__ = ["Reference", "RobotState", "WalkController", "references"]
+__all__ = ["PolicyFileError", "Reference", "RobotState", "WalkController", "references"]

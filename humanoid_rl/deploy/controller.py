@@ -32,7 +32,12 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Reference", "RobotState", "WalkController", "references"]
+
+class PolicyFileError(ValueError):
+    """An export folder (``policy.json``, ``policy.onnx``) that cannot be used; the message names the file."""
+
+
+__all__ = ["PolicyFileError", "Reference", "RobotState", "WalkController", "references"]
 
 FORMAT = "humanoid_rl.policy/2"
 FORMATS = ("humanoid_rl.policy/1", FORMAT)  # /2: the reference may be a family of clips
@@ -121,6 +126,43 @@ def references(spec: dict) -> tuple[tuple[Reference, ...], tuple[float, ...] | N
     return tuple(Reference(c) for c in clips), tuple(float(c["speed"]) for c in clips)
 
 
+def _check_metadata(meta: dict, path: Path) -> None:
+    """Every field the controller reads, of the type and size it needs; else an error naming the field."""
+
+    def fail(key: str, want: str) -> None:
+        got = "missing" if key not in meta else f"got {str(meta[key])[:60]!r}"
+        raise PolicyFileError(f"{path}: '{key}' must be {want} ({got})")
+
+    def finite(v) -> bool:
+        return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v)
+
+    for key in ("joint_names", "link_names"):
+        v = meta.get(key)
+        if not isinstance(v, list) or not v or not all(isinstance(n, str) for n in v):
+            fail(key, "a list of names")
+    if meta.get("base_link") not in meta["link_names"]:
+        fail("base_link", "one of link_names")
+    if not finite(meta.get("policy_hz")) or meta["policy_hz"] <= 0:
+        fail("policy_hz", "a number > 0 [Hz]")
+    for key in ("stiffness", "damping", "joint_effort", "joint_lower", "joint_upper"):
+        v = meta.get(key)
+        if not isinstance(v, list) or len(v) != len(meta["joint_names"]) or not all(finite(x) for x in v):
+            fail(key, f"a list of {len(meta['joint_names'])} finite numbers, one per joint")
+    layout = meta.get("observation_layout")
+    if (
+        not isinstance(layout, dict)
+        or not layout
+        or not all(
+            isinstance(v, list) and len(v) == 2 and all(isinstance(i, int) for i in v) and 0 <= v[0] < v[1]
+            for v in layout.values()
+        )
+    ):
+        fail("observation_layout", "a mapping of names to [start, stop] column ranges")
+    v = meta.get("target_frames")
+    if not isinstance(v, list) or not all(finite(x) for x in v):
+        fail("target_frames", "a list of frame offsets")
+
+
 class WalkController:
     """The exported policy with its observation: state in, PD targets out, one call per policy step."""
 
@@ -131,12 +173,17 @@ class WalkController:
         meta_path = export_dir / "policy.json"
         try:
             meta = json.loads(meta_path.read_text())
-        except (OSError, json.JSONDecodeError) as e:
-            raise ValueError(f"{meta_path}: cannot read the policy's metadata ({e})") from e
+        except (OSError, json.JSONDecodeError, UnicodeDecodeError) as e:
+            raise PolicyFileError(f"{meta_path}: cannot read the policy's metadata ({e})") from None
+        if not isinstance(meta, dict):
+            raise PolicyFileError(
+                f"{meta_path}: expected a JSON object of the policy's metadata, got {type(meta).__name__}"
+            )
         if meta.get("format") not in FORMATS:
-            raise ValueError(f"{meta_path}: format is {meta.get('format')!r}, expected one of {list(FORMATS)}")
+            raise PolicyFileError(f"{meta_path}: format is {meta.get('format')!r}, expected one of {list(FORMATS)}")
         if "reference" not in meta or "link_names" not in meta:
-            raise ValueError(f"{meta_path}: no 'reference' / 'link_names'; re-export the policy with this version")
+            raise PolicyFileError(f"{meta_path}: no 'reference' / 'link_names'; re-export the policy with this version")
+        _check_metadata(meta, meta_path)
         self.meta = meta
         self.joint_names, self.link_names = tuple(meta["joint_names"]), tuple(meta["link_names"])
         self.base_index = self.link_names.index(meta["base_link"])
@@ -150,7 +197,7 @@ class WalkController:
         try:
             self.clips, self.speeds = references(meta["reference"])
         except (KeyError, TypeError, ValueError) as e:
-            raise ValueError(
+            raise PolicyFileError(
                 f"{meta_path}: 'reference' is not a clip or a family of clips ({type(e).__name__}: {e})"
             ) from e
         self.clip = 0  # the clip followed now (of a family: the one nearest the command's speed)
@@ -257,7 +304,7 @@ class WalkController:
             sl = self.layout[name]
             value = np.asarray(value, np.float32).reshape(-1)
             if value.size != sl.stop - sl.start:
-                raise ValueError(
+                raise PolicyFileError(
                     f"observation part '{name}': {value.size} values, policy.json expects {sl.stop - sl.start}"
                 )
             obs[sl] = value

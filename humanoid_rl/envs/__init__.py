@@ -8,6 +8,7 @@ from torchrl.envs import TransformedEnv
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.config import dataclass_from_dict, resolve_device
+from humanoid_rl.errors import ConfigError
 from humanoid_rl.motion import load_clip
 from humanoid_rl.motion.reference import ReferenceFamily, ReferenceMotion
 from humanoid_rl.rewards import RewardConfig, WalkReward
@@ -33,7 +34,7 @@ def resolve_num_envs(num_envs: int | str, device: str) -> int:
     if num_envs == "auto":
         return AUTO_NUM_ENVS["cuda" if str(device).startswith("cuda") else "cpu"]
     if isinstance(num_envs, bool) or not isinstance(num_envs, int) or num_envs < 1:
-        raise ValueError(f"env.num_envs must be 'auto' or an int >= 1, got {num_envs!r}")
+        raise ConfigError(f"env.num_envs must be 'auto' or an int >= 1, got {num_envs!r}")
     return num_envs
 
 
@@ -43,12 +44,12 @@ def reference_from_config(clip_cfg: dict, sim) -> ReferenceMotion | ReferenceFam
     its command's speed (``conf/clip/family.yaml``)."""
     unknown = sorted(set(clip_cfg) - {"path", "family", "command_speed", "stand_fraction"})
     if unknown:
-        raise ValueError(
+        raise ConfigError(
             f"unknown key(s) {unknown} in config section 'clip'; known "
             "keys: ['command_speed', 'family', 'path', 'stand_fraction']"
         )
     if ("path" in clip_cfg) == ("family" in clip_cfg):
-        raise ValueError(
+        raise ConfigError(
             "config section 'clip' needs either 'path' (a clip file) or "
             "'family' (a list of {path, speed}); see clips/README.md"
         )
@@ -62,7 +63,7 @@ def reference_from_config(clip_cfg: dict, sim) -> ReferenceMotion | ReferenceFam
     family = clip_cfg["family"]
     bad = [m for m in family or [] if not isinstance(m, dict) or set(m) != {"path", "speed"}]
     if not family or bad:
-        raise ValueError(f"clip.family must be a list of {{path, speed}} entries, got {bad or family!r}")
+        raise ConfigError(f"clip.family must be a list of {{path, speed}} entries, got {bad or family!r}")
     return ReferenceFamily([load(m["path"]) for m in family], [float(m["speed"]) for m in family])
 
 

@@ -33,6 +33,7 @@ from torchrl.data import Bounded, Categorical, Composite, Unbounded
 from torchrl.envs import EnvBase
 
 from humanoid_rl.config import register_dataclass
+from humanoid_rl.errors import ConfigError
 from humanoid_rl.motion.gait import sole_corners_world
 from humanoid_rl.motion.kinematics import Kinematics
 from humanoid_rl.motion.reference import (
@@ -70,14 +71,14 @@ class CommandConfig:
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.stand_fraction <= 1.0:
-            raise ValueError(f"env.command.stand_fraction must be in [0, 1], got {self.stand_fraction!r}")
+            raise ConfigError(f"env.command.stand_fraction must be in [0, 1], got {self.stand_fraction!r}")
         lo, hi = self.speed_range
         if not 0 <= lo <= hi:
-            raise ValueError(
+            raise ConfigError(
                 f"env.command.speed_range must be [low, high] with 0 <= low <= high, got {list(self.speed_range)}"
             )
         if self.direction_frame not in ("world", "heading"):
-            raise ValueError(f"env.command.direction_frame must be 'world' or 'heading', got {self.direction_frame!r}")
+            raise ConfigError(f"env.command.direction_frame must be 'world' or 'heading', got {self.direction_frame!r}")
 
 
 @dataclass(frozen=True)
@@ -95,11 +96,11 @@ class EnvConfig:
 
     def __post_init__(self) -> None:
         if self.reset_mode not in ("reference", "zero"):
-            raise ValueError(f"env.reset_mode must be 'reference' or 'zero', got {self.reset_mode!r}")
+            raise ConfigError(f"env.reset_mode must be 'reference' or 'zero', got {self.reset_mode!r}")
         if self.action_offset not in ("reference", "default"):
-            raise ValueError(f"env.action_offset must be 'reference' or 'default', got {self.action_offset!r}")
+            raise ConfigError(f"env.action_offset must be 'reference' or 'default', got {self.action_offset!r}")
         if self.action_offset == "reference" and 0 not in self.target_frames:
-            raise ValueError(
+            raise ConfigError(
                 f"env.action_offset=reference needs frame 0 in env.target_frames (the policy must see the pose "
                 f"its action is added to), got {list(self.target_frames)}"
             )
@@ -122,7 +123,7 @@ class HumanoidWalkEnv(EnvBase):
             reference = ReferenceFamily([reference], [0.0])
         self.sim, self.ref, self.cfg = sim, reference, cfg or EnvConfig()
         if reference.joint_names != sim.joint_names or reference.link_names != sim.body_names:
-            raise ValueError("the reference must be built in the simulator's joint and body order")
+            raise ConfigError("the reference must be built in the simulator's joint and body order")
         n, dev = sim.world_count, sim.device
         self.generator = torch.Generator(device=dev).manual_seed(seed)
         self.dt = sim.cfg.policy_dt
@@ -152,6 +153,7 @@ class HumanoidWalkEnv(EnvBase):
         self.anchor_rot = yaw_matrix(self.anchor_yaw)  # (N, 3, 3) of anchor_yaw, kept with it
         self.anchor_root = torch.zeros(n, 3, device=dev)  # the clip's root at the anchor
         self.invalid_resets = torch.zeros((), dtype=torch.long, device=dev)  # worlds reset for NaN/overflow
+        self.invalid_actions = torch.zeros((), dtype=torch.long, device=dev)  # non-finite actions, held at 0
         self._offsets = torch.tensor(self.cfg.target_frames, device=dev, dtype=torch.float32) * self.dt
         self._action_offset = sim.default_joint_pos.expand(n, -1).clone()  # refreshed by every observation
         self._make_specs()
@@ -440,7 +442,12 @@ class HumanoidWalkEnv(EnvBase):
 
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         sim, n = self.sim, self.sim.world_count
-        action = tensordict["action"].clamp(-1.0, 1.0)
+        action = tensordict["action"]
+        finite = torch.isfinite(action)
+        self.invalid_actions += (~finite).any(-1).sum()
+        # a non-finite action (a broken policy output) holds the offset pose: the physics would clamp NaN
+        # targets to a joint limit, a jerk that no policy asked for
+        action = torch.where(finite, action, torch.zeros_like(action)).clamp(-1.0, 1.0)
         targets = (self._action_offset + self.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
         sim.set_joint_targets(targets)
         sim.step()

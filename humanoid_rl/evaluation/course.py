@@ -36,6 +36,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 from torchrl.modules import ProbabilisticActor
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.errors import ConfigError
 
 from .walking import WalkingCriteria
 
@@ -72,11 +73,11 @@ def load_course(name: str | Path) -> Course:
         path = COURSE_DIR / f"{name}.yaml"
     if not path.is_file():
         known = sorted(p.stem for p in COURSE_DIR.glob("*.yaml"))
-        raise ValueError(f"eval.course: no course '{name}' ({path} not found); courses in {COURSE_DIR}: {known}")
+        raise ConfigError(f"eval.course: no course '{name}' ({path} not found); courses in {COURSE_DIR}: {known}")
     data = yaml.safe_load(path.read_text()) or {}
     unknown = sorted(set(data) - {"settle_s", "segments"})
     if unknown or not isinstance(data.get("segments"), list) or not data["segments"]:
-        raise ValueError(
+        raise ConfigError(
             f"{path}: expected 'segments' (a non-empty list) and optionally 'settle_s'; unknown keys {unknown}"
         )
     segments = []
@@ -87,12 +88,12 @@ def load_course(name: str | Path) -> Course:
             or set(seg) - {"seconds", "speed", "turn_deg"}
             or not {"seconds", "speed"} <= set(seg)
         ):
-            raise ValueError(f"{where}: expected {{seconds, speed[, turn_deg]}}, got {seg!r}")
+            raise ConfigError(f"{where}: expected {{seconds, speed[, turn_deg]}}, got {seg!r}")
         speed = seg["speed"]
         if not (speed in ("slow", "fast") or (isinstance(speed, (int, float)) and speed >= 0)):
-            raise ValueError(f"{where}: speed must be a number >= 0 (m/s), 'slow' or 'fast', got {speed!r}")
+            raise ConfigError(f"{where}: speed must be a number >= 0 (m/s), 'slow' or 'fast', got {speed!r}")
         if not (isinstance(seg["seconds"], (int, float)) and seg["seconds"] > 0):
-            raise ValueError(f"{where}: seconds must be > 0, got {seg['seconds']!r}")
+            raise ConfigError(f"{where}: seconds must be > 0, got {seg['seconds']!r}")
         segments.append(
             CourseSegment(
                 float(seg["seconds"]),
@@ -102,7 +103,7 @@ def load_course(name: str | Path) -> Course:
         )
     course = Course(path.stem, tuple(segments), float(data.get("settle_s", 2.0)))
     if any(course.settle_s >= s.seconds for s in course.segments):
-        raise ValueError(f"{path}: settle_s={course.settle_s} must be shorter than every segment")
+        raise ConfigError(f"{path}: settle_s={course.settle_s} must be shorter than every segment")
     return course
 
 

@@ -17,6 +17,8 @@ import numpy as np
 import torch
 from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 
+from humanoid_rl.errors import ConfigError
+
 __all__ = ["WalkRenderer", "render_walk"]
 
 ROBOT_RGBA = (0.85, 0.55, 0.25, 1.0)
@@ -96,7 +98,7 @@ def render_walk(
     base = env.base_env
     policy_hz = round(1.0 / base.dt)
     if fps <= 0 or policy_hz % fps:
-        raise ValueError(f"fps must divide the policy rate {policy_hz} Hz, got {fps}")
+        raise ConfigError(f"fps must divide the policy rate {policy_hz} Hz, got {fps}")
     every, steps = policy_hz // fps, int(round(seconds * policy_hz))
     env.set_seed(seed)
     td = env.reset()

@@ -37,6 +37,7 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 from torchrl.modules import ProbabilisticActor
 
 from humanoid_rl.config import dataclass_from_dict
+from humanoid_rl.errors import ConfigError
 
 __all__ = ["WalkingCriteria", "run_walking_test", "walking_test_env_changes"]
 
@@ -59,7 +60,7 @@ def walking_test_env_changes(eval_cfg: dict[str, Any]) -> tuple[dict[str, Any], 
     command, episodes long enough, no auto-reset) and its criteria; unknown keys are named."""
     unknown = sorted(set(eval_cfg) - set(EVAL_KEYS))
     if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in config section 'eval'; known keys: {sorted(EVAL_KEYS)}")
+        raise ConfigError(f"unknown key(s) {unknown} in config section 'eval'; known keys: {sorted(EVAL_KEYS)}")
     criteria = dataclass_from_dict(WalkingCriteria, eval_cfg.get("criteria"), where="eval.criteria")
     env_changes: dict[str, Any] = {
         "command": {"fixed": list(eval_cfg["command"]), "resample_s": 0.0},

@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
+from humanoid_rl.errors import ConfigError
 from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip, ClipError
@@ -692,7 +693,7 @@ def export_bvh(
     hips move; ``mirror`` writes a left-handed file (the file's first axis negated); ``size`` scales the
     skeleton and its path (1.5 makes the 16-joint humanoid a human's size)."""
     if names not in NAME_STYLES or up not in _UP or units not in UNITS or rest not in ("down", "t-pose", "x"):
-        raise ValueError(f"names {names}, up {up}, units {units} or rest {rest} is not one export_bvh writes")
+        raise ConfigError(f"names {names}, up {up}, units {units} or rest {rest} is not one export_bvh writes")
     limbs = RobotLimbs(spec)
     kin = limbs.kin
     to_file = (np.diag([-1.0, 1.0, 1.0]) if mirror else np.eye(3)) @ _UP[up].T  # file = to_file @ ours

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.errors import InputError
 from humanoid_rl.robot import read_description
 
 __all__ = ["Clip", "ClipError", "load_clip", "robot_path", "save_clip"]
@@ -32,7 +33,7 @@ def robot_path(urdf: Path) -> str:
         return str(urdf)
 
 
-class ClipError(ValueError):
+class ClipError(InputError):
     """A clip file that cannot be used; the message names the file, line and column."""
 
 
@@ -97,6 +98,8 @@ def load_clip(
         text = path.read_text()
     except OSError as e:
         raise ClipError(f"{name}: cannot read clip: {e}") from e
+    except UnicodeDecodeError as e:
+        raise ClipError(f"{name}: not a clip (a text file): byte {e.start} is not UTF-8") from None
     header, rows = _split_lines(text)
     columns, fps, feet = _check_header(header, rows, name)
     joints = tuple(columns[len(ROOT_COLUMNS) :])

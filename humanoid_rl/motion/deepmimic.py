@@ -112,11 +112,14 @@ def import_deepmimic(
     path = Path(path)
     try:
         data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError) as e:
+    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as e:
         raise ClipError(f"{path}: not a DeepMimic motion file (JSON with 'Loop' and 'Frames'): {e}") from e
     if not isinstance(data, dict) or "Frames" not in data:
         raise ClipError(f"{path}: missing 'Frames'")
-    frames = np.asarray(data["Frames"], dtype=np.float64)
+    try:
+        frames = np.asarray(data["Frames"], dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ClipError(f"{path}: 'Frames' must be a list of rows of {FRAME_SIZE} numbers (humanoid3d)") from None
     if frames.ndim != 2 or frames.shape[1] != FRAME_SIZE or len(frames) < 2:
         raise ClipError(f"{path}: expected at least 2 frames of {FRAME_SIZE} numbers (humanoid3d), got {frames.shape}")
     if not np.isfinite(frames).all():

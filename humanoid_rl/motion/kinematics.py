@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import yourdfpy
 
+from humanoid_rl.errors import RobotError
 from humanoid_rl.rotations import quat_to_matrix
 
 __all__ = [
@@ -150,12 +151,12 @@ class Kinematics:
         children = {j.child for j in self.joints}
         roots = [name for name in self.link_names if name not in children]
         if len(roots) != 1:
-            raise ValueError(f"{description}: expected one root link, found {roots}")
+            raise RobotError(f"{description}: expected one root link, found {roots}")
         self.root = roots[0]
         movable = {j.name for j in self.joints if j.movable}
         unknown = [n for n in self.joint_names if n not in movable]
         if unknown:
-            raise ValueError(f"{description}: joints {unknown} are not revolute joints of this robot")
+            raise RobotError(f"{description}: joints {unknown} are not revolute joints of this robot")
         by_parent: dict[str, list[KinJoint]] = {}
         for j in self.joints:
             by_parent.setdefault(j.parent, []).append(j)
@@ -166,7 +167,7 @@ class Kinematics:
             for j in by_parent.get(link, []):
                 dof = self.joint_names.index(j.name) if j.name in self.joint_names else -1
                 if dof < 0 and j.movable:
-                    raise ValueError(f"{description}: revolute joint '{j.name}' has no angle in the given joint names")
+                    raise RobotError(f"{description}: revolute joint '{j.name}' has no angle in the given joint names")
                 self._steps.append(_Step(index[j.parent], index[j.child], j, dof))
                 stack.append(j.child)
 
@@ -218,7 +219,7 @@ class Kinematics:
             elif kind == "sphere":
                 points.append(tf[:3, 3] - [0.0, 0.0, size[0]])
         if not points:
-            raise ValueError(
+            raise RobotError(
                 f"{self.description}: link '{link}' has no box, capsule or sphere collision shape (a sole)"
             )
         return np.asarray(points)
@@ -253,7 +254,7 @@ def _read_mjcf(path: Path) -> tuple[tuple[str, ...], list[KinJoint], dict[str, l
     try:
         m = mujoco.MjModel.from_xml_path(str(path))
     except (ValueError, OSError) as e:
-        raise ValueError(f"cannot compile MJCF {path}: {e}") from e
+        raise RobotError(f"cannot compile MJCF {path}: {e}") from e
     name = lambda kind, i: mujoco.mj_id2name(m, kind, i)  # noqa: E731
     links = tuple(name(mujoco.mjtObj.mjOBJ_BODY, b) for b in range(1, m.nbody))
     wxyz = lambda q: np.asarray(q)[[1, 2, 3, 0]]  # noqa: E731
@@ -269,9 +270,9 @@ def _read_mjcf(path: Path) -> tuple[tuple[str, ...], list[KinJoint], dict[str, l
             joints.append(KinJoint(f"{child}_weld", parent_name, child, origin, np.array([1.0, 0, 0]), False))
             continue
         if count > 1 or int(m.jnt_type[first]) != int(mujoco.mjtJoint.mjJNT_HINGE):
-            raise ValueError(f"MJCF {path}: body '{child}' needs one hinge joint (or none); it has {count} joints")
+            raise RobotError(f"MJCF {path}: body '{child}' needs one hinge joint (or none); it has {count} joints")
         if m.qpos0[m.jnt_qposadr[first]] != 0:
-            raise ValueError(f"MJCF {path}: joint '{name(mujoco.mjtObj.mjOBJ_JOINT, first)}' has a nonzero ref")
+            raise RobotError(f"MJCF {path}: joint '{name(mujoco.mjtObj.mjOBJ_JOINT, first)}' has a nonzero ref")
         anchor = np.asarray(m.jnt_pos[first], dtype=np.float64)
         joints.append(
             KinJoint(

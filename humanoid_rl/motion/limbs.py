@@ -32,6 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from humanoid_rl.errors import RobotError
 from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip, robot_path
@@ -84,13 +85,13 @@ class RobotLimbs:
         for side, foot in zip(SIDES, spec.feet):
             knee = role_point(side, ("knee",))
             if knee is None:
-                raise ValueError(
+                raise RobotError(
                     f"robot '{spec.name}' ({spec.description.name}) has no {side}_knee role; "
                     f"retargeting needs the roles {side}_knee and at least one {side}_hip_* (conf/robot/*.yaml 'roles')"
                 )
             hip = role_point(side, ("hip_roll", "hip_pitch", "hip_yaw"))
             if hip is None:
-                raise ValueError(f"robot '{spec.name}' ({spec.description.name}) has no {side}_hip_roll/pitch/yaw role")
+                raise RobotError(f"robot '{spec.name}' ({spec.description.name}) has no {side}_hip_roll/pitch/yaw role")
             ankle = role_point(side, ("ankle_pitch", "ankle_roll")) or _Point(link[foot], foot)
             self.points.update({f"{side}_hip": hip, f"{side}_knee": knee, f"{side}_ankle": ankle})
             self.points[f"{side}_foot"] = _Point(link[foot], foot)
@@ -190,7 +191,7 @@ def retarget_limbs(
     shoulders = [source.get(f"{s}_shoulder") for s in SIDES]
     trunk_top = (shoulders[0] + shoulders[1]) / 2 if all(s is not None for s in shoulders) else None
     if trunk_top is None:
-        raise ValueError("the source has no shoulders: the trunk's direction is unknown")
+        raise RobotError("the source has no shoulders: the trunk's direction is unknown")
     rot = pelvis_frames(source["left_hip"], source["right_hip"], trunk_top)
     src_leg = np.median(
         np.mean(

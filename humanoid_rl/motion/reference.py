@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from humanoid_rl.errors import ConfigError
+
 from .clip import Clip
 from .kinematics import Kinematics, quat_to_matrix
 
@@ -147,11 +149,11 @@ class ReferenceMotion:
         self.joint_names = tuple(joint_names or clip.joint_names)
         missing = [n for n in self.joint_names if n not in clip.joint_names]
         if missing or len(self.joint_names) != len(clip.joint_names):
-            raise ValueError(f"{clip.source}: clip joints {clip.joint_names} do not match {self.joint_names}")
+            raise ConfigError(f"{clip.source}: clip joints {clip.joint_names} do not match {self.joint_names}")
         self.link_names = tuple(link_names or kin.link_names)
         unknown = [n for n in self.link_names if n not in kin.link_names]
         if unknown:
-            raise ValueError(f"{clip.source}: links {unknown} are not in {clip.urdf_path}")
+            raise ConfigError(f"{clip.source}: links {unknown} are not in {clip.urdf_path}")
         order = [clip.joint_names.index(n) for n in self.joint_names]
         fps, loop = clip.fps, clip.loop == "wrap"
         q = clip.joint_pos[:, order]
@@ -250,21 +252,21 @@ class ReferenceFamily:
 
     def __init__(self, refs: Sequence[ReferenceMotion], speeds: Sequence[float]) -> None:
         if not refs or len(refs) != len(speeds):
-            raise ValueError(
+            raise ConfigError(
                 f"a reference family needs one speed per clip, got {len(refs)} clips and {len(speeds)} speeds"
             )
         first = refs[0]
         for r in refs[1:]:
             if (r.joint_names, r.link_names, r.dt) != (first.joint_names, first.link_names, first.dt):
-                raise ValueError(
+                raise ConfigError(
                     f"{r.clip.source}: a family's clips need one robot and frame rate ({first.clip.source} differs)"
                 )
         if len(refs) > 1 and not all(r.loop for r in refs):
-            raise ValueError(
+            raise ConfigError(
                 f"a family of clips needs looping clips (loop: wrap): {[r.clip.source for r in refs if not r.loop]}"
             )
         if sorted(speeds) != list(speeds) or len(set(speeds)) != len(speeds) or speeds[0] < 0:
-            raise ValueError(f"a family's speeds must be distinct, >= 0 and in increasing order, got {list(speeds)}")
+            raise ConfigError(f"a family's speeds must be distinct, >= 0 and in increasing order, got {list(speeds)}")
         self.refs, self.size = tuple(refs), len(refs)
         self.device, self.dt, self.loop = first.device, first.dt, first.loop
         self.joint_names, self.link_names = first.joint_names, first.link_names
@@ -283,7 +285,7 @@ class ReferenceFamily:
     def period(self) -> float:
         """The cycle [s] of a family of one (what the walking test averages the velocity over)."""
         if self.size != 1:
-            raise ValueError("a family of clips has one period per clip: use period_of(index)")
+            raise ConfigError("a family of clips has one period per clip: use period_of(index)")
         return self.refs[0].period
 
     def frames(self) -> dict[str, object]:

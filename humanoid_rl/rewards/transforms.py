@@ -16,6 +16,8 @@ from tensordict import TensorDictBase
 from torchrl.data import Composite, Unbounded
 from torchrl.envs import Transform
 
+from humanoid_rl.errors import ConfigError
+
 from . import terms as T
 
 __all__ = ["IMITATION_TERMS", "RewardConfig", "WalkReward"]
@@ -43,19 +45,19 @@ class RewardConfig:
         known = {"kind", "w_imitation", "w_command", "imitation", "command"}
         unknown = sorted(set(d) - known)
         if unknown:
-            raise ValueError(f"unknown key(s) {unknown} in config section 'reward'; known keys: {sorted(known)}")
+            raise ConfigError(f"unknown key(s) {unknown} in config section 'reward'; known keys: {sorted(known)}")
         kind = d.get("kind", "paper")
         if kind not in ("paper", "alive"):
-            raise ValueError(f"reward.kind must be 'paper' or 'alive', got {kind!r}")
+            raise ConfigError(f"reward.kind must be 'paper' or 'alive', got {kind!r}")
         terms = dict((d.get("imitation") or {}).get("terms", {}))
         bad = sorted(set(terms) - set(IMITATION_TERMS))
         if bad:
-            raise ValueError(f"reward.imitation.terms: unknown term(s) {bad}; known terms: {sorted(IMITATION_TERMS)}")
+            raise ConfigError(f"reward.imitation.terms: unknown term(s) {bad}; known terms: {sorted(IMITATION_TERMS)}")
         imitation = {}
         for name, spec in terms.items():
             extra = sorted(set(spec) - {"weight", "scale"})
             if extra:
-                raise ValueError(f"reward.imitation.terms.{name}: unknown key(s) {extra}; known: ['scale', 'weight']")
+                raise ConfigError(f"reward.imitation.terms.{name}: unknown key(s) {extra}; known: ['scale', 'weight']")
             imitation[name] = (float(spec["weight"]), float(spec["scale"]))
         return cls(
             kind=kind,

@@ -10,6 +10,8 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
+from humanoid_rl.errors import RobotError
+
 __all__ = ["DescribedJoint", "is_mjcf", "read_description"]
 
 
@@ -36,7 +38,7 @@ def _read_urdf(path: Path) -> tuple[list[DescribedJoint], set[str]]:
     try:
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as e:
-        raise ValueError(f"cannot read URDF {path}: {e}") from e
+        raise RobotError(f"cannot read URDF {path}: {e}") from e
     links = {link.get("name") for link in root.iter("link")}
     joints = []
     for j in root.iter("joint"):
@@ -44,10 +46,10 @@ def _read_urdf(path: Path) -> tuple[list[DescribedJoint], set[str]]:
             continue
         limit = j.find("limit")
         if limit is None or any(limit.get(k) is None for k in ("lower", "upper", "effort", "velocity")):
-            raise ValueError(f"URDF {path}: joint '{j.get('name')}' needs <limit lower upper effort velocity>")
+            raise RobotError(f"URDF {path}: joint '{j.get('name')}' needs <limit lower upper effort velocity>")
         lo, hi, eff, vel = (float(limit.get(k)) for k in ("lower", "upper", "effort", "velocity"))
         if not lo < hi or eff <= 0 or vel <= 0:
-            raise ValueError(
+            raise RobotError(
                 f"URDF {path}: joint '{j.get('name')}' has limits lower={lo} upper={hi} effort={eff} velocity={vel}; "
                 "expected lower < upper and positive effort and velocity"
             )
@@ -61,7 +63,7 @@ def _read_mjcf(path: Path) -> tuple[list[DescribedJoint], set[str]]:
     try:
         model = mujoco.MjModel.from_xml_path(str(path))
     except (ValueError, OSError) as e:  # MuJoCo's compiler says what and where
-        raise ValueError(f"cannot compile MJCF {path}: {e}") from e
+        raise RobotError(f"cannot compile MJCF {path}: {e}") from e
     name = lambda kind, i: mujoco.mj_id2name(model, kind, i)  # noqa: E731
     links = {name(mujoco.mjtObj.mjOBJ_BODY, b) for b in range(1, model.nbody)}  # body 0 is the world
     one_dof = (int(mujoco.mjtJoint.mjJNT_HINGE), int(mujoco.mjtJoint.mjJNT_SLIDE))
@@ -71,10 +73,10 @@ def _read_mjcf(path: Path) -> tuple[list[DescribedJoint], set[str]]:
             continue
         jname = name(mujoco.mjtObj.mjOBJ_JOINT, j)
         if not model.jnt_limited[j]:
-            raise ValueError(f"MJCF {path}: joint '{jname}' needs a range (limited joints only)")
+            raise RobotError(f"MJCF {path}: joint '{jname}' needs a range (limited joints only)")
         lo, hi = (float(v) for v in model.jnt_range[j])
         if not lo < hi:
-            raise ValueError(f"MJCF {path}: joint '{jname}' has range [{lo}, {hi}]; expected lower < upper")
+            raise RobotError(f"MJCF {path}: joint '{jname}' has range [{lo}, {hi}]; expected lower < upper")
         effort = math.nan
         if model.jnt_actfrclimited[j]:
             effort = float(max(abs(v) for v in model.jnt_actfrcrange[j]))

@@ -14,6 +14,8 @@ import fnmatch
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from humanoid_rl.errors import RobotError
+
 __all__ = ["ARM_ROLES", "LEG_ROLES", "ROLES", "WAIST_ROLES", "resolve_roles"]
 
 LEG_ROLES = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
@@ -33,15 +35,15 @@ def resolve_roles(table: Any, joints: Sequence[str], *, source: str) -> dict[str
     if table is None:
         return {role: role for role in ROLES if role in joints}
     if not isinstance(table, Mapping):
-        raise ValueError(f"{source}: 'roles' must be a mapping of role to joint name or pattern, got {table!r}")
+        raise RobotError(f"{source}: 'roles' must be a mapping of role to joint name or pattern, got {table!r}")
     unknown = sorted(set(table) - set(ROLES))
     if unknown:
-        raise ValueError(f"{source}: roles {unknown} are not roles; known roles: {list(ROLES)}")
+        raise RobotError(f"{source}: roles {unknown} are not roles; known roles: {list(ROLES)}")
     out: dict[str, str] = {}
     for role, pattern in table.items():
         matches = fnmatch.filter(joints, str(pattern))
         if len(matches) != 1:
-            raise ValueError(
+            raise RobotError(
                 f"{source}: roles.{role} '{pattern}' matches {len(matches)} joints {matches}; expected exactly one "
                 f"of {list(joints)}"
             )
@@ -49,6 +51,6 @@ def resolve_roles(table: Any, joints: Sequence[str], *, source: str) -> dict[str
     taken: dict[str, str] = {}
     for role, joint in out.items():
         if joint in taken:
-            raise ValueError(f"{source}: joint '{joint}' has two roles, {taken[joint]} and {role}")
+            raise RobotError(f"{source}: joint '{joint}' has two roles, {taken[joint]} and {role}")
         taken[joint] = role
     return {role: out[role] for role in ROLES if role in out}

@@ -20,6 +20,7 @@ from typing import Any
 import yaml
 
 from humanoid_rl import PROJECT_ROOT
+from humanoid_rl.errors import RobotError
 
 from .description import is_mjcf, read_description
 from .roles import resolve_roles
@@ -55,12 +56,19 @@ def load_robot_spec(robot: str | Path) -> RobotSpec:
         path = PROJECT_ROOT / "conf" / "robot" / f"{robot}.yaml"
     try:
         data = yaml.safe_load(path.read_text())
-    except (OSError, yaml.YAMLError) as e:
-        raise ValueError(f"cannot read robot config {path}: {e}") from e
+    except (OSError, yaml.YAMLError, UnicodeDecodeError) as e:
+        raise RobotError(f"cannot read robot config {path}: {e}") from None
     if not isinstance(data, Mapping):
-        raise ValueError(f"robot config {path}: expected a mapping of keys, got {type(data).__name__}")
+        raise RobotError(f"robot config {path}: expected a mapping of keys, got {type(data).__name__}")
     data = {k: v for k, v in data.items() if k != "defaults"}  # Hydra's (the robot's own clip), not the robot's
     return RobotSpec.from_dict(data, source=str(path))
+
+
+def _positive(value: Any, *, field: str, source: str) -> float:
+    """A finite number > 0, else an error naming the field."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+        raise RobotError(f"{source}: {field} must be a finite number > 0, got {value!r}")
+    return float(value)
 
 
 def _per_joint(table: Any, joints: list[str], *, field: str, source: str, default: float | None) -> tuple[float, ...]:
@@ -68,15 +76,17 @@ def _per_joint(table: Any, joints: list[str], *, field: str, source: str, defaul
     if isinstance(table, int | float):
         table = {"*": table}
     if not isinstance(table, Mapping):
-        raise ValueError(f"{source}: '{field}' must be a number or a mapping of joint-name patterns to numbers")
+        raise RobotError(f"{source}: '{field}' must be a number or a mapping of joint-name patterns to numbers")
     for pattern in table:
         if not fnmatch.filter(joints, str(pattern)):
-            raise ValueError(f"{source}: '{field}' pattern '{pattern}' matches no joint; joints are {joints}")
+            raise RobotError(f"{source}: '{field}' pattern '{pattern}' matches no joint; joints are {joints}")
     values = []
     for joint in joints:
         match = next((v for p, v in table.items() if fnmatch.fnmatchcase(joint, str(p))), default)
         if match is None:
-            raise ValueError(f"{source}: '{field}' has no value for joint '{joint}'")
+            raise RobotError(f"{source}: '{field}' has no value for joint '{joint}'")
+        if isinstance(match, bool) or not isinstance(match, int | float) or not math.isfinite(match):
+            raise RobotError(f"{source}: '{field}' for joint '{joint}' must be a finite number, got {match!r}")
         values.append(float(match))
     return tuple(values)
 
@@ -87,12 +97,12 @@ def _sole_spheres(value: Any, source: str) -> tuple[int, int, float, float] | No
         return None
     expected = "null or {grid: [nx, ny], radius: r, below: d} with whole nx, ny >= 1, r > 0 and d >= 0 (m)"
     if not isinstance(value, Mapping) or set(value) != {"grid", "radius", "below"}:
-        raise ValueError(f"{source}: sole_spheres must be {expected}; got {value!r}")
+        raise RobotError(f"{source}: sole_spheres must be {expected}; got {value!r}")
     grid, radius, below = value["grid"], value["radius"], value["below"]
     ok_grid = isinstance(grid, Sequence) and len(grid) == 2 and all(isinstance(n, int) and n >= 1 for n in grid)
     ok_sizes = all(isinstance(v, (int, float)) for v in (radius, below)) and radius > 0 and below >= 0
     if not (ok_grid and ok_sizes):
-        raise ValueError(f"{source}: sole_spheres must be {expected}; got {dict(value)!r}")
+        raise RobotError(f"{source}: sole_spheres must be {expected}; got {dict(value)!r}")
     return int(grid[0]), int(grid[1]), float(radius), float(below)
 
 
@@ -100,7 +110,7 @@ def _patterns(value: Any, *, field: str, source: str) -> tuple[str, ...] | None:
     if value is None:
         return None
     if isinstance(value, str) or not isinstance(value, Sequence) or not value:
-        raise ValueError(f"{source}: '{field}' must be a non-empty list of name patterns, got {value!r}")
+        raise RobotError(f"{source}: '{field}' must be a non-empty list of name patterns, got {value!r}")
     return tuple(str(v) for v in value)
 
 
@@ -112,12 +122,12 @@ def _efforts(table: Any, described: list, *, path: Path, source: str) -> tuple[f
     for i, j in enumerate(described):
         value = given[i] if given is not None and not math.isnan(given[i]) else j.effort
         if math.isnan(value):
-            raise ValueError(
+            raise RobotError(
                 f"{source}: joint '{j.name}' has no effort limit in {path} (no actuator force range); give it in "
                 "the yaml's 'effort' (N m per joint pattern)"
             )
         if not value > 0:
-            raise ValueError(f"{source}: effort {value} for '{j.name}' must be positive")
+            raise RobotError(f"{source}: effort {value} for '{j.name}' must be positive")
         out.append(float(value))
     return tuple(out)
 
@@ -156,31 +166,38 @@ class RobotSpec:
         """Validate a robot yaml (as a mapping) against its description file; ``source`` names it in errors."""
         both = [(old, new) for old, new in _ALIASES.items() if old in data and new in data]
         if both:
-            raise ValueError(f"{source}: give '{both[0][1]}' or its old name '{both[0][0]}', not both")
+            raise RobotError(f"{source}: give '{both[0][1]}' or its old name '{both[0][0]}', not both")
         data = {_ALIASES.get(k, k): v for k, v in data.items()}
         unknown = sorted(set(data) - _KEYS)
         if unknown:
-            raise ValueError(f"{source}: unknown key(s) {unknown}; known keys: {sorted(_KEYS)}")
+            raise RobotError(f"{source}: unknown key(s) {unknown}; known keys: {sorted(_KEYS)}")
         missing = sorted(k for k in _KEYS - _OPTIONAL if k not in data)
         if missing:
-            raise ValueError(f"{source}: missing key(s) {missing}")
+            raise RobotError(f"{source}: missing key(s) {missing}")
+        for key in ("name", "description", "base_link"):
+            if not isinstance(data[key], str) or not data[key]:
+                raise RobotError(f"{source}: {key} must be a name (a string), got {data[key]!r}")
+        for key in ("feet", "end_effectors"):
+            if not isinstance(data[key], (list, tuple)) or not all(isinstance(v, str) for v in data[key]):
+                raise RobotError(f"{source}: {key} must be a list of link names, got {data[key]!r}")
+        scalars = {key: _positive(data[key], field=key, source=source) for key in ("action_scale", "spawn_height")}
         path = Path(str(data["description"]))
         path = path if path.is_absolute() else root / path
         if not path.is_file():
-            raise ValueError(f"{source}: description '{data['description']}' not found (looked for {path})")
+            raise RobotError(f"{source}: description '{data['description']}' not found (looked for {path})")
         described, links = read_description(path)
         # File order here; the simulator reorders the spec to Newton's depth-first joint order.
         names = [j.name for j in described]
         if data["base_link"] not in links:
-            raise ValueError(f"{source}: base_link '{data['base_link']}' is not a link of {path}")
+            raise RobotError(f"{source}: base_link '{data['base_link']}' is not a link of {path}")
         for key in ("feet", "end_effectors"):
             bad = [link for link in data[key] if link not in links]
             if bad:
-                raise ValueError(f"{source}: {key} {bad} are not links of {path}; links are {sorted(links)}")
+                raise RobotError(f"{source}: {key} {bad} are not links of {path}; links are {sorted(links)}")
         default = _per_joint(data.get("default_pose", {}), names, field="default_pose", source=source, default=0.0)
         for j, q in zip(described, default):
             if not j.lower <= q <= j.upper:
-                raise ValueError(
+                raise RobotError(
                     f"{source}: default_pose {q} for '{j.name}' is outside its limits [{j.lower}, {j.upper}]"
                 )
         spec = cls(
@@ -197,16 +214,16 @@ class RobotSpec:
             joint_upper=tuple(j.upper for j in described),
             joint_effort=_efforts(data.get("effort"), described, path=path, source=source),
             armature=_per_joint(data["armature"], names, field="armature", source=source, default=None),
-            action_scale=float(data["action_scale"]),
-            spawn_height=float(data["spawn_height"]),
+            action_scale=scalars["action_scale"],
+            spawn_height=scalars["spawn_height"],
             sole_spheres=_sole_spheres(data.get("sole_spheres"), source),
             roles=resolve_roles(data.get("roles"), names, source=source),
             collision_shapes=_patterns(data.get("collision_shapes"), field="collision_shapes", source=source),
         )
         if min(spec.stiffness) < 0 or min(spec.damping) < 0 or min(spec.armature) < 0:
-            raise ValueError(f"{source}: stiffness, damping and armature must be >= 0")
+            raise RobotError(f"{source}: stiffness, damping and armature must be >= 0")
         if len(spec.feet) != 2:
-            raise ValueError(f"{source}: feet must name two links (left, right), got {list(spec.feet)}")
+            raise RobotError(f"{source}: feet must name two links (left, right), got {list(spec.feet)}")
         return spec
 
     @property
@@ -224,7 +241,7 @@ class RobotSpec:
     def reordered(self, joint_names: list[str] | tuple[str, ...]) -> RobotSpec:
         """The same spec with every per-joint tuple in ``joint_names`` order (the simulator's)."""
         if sorted(joint_names) != sorted(self.joint_names):
-            raise ValueError(
+            raise RobotError(
                 f"{self.description}: simulated joints {list(joint_names)} differ from the file's "
                 f"{list(self.joint_names)}"
             )

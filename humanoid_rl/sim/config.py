@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from humanoid_rl.config import register_dataclass
+from humanoid_rl.errors import ConfigError
 
 __all__ = [
     "FrictionRandomization",
@@ -49,13 +50,13 @@ class SimConfig:
 
     def __post_init__(self) -> None:
         if self.policy_hz <= 0 or self.substeps < 1:
-            raise ValueError(f"sim.policy_hz must be > 0 and sim.substeps >= 1, got {self.policy_hz}, {self.substeps}")
+            raise ConfigError(f"sim.policy_hz must be > 0 and sim.substeps >= 1, got {self.policy_hz}, {self.substeps}")
         if self.solver != "mujoco":
-            raise ValueError(f"sim.solver: only 'mujoco' (SolverMuJoCo) is supported, got {self.solver!r}")
+            raise ConfigError(f"sim.solver: only 'mujoco' (SolverMuJoCo) is supported, got {self.solver!r}")
         if self.ground_contact not in GROUND_CONTACT:
-            raise ValueError(f"sim.ground_contact must be one of {list(GROUND_CONTACT)}, got {self.ground_contact!r}")
+            raise ConfigError(f"sim.ground_contact must be one of {list(GROUND_CONTACT)}, got {self.ground_contact!r}")
         if self.njmax < 1 or self.nconmax < 1:
-            raise ValueError(f"sim.njmax and sim.nconmax must be >= 1, got {self.njmax}, {self.nconmax}")
+            raise ConfigError(f"sim.njmax and sim.nconmax must be >= 1, got {self.njmax}, {self.nconmax}")
 
     @property
     def physics_dt(self) -> float:
@@ -87,22 +88,22 @@ class TerrainConfig:
 
     def __post_init__(self) -> None:
         if self.friction <= 0 or self.height_range < 0 or self.resolution <= 0 or self.bump_size < self.resolution:
-            raise ValueError(
+            raise ConfigError(
                 "terrain needs friction > 0, height_range >= 0 and bump_size >= resolution > 0, got "
                 f"friction={self.friction} height_range={self.height_range} "
                 f"bump_size={self.bump_size} resolution={self.resolution}"
             )
         if self.kind not in ("flat", "rough"):
-            raise ValueError(f"terrain.kind must be 'flat' or 'rough', got {self.kind!r}")
+            raise ConfigError(f"terrain.kind must be 'flat' or 'rough', got {self.kind!r}")
         if self.kind == "rough" and self.spawn_xy_range + 2.0 > self.size / 2:
-            raise ValueError(
+            raise ConfigError(
                 f"terrain.spawn_xy_range={self.spawn_xy_range} leaves no room on a heightfield of size {self.size} m"
             )
 
 
 def _check_range(value: tuple[float, float], name: str, *, minimum: float) -> None:
     if len(value) != 2 or not minimum <= value[0] <= value[1]:
-        raise ValueError(f"{name} must be [low, high] with {minimum} <= low <= high, got {list(value)}")
+        raise ConfigError(f"{name} must be [low, high] with {minimum} <= low <= high, got {list(value)}")
 
 
 @register_dataclass
@@ -147,7 +148,7 @@ class PushRandomization:
 
     def __post_init__(self) -> None:
         if self.interval_s <= 0 or self.max_velocity < 0:
-            raise ValueError(
+            raise ConfigError(
                 "randomization.push needs interval_s > 0 and max_velocity "
                 f">= 0, got {self.interval_s}, {self.max_velocity}"
             )

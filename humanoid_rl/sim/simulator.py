@@ -20,6 +20,7 @@ import warp as wp
 from newton.sensors import SensorContact
 from newton.solvers import SolverMuJoCo
 
+from humanoid_rl.errors import ConfigError
 from humanoid_rl.robot import RobotSpec
 from humanoid_rl.rotations import quat_to_matrix
 
@@ -66,7 +67,7 @@ class HumanoidSim:
         seed: int = 0,
     ) -> None:
         if world_count < 1:
-            raise ValueError(f"world_count must be >= 1, got {world_count}")
+            raise ConfigError(f"world_count must be >= 1, got {world_count}")
         self.cfg = sim or SimConfig()
         self.terrain_cfg = terrain or TerrainConfig()
         self.rand_cfg = randomization or RandomizationConfig()
@@ -189,7 +190,7 @@ class HumanoidSim:
             _spheres_for_soles(b, spec)
         self._fall_shapes = _limit_ground_contact(b, spec, self.cfg.ground_contact)
         if b.joint_dof_count != _ROOT_DOFS + spec.num_joints:
-            raise ValueError(f"{spec.description}: expected a floating base and {spec.num_joints} 1-DOF joints")
+            raise ConfigError(f"{spec.description}: expected a floating base and {spec.num_joints} 1-DOF joints")
         for i in range(spec.num_joints):
             dof = _ROOT_DOFS + i
             b.joint_target_ke[dof] = spec.stiffness[i]
@@ -233,7 +234,7 @@ class HumanoidSim:
             patterns = [p for p in rc.mass.links if p != "legs"]
             unmatched = [p for p in patterns if not fnmatch.filter(self.body_names, p)]
             if unmatched:
-                raise ValueError(
+                raise ConfigError(
                     f"randomization.mass.links {unmatched} match no link; links are {list(self.body_names)}"
                 )
             legs = self.leg_links() if "legs" in rc.mass.links else set()
@@ -512,7 +513,7 @@ def _spheres_for_soles(b: newton.ModelBuilder, spec: RobotSpec) -> None:
             if sb == body and st == newton.GeoType.BOX and sf & newton.ShapeFlags.COLLIDE_SHAPES
         ]
         if len(boxes) != 1:
-            raise ValueError(
+            raise ConfigError(
                 f"{spec.description}: robot.sole_spheres needs link '{foot}' to have exactly one box collision "
                 f"geometry (its sole), found {len(boxes)}; set sole_spheres: null in the robot config for other feet"
             )
@@ -551,7 +552,7 @@ def _fall_shape(body: int, xform, geo_type: int, scale) -> _FallShape:
         return _FallShape(body, pos, quat, (0.0, 0.0, sy), sx, 0.0)
     if geo_type == newton.GeoType.CYLINDER:
         return _FallShape(body, pos, quat, (0.0, 0.0, sy), 0.0, sx)
-    raise ValueError(
+    raise ConfigError(
         f"robot shape of type {newton.GeoType(geo_type).name} on body {body}: the geometric fall check handles "
         "box, sphere, capsule and cylinder collision geometry; use sim.ground_contact=all for other shapes"
     )
@@ -569,7 +570,7 @@ def _keep_collision_shapes(b: newton.ModelBuilder, spec: RobotSpec) -> None:
     ]
     if unmatched:
         known = sorted({n for n, _ in names.values()})
-        raise ValueError(
+        raise ConfigError(
             f"{spec.description}: robot.collision_shapes {unmatched} name no collision shape; shapes are {known} "
             f"(or their links' names)"
         )
@@ -596,7 +597,7 @@ def _limit_ground_contact(b: newton.ModelBuilder, spec: RobotSpec, mode: str) ->
     silent = off_feet
     if mode == "studs":
         if spec.sole_spheres is None:
-            raise ValueError(f"sim.ground_contact=studs needs robot.sole_spheres (robot '{spec.name}' has none)")
+            raise ConfigError(f"sim.ground_contact=studs needs robot.sole_spheres (robot '{spec.name}' has none)")
         silent = off_feet + [i for i in colliders if b.shape_body[i] in feet and b.shape_type[i] == newton.GeoType.BOX]
     for i in silent:
         b.shape_collision_group[i] = 0
