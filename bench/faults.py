@@ -18,7 +18,7 @@ files left behind. At the end: whether the CSV and TensorBoard logs hold exactly
 iteration, and how far the final policy is from that of the same run made without kills.
 
     python bench/faults.py --kills 20 --out runs/faults.json          # the long version (minutes)
-    python bench/faults.py --kills 3 --iterations 6                   # what tests/test_faults.py runs
+    python bench/faults.py --kinds checkpoint_write sigterm --iterations 6 --no-reference   # two faults, quickly
 """
 
 from __future__ import annotations

@@ -17,6 +17,7 @@ import pickle
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import torch
 import yaml
@@ -82,7 +83,11 @@ def _refused_or_read(what: str, path: Path, load, errors=(InputError,)) -> None:
     """``load(path)`` reads the file or raises one of ``errors`` naming it, in time."""
     t0 = time.perf_counter()
     try:
-        load(path)
+        out = load(path)
+        clip = out[0] if isinstance(out, tuple) else out
+        for name in ("root_pos", "root_quat", "joint_pos"):  # what an importer returns is a usable clip
+            if hasattr(clip, name):
+                assert np.isfinite(getattr(clip, name)).all(), f"{what}: accepted, and its clip's {name} is not finite"
     except errors as e:
         assert path.name in str(e) or str(path) in str(e), f"{what}: the error does not name the file: {e}"
     assert time.perf_counter() - t0 < SECONDS, f"{what}: {time.perf_counter() - t0:.1f} s on one input"

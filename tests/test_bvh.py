@@ -246,8 +246,9 @@ def test_an_implausible_import_is_refused_and_not_written(tmp_path, spec, capsys
     export_bvh(_long_walk(spec, fps=60.0), spec, path, names="lafan", up="y")
     out = tmp_path / "never.txt"
     # told the wrong up axis, the importer makes nonsense of it: it says so and writes nothing
-    assert main(["import-bvh", str(path), "--cycle", "auto", "--up", "z", "--out", str(out)]) == 1
-    assert not out.exists()
+    with pytest.raises(SystemExit) as e:  # the one-line error of a bad input, exit status 2
+        main(["import-bvh", str(path), "--cycle", "auto", "--up", "z", "--out", str(out)])
+    assert e.value.code == 2 and not out.exists()
     err = capsys.readouterr().err
     assert "detected up +z" in err and "--up" in err
 

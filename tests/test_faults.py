@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-import json
+import argparse
 import math
-import subprocess
+import os
+import random
+import signal
 import sys
 
 import pytest
@@ -13,6 +15,8 @@ from test_train import tiny_cfg
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import Trainer
+from humanoid_rl.agents.checkpoint import load_checkpoint
+from humanoid_rl.config import compose_config
 
 CLEAN, BROKEN_STATE, BROKEN_ACTION = [0, 3], 1, 2
 
@@ -74,33 +78,66 @@ def test_a_nan_in_one_world_mid_training_resets_that_world_and_leaves_the_others
     assert not torch.equal(b["next", "reward"][BROKEN_STATE], a["next", "reward"][BROKEN_STATE])
 
 
-@pytest.mark.duration(120)
-def test_a_run_killed_inside_a_checkpoint_write_and_stopped_by_sigterm_goes_on_to_the_end(tmp_path):
-    """Two faults (bench/faults.py): SIGKILL inside a checkpoint write, then SIGTERM; each start resumes."""
-    out = tmp_path / "faults.json"
-    subprocess.run(
-        [
-            sys.executable,
-            str(PROJECT_ROOT / "bench" / "faults.py"),
-            "--kinds",
-            "checkpoint_write",
-            "sigterm",
-            "--iterations",
-            "6",
-            "--no-reference",
-            "--dir",
-            str(tmp_path / "runs"),
-            "--out",
-            str(out),
-        ],
-        check=True,
-        timeout=600,
-    )
-    r = json.loads(out.read_text())
-    kills = {k["kind"]: k for k in r["kill_log"]}
-    assert r["finished"] and r["survived"] == r["kills"] == 2
-    assert kills["checkpoint_write"]["exit_status"] == -9 and kills["checkpoint_write"]["half_written_files"]
-    assert kills["sigterm"]["exit_status"] in (143, 0)  # 0: the run had finished before the signal came
-    assert r["unreadable_checkpoints"] == 0 and r["temporary_files_at_the_end"] == 0
-    assert r["iterations_lost_max"] <= r["checkpoint_every"]
-    assert r["csv_rows"] == {"duplicated": 0, "missing": 0} and r["tensorboard_rows"] == {"duplicated": 0, "missing": 0}
+def _faults():
+    """bench/faults.py, the harness, as a module."""
+    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
+    import faults
+
+    return faults
+
+
+@pytest.mark.duration(60)
+def test_a_run_killed_inside_a_checkpoint_write_resumes_and_its_logs_have_one_row_per_iteration(tmp_path):
+    """One fault of bench/faults.py's 20 (``python bench/faults.py --kills 20`` is the long version):
+    SIGKILL inside a checkpoint write, in a subprocess; then the same run continued here to its end."""
+    faults = _faults()
+    run, args = tmp_path / "run", argparse.Namespace(iterations=6, checkpoint_every=2)
+    with open(tmp_path / "run.log", "ab") as log:
+        k = faults.kill_once(run, "checkpoint_write", random.Random(0), args, log)
+    assert k["exit_status"] == -9 and k["half_written_files"] and k["unreadable"] == 0
+    assert k["iteration_reached"] - (k["last_checkpoint"] or 0) <= args.checkpoint_every
+    more = ["train.max_iterations=6", "train.checkpoint_every=2", "train.resume=auto", "train.walk_test_every=0"]
+    cfg = compose_config([*faults.TINY, *more])
+    again = Trainer(cfg, run)
+    # resumed from the newest whole checkpoint (a best.pt, when the kill came before the first last.pt)
+    assert (k["last_checkpoint"] or 0) <= again.iteration <= k["iteration_reached"]
+    assert k["iteration_reached"] - again.iteration <= args.checkpoint_every  # the iterations lost
+    again.train()
+    assert faults.checkpoint_health(run)[1:] == (0, [], 6) and not list((run / "checkpoints").glob(".*.tmp"))
+    for steps in (faults.csv_steps(run), faults.tensorboard_steps(run)):
+        assert sorted(steps) == list(range(1, 7)), steps  # one row per iteration: none twice, none missing
+
+
+@pytest.mark.duration(30)
+def test_sigterm_stops_at_the_end_of_the_iteration_with_last_pt_and_exit_143(tmp_path):
+    trainer = Trainer(tiny_cfg("+experiment=ppo", "terrain=flat", "train.max_iterations=200"), tmp_path)
+    update = trainer._update
+
+    def update_then_signal(batch):  # SIGTERM arrives in the middle of the first update
+        out = update(batch)
+        if trainer.iteration == 0:
+            os.kill(os.getpid(), signal.SIGTERM)
+        return out
+
+    trainer._update = update_then_signal
+    before = signal.getsignal(signal.SIGTERM)
+    with pytest.raises(SystemExit) as e:
+        trainer.train()
+    assert e.value.code == 143 and trainer.iteration == 1  # the iteration under way was finished, no more
+    last = load_checkpoint(tmp_path / "checkpoints" / "last.pt")
+    assert last["iteration"] == 1
+    assert signal.getsignal(signal.SIGTERM) == before  # the run's handler is gone with the run
+
+
+def test_a_run_killed_before_its_first_last_pt_resumes_from_its_best_pt_and_drops_a_half_write(tmp_path):
+    """What a SIGKILL in the first iterations leaves: a best.pt, no last.pt, and the temporary file of
+    an unfinished write. ``train.resume=auto`` continues from the best.pt and removes that file."""
+    cfg = ("+experiment=ppo", "terrain=flat", "train.checkpoint_every=100")
+    first = Trainer(tiny_cfg(*cfg, "train.max_iterations=2"), tmp_path)
+    first.train()
+    (tmp_path / "checkpoints" / "last.pt").unlink()  # as if killed before the first last.pt
+    stale = tmp_path / "checkpoints" / ".last.pt.abc123.tmp"
+    stale.write_bytes(b"half a checkpoint")
+    again = Trainer(tiny_cfg(*cfg, "train.max_iterations=3", "train.resume=auto"), tmp_path)
+    assert again.resumed_from.endswith("best.pt") and again.iteration >= 1
+    assert not stale.exists()

@@ -551,6 +551,7 @@ def import_bvh(
     offset = frames[0] if frames is not None else 0
     first_file, last_file = offset, offset + len(bvh.motion) - 1
     points = keypoint_positions(bvh, find_limbs(bvh, skeleton.get("joints")))
+    _check_skeleton(points, path)
     conv = detect_conventions(points, up=up or skeleton.get("up"), forward=forward, units=units)
     axes, metres = conv["axes"], conv["metres"]
     limbs = RobotLimbs(spec)
@@ -611,6 +612,23 @@ def source_keypoints(path: str | Path, clip: Clip, skeleton: dict | None = None)
     turn = axis_angle_matrix(np.array([0.0, 0.0, 1.0]), -np.arctan2(-left[0], left[1]))
     start = (ours["left_hip"][0] + ours["right_hip"][0]) / 2 * [1.0, 1.0, 0.0]
     return {k: (v - start) @ turn.T for k, v in ours.items()}
+
+
+def _check_skeleton(points: dict[str, np.ndarray], path: Path) -> None:
+    """Keypoints that a pose can be read from: finite, the hips apart, every leg bone of some length."""
+    for key, p in points.items():
+        if not np.isfinite(p).all():
+            raise ClipError(f"{path}: {key} is not finite at frame {int(np.argwhere(~np.isfinite(p))[0, 0])}")
+    apart = np.linalg.norm(points["left_hip"] - points["right_hip"], axis=-1)
+    if not (apart > 1e-6).all():
+        raise ClipError(f"{path}: the hips coincide at frame {int(np.argmax(apart <= 1e-6))}: no left from right")
+    for side in SIDES:
+        for a, b in (("hip", "knee"), ("knee", "ankle")):
+            length = np.linalg.norm(points[f"{side}_{b}"] - points[f"{side}_{a}"], axis=-1)
+            if not (length > 1e-6).all():
+                raise ClipError(
+                    f"{path}: the {side} {a}-{b} bone has no length at frame {int(np.argmax(length <= 1e-6))}"
+                )
 
 
 def _position_channels(bvh: Bvh) -> str:
@@ -700,7 +718,7 @@ def export_bvh(
     per_unit = size / UNITS[units]
     hips_name, spine_name, neck_name, side_fmt, parts = NAME_STYLES[names]
     tf = kin.link_transforms(clip.root_pos, clip.root_quat, clip.joint_pos)
-    zero = limbs._zero
+    zero = limbs.zero_pose
     torso = (
         kin.link_names.index(
             next(j.parent for j in kin.joints if j.child == kin.link_names[limbs.points["left_shoulder"].link])

@@ -35,7 +35,7 @@ import numpy as np
 from humanoid_rl.errors import RobotError
 from humanoid_rl.robot import RobotSpec
 
-from .clip import Clip, robot_path
+from .clip import Clip, ClipError, robot_path
 from .gait import sole_corners_world
 from .kinematics import Kinematics, axis_angle_matrix, gauss_newton, quat_from_matrix
 from .retarget import close_loop, plant_feet
@@ -67,7 +67,7 @@ class RobotLimbs:
         self.kin = kin = Kinematics(spec.description, spec.joint_names)
         self.default = np.asarray(spec.default_joint_pos, dtype=np.float64)
         zero = kin.link_transforms(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]), np.zeros((1, spec.num_joints)))
-        self._zero = zero[0]
+        self.zero_pose = zero[0]  # (L, 4, 4) every link frame at the zero pose, root at the origin
         child = {j.name: j.child for j in kin.joints}
         link = {name: i for i, name in enumerate(kin.link_names)}
 
@@ -96,7 +96,7 @@ class RobotLimbs:
             self.points.update({f"{side}_hip": hip, f"{side}_knee": knee, f"{side}_ankle": ankle})
             self.points[f"{side}_foot"] = _Point(link[foot], foot)
             # the foot's forward axis in its own frame: the world's x at the zero pose
-            self.foot_forward[side] = self._zero[link[foot], :3, :3].T @ np.array([1.0, 0.0, 0.0])
+            self.foot_forward[side] = self.zero_pose[link[foot], :3, :3].T @ np.array([1.0, 0.0, 0.0])
             self.dofs[f"{side}_leg"] = [
                 index[n]
                 for role in ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll")
@@ -118,7 +118,7 @@ class RobotLimbs:
         self.dofs["waist"] = [
             index[n] for role in ("waist_yaw", "waist_roll", "waist_pitch") if (n := spec.joint(role))
         ]
-        hips = np.stack([self._zero[self.points[f"{s}_hip"].link, :3, 3] for s in SIDES])
+        hips = np.stack([self.zero_pose[self.points[f"{s}_hip"].link, :3, 3] for s in SIDES])
         self.hip_offset = hips.mean(0)  # the hips' midpoint in the root frame
         self.leg_length = float(
             np.mean(
@@ -127,7 +127,9 @@ class RobotLimbs:
         )
 
     def _distance(self, a: str, b: str) -> float:
-        return float(np.linalg.norm(self._zero[self.points[a].link, :3, 3] - self._zero[self.points[b].link, :3, 3]))
+        return float(
+            np.linalg.norm(self.zero_pose[self.points[a].link, :3, 3] - self.zero_pose[self.points[b].link, :3, 3])
+        )
 
     def _hand(self, side: str, elbow: _Point, link: dict[str, int]) -> _Point | None:
         """The end effector below the elbow (a hand link with no wrist joint), if the yaml names one."""
@@ -300,6 +302,10 @@ def clip_from_keypoints(
     :func:`retarget_limbs`), and what was measured and done (module docstring)."""
     spec = limbs.spec
     q, root_pos, root_rot, info = retarget_limbs(limbs, points, scale=scale)
+    for name, value in (("joint angles", q), ("root path", root_pos), ("root rotation", root_rot)):
+        if not np.isfinite(value).all():
+            frame = int(np.argwhere(~np.isfinite(value.reshape(len(value), -1)))[0, 0])
+            raise ClipError(f"{source}: the retargeted {name} is not finite at frame {frame} (a degenerate pose?)")
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     info["clamped"] = int(((q <= lo + 1e-9) | (q >= hi - 1e-9)).sum())  # angles held at a joint limit
     root_pos, root_rot = _face_forward(root_pos, root_rot)

@@ -1,17 +1,18 @@
 #!/bin/bash
-# usage: bash .devwheels/job_rough_all.sh   (after `unpack.sh 1 2` on the same machine; the same command again on a warm machine goes on)
+# usage: bash .devwheels/job_rough_all.sh   (after `unpack.sh K N` for every part but the last, N in .devwheels/N, on the same
+# machine; the same command again on a warm machine goes on)
 # The rough-ground issue's GPU work as one resumable job that fits calls of at most LIMIT seconds
-# (default 570), most needed first: the second package part and prep; job_rough.sh's core and
+# (default 570), most needed first: the last package part and prep; job_rough.sh's core and
 # training rows (old and new default side by side); the from-scratch seeds 0, 1, 2 on the candidate
 # (job_seeds.sh), each until its walking test passes or it has had CAP minutes of training
 # (default 5), as much as the call's time leaves; then job_rough.sh's rows of each lever alone.
 # A part done is not run again on the same machine.
-# carry: .devwheels/s2 unpack.sh prep.sh cache.tar.xz job_rough.sh job_seeds.sh job_rough_all.sh
+# carry: .devwheels/sN (the last part) N unpack.sh prep.sh cache.tar.xz job_rough.sh job_seeds.sh job_rough_all.sh
 set -u
-LIMIT=${LIMIT:-570}; CAP=${CAP:-5}; D=.devwheels
+LIMIT=${LIMIT:-570}; CAP=${CAP:-5}; D=.devwheels; N=$(cat $D/N)
 left() { echo $((LIMIT - SECONDS)); }
 if [ ! -f /root/hrl-site/.ready ]; then
-  bash $D/unpack.sh 2 2 && bash $D/prep.sh && touch /root/hrl-site/.ready || exit 3
+  bash $D/unpack.sh $N $N && bash $D/prep.sh && touch /root/hrl-site/.ready || exit 3
 fi
 if [ ! -f /root/rough_core.done ]; then
   ROUGH_PARTS="core train" bash $D/job_rough.sh 2 && touch /root/rough_core.done
