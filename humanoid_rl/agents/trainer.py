@@ -550,11 +550,12 @@ class Trainer:
                 log.info(
                     "stopping at iteration %d: train.max_minutes=%g reached", self.iteration, self.tcfg.max_minutes
                 )
-            if signals.signum is not None:
-                log.warning(
-                    "%s at iteration %d: stopping with last.pt", signal.Signals(signals.signum).name, self.iteration
-                )
-            if stop or out_of_time or self.iteration >= self.max_iterations or signals.signum is not None:
+            signalled = signals.signum is not None
+            if self.dist.world_size > 1:  # every rank stops at the same iteration, whichever got the signal
+                signalled = max_over_ranks(float(signalled), self.dist, self.device) > 0
+            if signalled:
+                log.warning("signalled at iteration %d: stopping with last.pt", self.iteration)
+            if stop or out_of_time or self.iteration >= self.max_iterations or signalled:
                 break
             t_collect0 = time.perf_counter()
         return metrics
