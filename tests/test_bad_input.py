@@ -237,3 +237,32 @@ def test_the_exported_policy(tmp_path_factory, export_dir, data):
         text = json.dumps(meta)
     (folder / "policy.json").write_text(text, encoding="latin-1")
     _refused_or_read("policy.json", folder / "policy.json", lambda p: WalkController(p.parent), (PolicyFileError,))
+
+
+@pytest.mark.parametrize(
+    "module, argv",
+    [
+        ("clips", ["check", "{bad}/clip.txt"]),
+        ("evaluate", ["checkpoint={bad}/garbage.pt"]),
+        ("export", ["checkpoint={bad}/garbage.pt", "out={bad}/out"]),
+        ("play", ["checkpoint={bad}/garbage.pt"]),
+        ("view", ["checkpoint={bad}/garbage.pt"]),
+        ("sim2sim", ["{bad}"]),
+    ],
+)
+def test_each_command_prints_a_bad_file_as_one_line_and_exits_2(tmp_path, capsys, monkeypatch, module, argv):
+    import importlib
+
+    (tmp_path / "clip.txt").write_text("# robot: nowhere.urdf\n1 2 3\n")
+    (tmp_path / "garbage.pt").write_bytes(b"not a checkpoint")
+    (tmp_path / "policy.json").write_text("{")
+    main = importlib.import_module(f"humanoid_rl.{module}").main
+    args = [a.format(bad=tmp_path) for a in argv]
+    monkeypatch.delenv("HUMANOID_RL_TRACEBACK", raising=False)
+    with pytest.raises(SystemExit) as e:
+        main(args)
+    err = capsys.readouterr().err.strip().splitlines()
+    assert e.value.code == 2 and len(err) == 1 and err[0].startswith("error: ") and str(tmp_path) in err[0], err
+    monkeypatch.setenv("HUMANOID_RL_TRACEBACK", "1")  # for debugging: the error itself, with its traceback
+    with pytest.raises(InputError if module != "sim2sim" else PolicyFileError):
+        main(args)
