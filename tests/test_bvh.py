@@ -286,3 +286,11 @@ def test_the_shipped_skeleton_map_names_the_same_joints_as_the_names_do(tmp_path
     by_name = find_limbs(bvh)
     by_map = find_limbs(bvh, CMU["joints"])
     assert by_map == by_name
+
+
+def test_a_given_forward_decides_the_handedness(tmp_path, spec):
+    path = tmp_path / "walk.bvh"
+    export_bvh(_long_walk(spec, fps=60.0), spec, path, size=1.5, up="y")  # faces +z
+    _, straight = import_bvh(path, spec, cycle="auto", contact=False, forward="z")
+    _, flipped = import_bvh(path, spec, cycle="auto", contact=False, forward="-z")
+    assert straight["mirrored"] is False and flipped["mirrored"] is True

@@ -354,7 +354,8 @@ def detect_conventions(
     points: dict[str, np.ndarray], *, up: str | None = None, forward: str | None = None, units: str | None = None
 ) -> dict[str, object]:
     """The file's up axis, facing, handedness and units from its keypoints (module docstring, step 3);
-    a given ``up``, ``forward`` (the file axis the subject faces at the start) or ``units`` wins.
+    a given ``up``, ``forward`` (the file axis the subject faces at the start; a hip line facing the
+    other way then means a mirrored file) or ``units`` wins.
 
     Returns ``axes`` (3, 3) with ours = axes @ file's (rows: our x, y, z), ``metres`` per file unit, and
     what was found, for the report."""
@@ -375,10 +376,11 @@ def detect_conventions(
         # the toes point behind the hips' facing in a mirrored file (its left is on the right)
         along = [np.sum((points[f"{s}_toe"] - points[f"{s}_ankle"]) * facing_each, -1) for s in SIDES]
         mirrored = bool(np.median(np.concatenate(along)) < 0)
-    if forward is not None:
+    if forward is not None:  # the way the subject faces, told: a hip line that says otherwise is mirrored
         fwd = _axis_vector(forward, "forward")
         if abs(fwd @ up_v) > 0.5:
             raise ClipError(f"--forward {forward} is the up axis {_axis_name(up_v)}")
+        mirrored = bool(facing @ fwd < 0)
     else:
         fwd = -facing if mirrored else facing
     fwd = fwd - up_v * (fwd @ up_v)
