@@ -14,6 +14,7 @@ import io
 import json
 import os
 import pickle
+import re
 import time
 from pathlib import Path
 
@@ -266,3 +267,56 @@ def test_each_command_prints_a_bad_file_as_one_line_and_exits_2(tmp_path, capsys
     monkeypatch.setenv("HUMANOID_RL_TRACEBACK", "1")  # for debugging: the error itself, with its traceback
     with pytest.raises(InputError if module != "sim2sim" else PolicyFileError):
         main(args)
+
+
+def _robot_yaml(tmp_path, **changes) -> Path:
+    table = {**yaml.safe_load(ROBOT_YAML), **changes}
+    path = tmp_path / "robot.yaml"
+    path.write_text(yaml.safe_dump(table))
+    return path
+
+
+def test_each_failure_the_property_tests_found_is_refused_by_name(tmp_path, spec, small_bvh, export_dir):
+    """The inputs that once crashed a loader (docs/reliability.md), each refused now with the project's error."""
+    bad = tmp_path / "latin1.txt"
+    bad.write_bytes("é".encode("latin-1") + (PROJECT_ROOT / "clips" / "walk.txt").read_bytes())
+    with pytest.raises(InputError, match=r"latin1.txt: not a clip \(a text file\)"):
+        load_clip(bad)  # was UnicodeDecodeError
+    yaml_bytes = tmp_path / "latin1.yaml"
+    yaml_bytes.write_bytes(b"\x80" + ROBOT_YAML.encode())
+    with pytest.raises(InputError, match="latin1.yaml"):
+        load_robot_spec(yaml_bytes)  # was UnicodeDecodeError
+    with pytest.raises(InputError, match=r"spawn_height must be a finite number > 0, got None"):
+        load_robot_spec(_robot_yaml(tmp_path, spawn_height=None))  # was TypeError
+    with pytest.raises(InputError, match=r"feet must be a list of link names, got 3"):
+        load_robot_spec(_robot_yaml(tmp_path, feet=3))  # was TypeError
+    with pytest.raises(InputError, match=r"'stiffness' for joint 'left_hip_yaw' must be a finite number, got nan"):
+        load_robot_spec(_robot_yaml(tmp_path, stiffness=float("nan")))  # was accepted
+    ragged = tmp_path / "ragged.txt"
+    frames = json.loads(_deepmimic_text())["Frames"]
+    ragged.write_text(json.dumps({"Loop": "none", "Frames": [frames[0], frames[1][:-3]]}))
+    with pytest.raises(InputError, match=r"ragged.txt: 'Frames' must be a list of rows of 44 numbers"):
+        import_deepmimic(ragged, spec)  # was numpy's ValueError
+    lines = small_bvh.splitlines()
+    infinite = tmp_path / "inf.bvh"
+    infinite.write_text("\n".join("Frame Time: inf" if ln.startswith("Frame Time") else ln for ln in lines))
+    with pytest.raises(InputError, match=r"inf.bvh: 'Frame Time:' must be 0.0001-10 s per frame, found inf"):
+        import_bvh(infinite, spec)  # was OverflowError
+    hips = tmp_path / "hips.bvh"  # both thighs at the hips' centre: no left from right
+    hips.write_text(re.sub(r"(JOINT (?:Left|Right)UpLeg\s*\{\s*OFFSET) [^\n]*", r"\1 0 0 0", small_bvh))
+    with pytest.raises(InputError, match=r"hips.bvh: the hips coincide at frame 0"):
+        import_bvh(hips, spec, contact=False)  # was a clip of NaN
+    meta = json.loads((export_dir / "policy.json").read_text())
+    folder = tmp_path / "policy"
+    folder.mkdir()
+    (folder / "policy.onnx").write_bytes((export_dir / "policy.onnx").read_bytes())
+    for key, value, message in (
+        ("policy_hz", None, r"'policy_hz' must be a number > 0 \[Hz\] \(got 'None'\)"),  # was TypeError
+        ("base_link", "nowhere", r"'base_link' must be one of link_names"),  # was ValueError
+    ):
+        (folder / "policy.json").write_text(json.dumps({**meta, key: value}))
+        with pytest.raises(PolicyFileError, match=message):
+            WalkController(folder)
+    (folder / "policy.json").write_text(json.dumps({k: v for k, v in meta.items() if k != "policy_hz"}))
+    with pytest.raises(PolicyFileError, match=r"'policy_hz' must be a number > 0 \[Hz\] \(missing\)"):
+        WalkController(folder)  # was KeyError

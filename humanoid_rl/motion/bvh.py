@@ -194,8 +194,8 @@ def parse_bvh(text: str, source: str = "<memory>") -> Bvh:
     take("Frame")
     take("Time:")
     frame_time = number()
-    if not frame_time > 0:
-        raise ClipError(f"{source}: 'Frame Time:' must be positive, found {frame_time}")
+    if not 1e-4 <= frame_time <= 10.0:  # 10 kHz to 0.1 Hz; also refuses nan and inf
+        raise ClipError(f"{source}: 'Frame Time:' must be 0.0001-10 s per frame, found {frame_time}")
     width = sum(len(j.channels) for j in joints)
     values = tokens[pos:]
     if len(values) != int(n) * width:
