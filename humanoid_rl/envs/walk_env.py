@@ -443,11 +443,10 @@ class HumanoidWalkEnv(EnvBase):
     def _step(self, tensordict: TensorDictBase) -> TensorDictBase:
         sim, n = self.sim, self.sim.world_count
         action = tensordict["action"]
-        finite = torch.isfinite(action)
-        self.invalid_actions += (~finite).any(-1).sum()
+        self.invalid_actions += (~torch.isfinite(action)).any(-1).sum()
         # a non-finite action (a broken policy output) holds the offset pose: the physics would clamp NaN
         # targets to a joint limit, a jerk that no policy asked for
-        action = torch.where(finite, action, torch.zeros_like(action)).clamp(-1.0, 1.0)
+        action = torch.nan_to_num(action, nan=0.0, posinf=0.0, neginf=0.0).clamp(-1.0, 1.0)
         targets = (self._action_offset + self.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
         sim.set_joint_targets(targets)
         sim.step()
