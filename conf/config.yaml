@@ -1,6 +1,7 @@
 # humanoid_rl's primary config. Groups: robot, sim, terrain, randomization, clip, env, reward,
 # algo, agent, train, logger, eval. Experiments (conf/experiment/*.yaml) are added with
-# +experiment=NAME and are not listed here.
+# +experiment=NAME, and +size=tiny (conf/size/tiny.yaml) shrinks any of them to a CPU smoke run;
+# neither is listed here.
 defaults:
   - robot: humanoid16
   - sim: default

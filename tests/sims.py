@@ -19,18 +19,8 @@ from humanoid_rl.sim import (
 
 ROBOT_YAML = PROJECT_ROOT / "conf" / "robot" / "humanoid16.yaml"
 
-# a training run of a few seconds on the CPU: 4 worlds, small networks, flat ground
-TINY_TRAINING = [
-    "device=cpu",
-    "env.num_envs=4",
-    "train.steps_per_env=8",
-    "train.progress=false",
-    "terrain=flat",
-    "agent.actor_hidden=[32,32]",
-    "agent.critic_hidden=[32,32]",
-    "algo.minibatches=2",
-    "algo.epochs=1",
-]
+# a training run of a few seconds on the CPU: 4 worlds, small networks, flat ground (conf/size/tiny.yaml)
+TINY_TRAINING = ["device=cpu", "+size=tiny"]
 
 NO_RANDOMIZATION = RandomizationConfig(
     friction=FrictionRandomization(enabled=False),

@@ -16,10 +16,9 @@ from humanoid_rl.train import main as train_main
 
 TINY = [
     "device=cpu",
+    "+size=tiny",
     "env.num_envs=2",
     "train.steps_per_env=4",
-    "train.progress=false",
-    "terrain=flat",
     "agent.actor_hidden=[16]",
     "agent.critic_hidden=[16]",
     "algo.minibatches=1",

@@ -29,17 +29,9 @@ EXPERIMENTS = {
     "vpg_alive": ("vpg", "alive"),
 }
 
-# a few worlds, short iterations, small networks: seconds per iteration on two cores
-TINY = [
-    "device=cpu",
-    "env.num_envs=4",
-    "train.steps_per_env=8",
-    "train.progress=false",
-    "agent.actor_hidden=[32,32]",
-    "agent.critic_hidden=[32,32]",
-    "algo.minibatches=2",
-    "algo.epochs=2",
-]
+# a few worlds, short iterations, small networks (conf/size/tiny.yaml), on the default rough ground with
+# two epochs: seconds per iteration on two cores
+TINY = ["device=cpu", "+size=tiny", "terrain=rough", "algo.epochs=2"]
 
 
 class RunsCode:
