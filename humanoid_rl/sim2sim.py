@@ -32,10 +32,64 @@ from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.deploy.controller import PolicyFileError, RobotState, WalkController
 from humanoid_rl.errors import InputError, reported
 
-__all__ = ["MujocoWalk", "build_model", "main", "run_episodes"]
+__all__ = ["MujocoWalk", "build_model", "check_model_metadata", "main", "run_episodes"]
 
 ROBOT_GROUP, GROUND_GROUP = 1, 0  # geom groups: rays for the ground height see group 0 only
 FALL_FORCE = 1.0  # N, as training's sim.contact_force_threshold
+
+
+def check_model_metadata(meta: dict, path: Path | str = "policy.json") -> None:
+    """The fields of ``policy.json`` that only this module reads (the controller checks its own), each
+    of the type and size it needs; else a :class:`PolicyFileError` naming the field."""
+
+    def fail(key: str, want: str, got=None) -> None:
+        raise PolicyFileError(f"{path}: '{key}' must be {want} (got {str(got)[:60]!r})")
+
+    def number(v, lo: float = -math.inf) -> bool:
+        return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and v >= lo
+
+    def count(v, most: int = 1000) -> bool:
+        return isinstance(v, int) and not isinstance(v, bool) and 1 <= v <= most
+
+    key = "description" if "description" in meta else "urdf"
+    if not isinstance(meta.get(key), str) or not meta[key]:
+        fail("description", "the robot's URDF or MJCF file", meta.get(key))
+    feet = meta.get("feet")
+    if not isinstance(feet, list) or not feet or any(f not in meta["link_names"] for f in feet):
+        fail("feet", "a list of names in link_names", feet)
+    n = len(meta["joint_names"])
+    arm = meta.get("armature")
+    inertia = lambda a: number(a, 0.0) and a <= 100.0  # noqa: E731  [kg m^2]
+    if not (inertia(arm) or (isinstance(arm, list) and len(arm) == n and all(inertia(a) for a in arm))):
+        fail("armature", f"a number 0-100 [kg m^2] or a list of {n}, one per joint", arm)
+    studs = meta.get("sole_spheres")
+    if studs is not None and not (
+        isinstance(studs, list)
+        and len(studs) == 4
+        and count(studs[0], 100)
+        and count(studs[1], 100)
+        and number(studs[2])
+        and studs[2] > 0
+        and number(studs[3])
+    ):
+        fail("sole_spheres", "null or [nx, ny, radius > 0, depth below the sole] (counts 1-100, metres)", studs)
+    phys = meta.get("physics")
+    if not isinstance(phys, dict):
+        fail("physics", "a mapping of substeps, iterations, ls_iterations, friction, terrain", phys)
+    for k in ("substeps", "iterations", "ls_iterations"):
+        if not count(phys.get(k)):
+            fail(f"physics.{k}", "an integer 1-1000", phys.get(k))
+    if not (number(phys.get("friction"), 0.0) and phys["friction"] <= 10.0):
+        fail("physics.friction", "a friction coefficient 0-10", phys.get("friction"))
+    terrain = phys.get("terrain") or {}
+    if not isinstance(terrain, dict):
+        fail("physics.terrain", "a mapping (the training terrain's config)", terrain)
+    for k, lo, hi in (("size", 1.0, 1000.0), ("height_range", 0.0, 1.0), ("bump_size", 0.01, 100.0)):
+        if k in terrain and not (number(terrain[k], lo) and terrain[k] <= hi):
+            fail(f"physics.terrain.{k}", f"a number {lo:g}-{hi:g} [m]", terrain[k])
+    cells = terrain.get("size", 60.0) / terrain.get("bump_size", 0.4)
+    if cells > 2000:
+        fail("physics.terrain", "at most 2,000 bumps a side (size / bump_size)", terrain)
 
 
 def _description_path(meta: dict) -> Path:
@@ -60,6 +114,10 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
     spec.option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
     spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
     spec.option.iterations, spec.option.ls_iterations = phys["iterations"], phys["ls_iterations"]
+    for kind, names in (("body", [meta["base_link"], *meta["feet"]]), ("joint", meta["joint_names"])):
+        missing = [n for n in names if getattr(spec, kind)(n) is None]
+        if missing:
+            raise InputError(f"{_description_path(meta)}: no {kind} named {missing} (policy.json names it)")
     base = spec.body(meta["base_link"])
     if not any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in base.joints):  # an MJCF may bring its own
         base.add_freejoint()
@@ -119,7 +177,7 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
             conaffinity=0,
         )
     elif terrain == "rough":
-        t = phys["terrain"]
+        t = phys.get("terrain") or {}  # the training defaults when the export names none
         size, h, bump = float(t.get("size", 60.0)), float(t.get("height_range", 0.05)), float(t.get("bump_size", 0.4))
         n = int(round(size / bump)) + 1
         heights = np.random.default_rng(1000 + seed).uniform(-h, h, size=(n, n))  # a field training never saw
@@ -170,6 +228,7 @@ class MujocoWalk:
     ) -> None:
         self.ctrl = WalkController(export_dir)
         self.meta = self.ctrl.meta
+        check_model_metadata(self.meta, Path(export_dir) / "policy.json")
         self.model = build_model(self.meta, terrain=terrain, seed=seed, effort_limits=effort_limits)
         self.data = mujoco.MjData(self.model)
         m = self.model

@@ -320,3 +320,54 @@ def test_each_failure_the_property_tests_found_is_refused_by_name(tmp_path, spec
     (folder / "policy.json").write_text(json.dumps({k: v for k, v in meta.items() if k != "policy_hz"}))
     with pytest.raises(PolicyFileError, match=r"'policy_hz' must be a number > 0 \[Hz\] \(missing\)"):
         WalkController(folder)  # was KeyError
+    from humanoid_rl.sim2sim import MujocoWalk
+
+    (folder / "policy.json").write_text(json.dumps({**meta, "physics": {**meta["physics"], "friction": 1.34e154}}))
+    with pytest.raises(PolicyFileError, match=r"'physics.friction' must be a friction coefficient 0-10"):
+        MujocoWalk(folder)  # was a robot of NaN after one step
+    physics = {k: v for k, v in meta["physics"].items() if k != "terrain"}
+    (folder / "policy.json").write_text(json.dumps({**meta, "physics": physics}))
+    MujocoWalk(folder, terrain="rough")  # was KeyError; the training terrain's defaults now
+
+
+SIM2SIM_KEYS = (
+    *("description", "feet", "armature", "sole_spheres", "physics"),
+    *(f"physics.{k}" for k in ("substeps", "iterations", "ls_iterations", "friction", "terrain")),
+    *(f"physics.terrain.{k}" for k in ("size", "height_range", "bump_size")),
+)
+
+
+@given(data=st.data())
+def test_the_exported_policy_in_mujoco(tmp_path_factory, export_dir, data):
+    """The fields only ``sim2sim`` reads: wrong-typed, missing or out of range, each is refused up front
+    by name, or the robot is built and steps."""
+    from humanoid_rl.sim2sim import MujocoWalk
+
+    folder = tmp_path_factory.mktemp("policy")
+    (folder / "policy.onnx").write_bytes((export_dir / "policy.onnx").read_bytes())
+    meta = json.loads((export_dir / "policy.json").read_text())
+    value = st.one_of(
+        st.none(),
+        st.floats(allow_nan=True),
+        st.integers(-3, 10**9),
+        st.text(max_size=4),
+        st.lists(st.one_of(st.integers(-2, 5), st.floats(-1, 1)), max_size=5),
+    )
+    *parents, name = data.draw(st.sampled_from(SIM2SIM_KEYS)).split(".")
+    table = meta
+    for parent in parents:
+        table = table[parent]
+    if data.draw(st.booleans()):
+        table.pop(name, None)
+    else:
+        table[name] = data.draw(value)
+    (folder / "policy.json").write_text(json.dumps(meta))
+    terrain = data.draw(st.sampled_from(["flat", "rough"]))
+
+    def build_and_step(path: Path):
+        walk = MujocoWalk(path.parent, terrain=terrain)
+        walk.reset(command=(0.8, 0.0), phase=0.0)
+        walk.step()
+        assert np.isfinite(walk.data.qpos).all()
+
+    _refused_or_read("policy.json", folder / "policy.json", build_and_step, (PolicyFileError, InputError))
