@@ -24,13 +24,14 @@ import warp._src.context as c
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 
-# the defaults (every shape collides, sole studs), box soles, and the cheaper rough ground (feet or studs
-# alone on the heightfield at its bump grid), so that each config's modules are compiled
+# the defaults (every shape collides, sole studs), box soles, the cheaper rough ground (feet or studs
+# alone on the heightfield at its bump grid) and the Unitree G1, so that each config's modules are compiled
 for extra in (
     [],
     ["robot.sole_spheres=null"],
     ["sim.ground_contact=feet", "terrain.resolution=0.4"],
     ["sim.ground_contact=studs", "terrain.resolution=0.4"],
+    ["robot=g1"],
 ):
     with tempfile.TemporaryDirectory() as d:
         cfg = compose_config(
