@@ -197,6 +197,7 @@ def test_each_convention_imports_without_a_map_into_a_plausible_cycle(tmp_path, 
     clip, info = import_bvh(path, spec, cycle="auto")
     assert info["units"] == kw["units"] and info["up"] == ("+y" if kw["up"] == "y" else "+z")
     assert info["mirrored"] == kw.get("mirror", False)
+    assert info["scale"] == pytest.approx(1 / 1.5, rel=0.02)  # the subject's size, undone
     assert clip.loop == "wrap"
     report = clip_report(clip, spec)
     assert plausibility_problems(report) == [], report

@@ -595,6 +595,7 @@ def import_bvh(
     clip, solved = clip_from_keypoints(
         limbs, ours, fps=fps, loop=loop, contact=contact, header=header, source=str(path), scale=1.0
     )
+    solved.pop("scale")  # the retargeting's own (1: ``ours`` is robot-sized already), not the file's
     return clip, info | solved
 
 
