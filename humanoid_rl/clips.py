@@ -52,7 +52,8 @@ def _write_imported(clip, info: dict[str, float], spec: RobotSpec, out: str, *, 
     if "root_lowered_m" in info:
         print(
             f"  feet planted: stance frames {int(info['left_stance_frames'])} left, {int(info['right_stance_frames'])} "
-            f"right; root lowered {info['root_lowered_m'] * 100:.1f} cm; largest stance-foot error "
+            f"right; root lowered up to {info['root_lowered_m'] * 100:.1f} cm (mean "
+            f"{info['root_lowered_mean_m'] * 100:.1f}); largest stance-foot error "
             f"{info['max_stance_error_m'] * 1e3:.1f} mm"
         )
     _print_report(report)

@@ -64,6 +64,19 @@ def test_planted_feet_stop_sliding_and_the_clip_stays_plausible(spec, planted):
     assert np.array_equal(clip.joint_pos[:, arms], load_clip(WALK).joint_pos[:, arms])
 
 
+def test_the_root_is_lowered_only_where_a_stance_foot_needs_it(spec, planted):
+    """The stretched walk's stance feet cannot reach at toe-off: the root dips there, not all along."""
+    clip, info = planted
+    uniform, everywhere = plant_feet(_sliding_walk(), spec, ContactParams(dip=100.0))  # a dip as wide as the clip
+    assert everywhere["root_lowered_mean_m"] == pytest.approx(everywhere["root_lowered_m"], abs=1e-4)
+    assert info["root_lowered_mean_m"] < info["root_lowered_m"] - 0.005
+    assert clip.root_pos[:, 2].mean() > uniform.root_pos[:, 2].mean() + 0.005
+    knees = [i for i, n in enumerate(clip.joint_names) if "knee" in n]
+    assert clip.joint_pos[:, knees].mean() < uniform.joint_pos[:, knees].mean() - 0.05  # straighter legs
+    assert info["max_stance_error_m"] < 2e-3
+    assert clip.root_pos[-1, 2] == pytest.approx(clip.root_pos[0, 2])  # the dip wraps around the seam
+
+
 def test_a_stance_across_the_seam_is_one_planted_stance(spec, planted):
     clip, _ = planted
     kin = Kinematics(clip.urdf_path, clip.joint_names)

@@ -19,10 +19,11 @@ becomes a skating robot foot.
    flat towards the lock it leaves or meets.
 4. **Solves each leg by inverse kinematics** (Gauss-Newton on the URDF kinematics, all frames at once,
    joint limits kept) towards those targets, staying close to the copied angles where the targets
-   leave freedom. Where a stance foot cannot reach the ground with the knee straight, the whole root
-   path is lowered by the shortfall (and ``reach_margin`` more) and the legs solved again. A swing
-   sole lower than a ``clearance`` bump (0 at lift-off and landing) is lifted. The arms keep their
-   copied angles.
+   leave freedom. Where a stance foot cannot reach the ground with the knee straight (at toe-off, as a
+   rule: a box sole has no toe to stand on), the root path is lowered there by the shortfall, fading
+   out over ``dip`` seconds either side, and the legs solved again; then all of it by
+   ``reach_margin``. A swing sole lower than a ``clearance`` bump (0 at lift-off and landing) is
+   lifted. The arms keep their copied angles.
 """
 
 from __future__ import annotations
@@ -50,6 +51,7 @@ class ContactParams:
     clearance: float = 0.04  # m: the least sole height at mid-swing (a swing lower than this is lifted)
     blend: float = 0.25  # fraction of a swing over which the sole turns flat at each end
     reach_margin: float = 0.01  # m: the root goes this much lower than the stance feet need (no straight stance leg)
+    dip: float = 0.4  # s: a lowering of the root where a stance foot cannot reach fades out over this either side
     iters: int = 40  # Gauss-Newton iterations per leg
     pitch: float = 0.1  # weight [m] of a level sole pitch in stance (per unit of sin(pitch))
     roll: float = 0.05  # weight [m] of a level sole roll and of the lock's heading in stance
@@ -179,6 +181,16 @@ def _envelope(x: np.ndarray, width: int) -> np.ndarray:
     return np.max([padded[width + k : width + k + len(x)] * b for k, b in zip(d, bump)], axis=0)
 
 
+def _dip(x: np.ndarray, width: int, wrap: bool) -> np.ndarray:
+    """:func:`_envelope` of ``x`` (F,); of a ``wrap`` clip (last frame = first) taken around the cycle."""
+    if not wrap:
+        return _envelope(x, width)
+    n = len(x) - 1
+    cyc = np.maximum(x[:n], np.r_[x[n], x[1:n]])  # the seam frame is both ends
+    out = _envelope(np.tile(cyc, 3), width)[n : 2 * n]
+    return np.r_[out, out[0]]
+
+
 def _nlerp(r0: np.ndarray, r1: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Rotations (F, 3, 3) a fraction ``w`` (F,) of the way from ``r0`` (F, 3, 3) to ``r1`` (3, 3)."""
     q0, q1 = quat_from_matrix(r0), quat_from_matrix(r1)[None]
@@ -280,10 +292,10 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
 
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     chains = [[spec.joint_names.index(name) for name in kin.chain_joints(foot)] for foot in clip.feet]
-    lowered, margin, attempts = 0.0, params.reach_margin, 10
+    lowered, margin, attempts = np.zeros(len(root_pos)), params.reach_margin, 10
     for attempt in range(attempts):
         q = q_src.copy()
-        shortfall = 0.0
+        short = np.zeros(len(root_pos))  # per frame, the farthest a stance foot is from its lock [m]
         for k in range(2):
             dofs, (tgt, tgt_rot, w) = chains[k], targets[k]
             tgt = tgt.copy()
@@ -336,13 +348,15 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
                 if below.max() < 1e-3:
                     break
                 tgt[:, 2] += _envelope(below, max(2, int(round(0.1 * clip.fps))))
-            shortfall = max(shortfall, float(np.where(mask[:, k], err, 0.0).max()))
+            short = np.maximum(short, np.where(mask[:, k], err, 0.0))
+        shortfall = float(short.max())
         if shortfall < 2e-3:
             if margin <= 0:
                 break
             step, margin = margin, 0.0  # a stance leg at full stretch would kink: lower a little more
-        else:
-            step = min(shortfall, 0.01)  # a stance foot could not reach: lower the root path and solve again
+        else:  # a stance foot could not reach: lower the root path there and solve again
+            need = np.where(short >= 2e-3, np.minimum(short, 0.01), 0.0)
+            step = _dip(need, max(1, round(params.dip * clip.fps)), wrap)
         if attempt == attempts - 1:
             break  # keep the root the legs were solved for; max_stance_error_m says what is left
         root_pos[:, 2] -= step
@@ -362,7 +376,8 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
     info = {
         "left_stance_frames": float(mask[:, 0].sum()),
         "right_stance_frames": float(mask[:, 1].sum()),
-        "root_lowered_m": lowered,
+        "root_lowered_m": float(lowered.max()),
+        "root_lowered_mean_m": float(lowered.mean()),
         "max_stance_error_m": shortfall,
     }
     return out, info
