@@ -119,6 +119,7 @@ def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
                 q[:, spec.joint_names.index(joint)] = value
 
     tf0 = kin.link_transforms(root_pos[:1], root_quat[:1], q[:1])
+    legs = dict(zip((left, right), kin.leg_joints((left, right))))  # a shared waist holds its pose
     for foot in (left, right):
         idx = kin.link_names.index(foot)
         corners = sole_corners(kin, foot)
@@ -132,7 +133,7 @@ def generate_walk(spec: RobotSpec, params: GaitParams = GaitParams()) -> Clip:
             root_pos,
             root_quat,
             q,
-            [spec.joint_names.index(n) for n in kin.chain_joints(foot)],
+            [spec.joint_names.index(n) for n in legs[foot]],
             idx,
             sole_offset,
             target,

@@ -203,6 +203,13 @@ class Kinematics:
             link = j.parent
         return names[::-1]
 
+    def leg_joints(self, feet: tuple[str, str] | list[str]) -> list[list[str]]:
+        """Each foot's own listed joints, root first: :meth:`chain_joints` less the joints both feet hang
+        from (a waist below a chest base), which a leg's solve must leave to the other leg too."""
+        chains = [self.chain_joints(foot) for foot in feet]
+        shared = set(chains[0]).intersection(*chains[1:])
+        return [[n for n in chain if n not in shared] for chain in chains]
+
     def sole_points(self, link: str) -> np.ndarray:
         """(P, 3) the lowest points of ``link``'s collision shapes, in the link frame: a box's bottom face
         corners, a capsule's two end caps' bottoms, a sphere's bottom ("bottom" along the link's -z)."""

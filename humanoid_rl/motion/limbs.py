@@ -12,14 +12,17 @@ Only directions are matched, never lengths, so the source's proportions, rest po
 order of its rotation channels do not matter:
 
 1. **Root**: the pelvis frame of the source, left along the hip line, up along the trunk (hips'
-   midpoint to the shoulders' midpoint).
+   midpoint to the shoulders' midpoint). A robot whose base link is its chest, above the waist
+   joints, takes the chest frame instead: left along the shoulder line, up along the trunk.
 2. **Chains**, each solved by Gauss-Newton for all frames at once within the joint limits:
-   the waist (the shoulder line), each arm (upper arm and forearm directions) and each leg
+   the waist (the shoulder line; the hip line below a chest base), each arm (upper arm and forearm
+   directions) and each leg
    (thigh and shin directions and the foot's forward axis). The source foot's ankle-to-toe
    direction points down at rest; its pitch at stance (the median over the frames where the ankle
    is lowest) is taken out, so a flat source foot is a flat robot foot.
 3. **Root path**: the source's hip midpoint scaled by the leg-length ratio (robot hip-knee-ankle
-   over the source's), less the robot's own hip midpoint offset.
+   over the source's), less the robot's own hip midpoint offset from its base (legs at zero, the waist
+   as solved).
 
 Joints without a role hold the default pose. :func:`clip_from_keypoints` then makes the clip: turned
 to face +x at its start, a ``wrap`` cycle closed (its turn taken out of the path too) and the stance
@@ -118,8 +121,9 @@ class RobotLimbs:
         self.dofs["waist"] = [
             index[n] for role in ("waist_yaw", "waist_roll", "waist_pitch") if (n := spec.joint(role))
         ]
-        hips = np.stack([self.zero_pose[self.points[f"{s}_hip"].link, :3, 3] for s in SIDES])
-        self.hip_offset = hips.mean(0)  # the hips' midpoint in the root frame
+        # a base link above the waist (the chest, as the Booster T1's): the waist joints carry the legs
+        hip_chain = kin.chain_joints(kin.link_names[self.points["left_hip"].link])
+        self.waist_carries_legs = any(spec.joint_names[i] in hip_chain for i in self.dofs["waist"])
         self.leg_length = float(
             np.mean(
                 [self._distance(f"{s}_hip", f"{s}_knee") + self._distance(f"{s}_knee", f"{s}_ankle") for s in SIDES]
@@ -194,7 +198,11 @@ def retarget_limbs(
     trunk_top = (shoulders[0] + shoulders[1]) / 2 if all(s is not None for s in shoulders) else None
     if trunk_top is None:
         raise RobotError("the source has no shoulders: the trunk's direction is unknown")
-    rot = pelvis_frames(source["left_hip"], source["right_hip"], trunk_top)
+    hip_mid_src = (source["left_hip"] + source["right_hip"]) / 2
+    if limbs.waist_carries_legs:  # the base is the chest: its frame, and the waist turns the hips below it
+        rot = pelvis_frames(shoulders[0], shoulders[1], 2 * trunk_top - hip_mid_src)
+    else:
+        rot = pelvis_frames(source["left_hip"], source["right_hip"], trunk_top)
     src_leg = np.median(
         np.mean(
             [
@@ -206,8 +214,6 @@ def retarget_limbs(
         )
     )
     scale = limbs.leg_length / float(src_leg) if scale is None else scale
-    hip_mid = (source["left_hip"] + source["right_hip"]) / 2
-    root_pos = hip_mid * scale - rot @ limbs.hip_offset
     root_quat = quat_from_matrix(rot)
 
     q = np.tile(limbs.default, (f, 1))
@@ -233,7 +239,10 @@ def retarget_limbs(
                 arm.append((f"{side}_elbow", f"{side}_wrist", 1.0))
                 arm_targets.append(_unit(source[f"{side}_wrist"] - source[f"{side}_elbow"]))
             bones[f"{side}_arm"] = [arm, arm_targets, None, side]
-    if limbs.dofs["waist"] and all(f"{s}_shoulder" in limbs.points for s in SIDES):
+    if limbs.dofs["waist"] and limbs.waist_carries_legs:
+        hip_line = _unit(source["left_hip"] - source["right_hip"])
+        bones = {"waist": [[("right_hip", "left_hip", 1.0)], [hip_line], None, None], **bones}
+    elif limbs.dofs["waist"] and all(f"{s}_shoulder" in limbs.points for s in SIDES):
         bones = {
             "waist": [[("right_shoulder", "left_shoulder", 1.0)], [_unit(shoulders[0] - shoulders[1])], None, None],
             **bones,
@@ -277,6 +286,13 @@ def retarget_limbs(
         r = residual(np.tile(q, (m, 1)))[:f, : 3 * len(pairs)].reshape(f, len(pairs), 3)
         chord = np.linalg.norm(r, axis=-1).clip(0, 2)
         info[f"{chain}_direction_error_deg"] = float(np.degrees(2 * np.arcsin(chord / 2)).mean())
+    # the base where the robot's hip midpoint lies on the source's (scaled): the hips as the base and the
+    # solved waist hold them, the legs' own joints at zero
+    waist_only = np.zeros_like(q)
+    waist_only[:, limbs.dofs["waist"]] = q[:, limbs.dofs["waist"]]
+    tf = kin.link_transforms(np.zeros((f, 3)), root_quat, waist_only)
+    hips = (tf[:, limbs.points["left_hip"].link, :3, 3] + tf[:, limbs.points["right_hip"].link, :3, 3]) / 2
+    root_pos = hip_mid_src * scale - hips
     return q, root_pos, rot, info
 
 

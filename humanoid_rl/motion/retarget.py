@@ -291,7 +291,8 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
     clearance = clearance_e[keep]
 
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
-    chains = [[spec.joint_names.index(name) for name in kin.chain_joints(foot)] for foot in clip.feet]
+    # each leg's own joints: a joint both feet hang from (a waist below a chest base) stays as copied
+    chains = [[spec.joint_names.index(n) for n in leg] for leg in kin.leg_joints(clip.feet)]
     lowered, margin, attempts = np.zeros(len(root_pos)), params.reach_margin, 10
     for attempt in range(attempts):
         q = q_src.copy()
