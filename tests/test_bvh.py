@@ -234,7 +234,7 @@ def test_real_walks_import_without_a_map(tmp_path, name):
     path = MOCAP / name
     if not path.is_file():
         pytest.skip(f"{path} is not there ({REAL[name]}; docs/results.md says where to get it)")
-    for robot in ("humanoid16", "g1"):  # through the command line, as a user would
+    for robot in ("humanoid16", "g1", "t1"):  # through the command line, as a user would
         out = tmp_path / f"{robot}.txt"
         assert main(["import-bvh", str(path), "--cycle", "auto", "--robot", robot, "--out", str(out)]) == 0
         spec = load_robot_spec(robot)
