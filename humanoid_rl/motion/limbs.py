@@ -16,10 +16,9 @@ order of its rotation channels do not matter:
    joints, takes the chest frame instead: left along the shoulder line, up along the trunk.
 2. **Chains**, each solved by Gauss-Newton for all frames at once within the joint limits:
    the waist (the shoulder line; the hip line below a chest base), each arm (upper arm and forearm
-   directions) and each leg
-   (thigh and shin directions and the foot's forward axis). The source foot's ankle-to-toe
-   direction points down at rest; its pitch at stance (the median over the frames where the ankle
-   is lowest) is taken out, so a flat source foot is a flat robot foot.
+   directions) and each leg (thigh and shin directions and the foot's forward axis). The source
+   foot's ankle-to-toe direction points down at rest; its pitch at stance (the median over the
+   frames where the ankle is lowest) is taken out, so a flat source foot is a flat robot foot.
 3. **Root path**: the source's hip midpoint scaled by the leg-length ratio (robot hip-knee-ankle
    over the source's), less the robot's own hip midpoint offset from its base (legs at zero, the waist
    as solved).
