@@ -42,3 +42,30 @@ def make_sim(spec: RobotSpec, world_count: int = 4, *, terrain: str = "flat", ra
 
 def zero_gains(spec: RobotSpec) -> RobotSpec:
     return dataclasses.replace(spec, stiffness=(0.0,) * spec.num_joints, damping=(0.0,) * spec.num_joints)
+
+
+def assert_kinematics_match_mujoco(spec: RobotSpec, frames: int = 3, seed: int = 0) -> None:
+    """Our batched forward kinematics of ``spec``'s MJCF tree against MuJoCo's mj_kinematics, on random
+    root poses and joint angles within the limits."""
+    import mujoco
+    import numpy as np
+
+    from humanoid_rl.motion.kinematics import Kinematics
+
+    kin = Kinematics(spec.description, spec.joint_names)
+    m = mujoco.MjModel.from_xml_path(str(spec.description))
+    d = mujoco.MjData(m)
+    rng = np.random.default_rng(seed)
+    q = rng.uniform(np.array(spec.joint_lower), np.array(spec.joint_upper), size=(frames, spec.num_joints))
+    root_pos, root_quat = rng.normal(size=(frames, 3)), rng.normal(size=(frames, 4))
+    root_quat /= np.linalg.norm(root_quat, axis=1, keepdims=True)
+    tf = kin.link_transforms(root_pos, root_quat, q)
+    for f in range(frames):
+        d.qpos[:3], d.qpos[3:7] = root_pos[f], root_quat[f, [3, 0, 1, 2]]
+        for name, value in zip(spec.joint_names, q[f]):
+            d.qpos[m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)]] = value
+        mujoco.mj_kinematics(m, d)
+        for i, link in enumerate(kin.link_names):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, link)
+            np.testing.assert_allclose(tf[f, i, :3, 3], d.xpos[b], atol=1e-9)
+            np.testing.assert_allclose(tf[f, i, :3, :3], d.xmat[b].reshape(3, 3), atol=1e-9)

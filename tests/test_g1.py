@@ -38,27 +38,10 @@ def test_the_g1_loads_with_every_role_and_its_yaml_efforts(g1):
 
 def test_mjcf_kinematics_match_mujocos_own(g1):
     """Our batched forward kinematics of the MJCF tree against MuJoCo's mj_kinematics, random poses."""
-    import mujoco
+    from sims import assert_kinematics_match_mujoco
 
+    assert_kinematics_match_mujoco(g1)
     kin = Kinematics(g1.description, g1.joint_names)
-    m = mujoco.MjModel.from_xml_path(str(G1_XML))
-    d = mujoco.MjData(m)
-    rng = np.random.default_rng(0)
-    lo, hi = np.array(g1.joint_lower), np.array(g1.joint_upper)
-    q = rng.uniform(lo, hi, size=(3, g1.num_joints))
-    root_pos = rng.normal(size=(3, 3))
-    root_quat = rng.normal(size=(3, 4))
-    root_quat /= np.linalg.norm(root_quat, axis=1, keepdims=True)
-    tf = kin.link_transforms(root_pos, root_quat, q)
-    for f in range(3):
-        d.qpos[:3], d.qpos[3:7] = root_pos[f], root_quat[f, [3, 0, 1, 2]]
-        for name, value in zip(g1.joint_names, q[f]):
-            d.qpos[m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)]] = value
-        mujoco.mj_kinematics(m, d)
-        for i, link in enumerate(kin.link_names):
-            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, link)
-            np.testing.assert_allclose(tf[f, i, :3, 3], d.xpos[b], atol=1e-9)
-            np.testing.assert_allclose(tf[f, i, :3, :3], d.xmat[b].reshape(3, 3), atol=1e-9)
     # the feet are 7 capsules each: 14 sole points, 1 cm radius under the capsules' axes at z = -0.025
     sole = kin.sole_points("left_ankle_roll_link")
     assert sole.shape == (14, 3) and np.allclose(sole[:, 2], -0.035)

@@ -17,8 +17,6 @@ from humanoid_rl.motion.kinematics import Kinematics
 from humanoid_rl.motion.limbs import RobotLimbs
 from humanoid_rl.robot import RobotSpec, load_robot_spec
 
-T1_XML = PROJECT_ROOT / "assets" / "t1" / "t1.xml"
-
 
 @pytest.fixture(scope="module")
 def t1() -> RobotSpec:
@@ -41,25 +39,10 @@ def test_the_t1_loads_with_its_roles_and_its_waist_carries_the_legs(t1):
 
 
 def test_t1_kinematics_match_mujocos_own(t1):
-    import mujoco
+    from sims import assert_kinematics_match_mujoco
 
-    kin = Kinematics(t1.description, t1.joint_names)
-    m = mujoco.MjModel.from_xml_path(str(T1_XML))
-    d = mujoco.MjData(m)
-    rng = np.random.default_rng(1)
-    q = rng.uniform(np.array(t1.joint_lower), np.array(t1.joint_upper), size=(2, t1.num_joints))
-    root_pos, root_quat = rng.normal(size=(2, 3)), rng.normal(size=(2, 4))
-    root_quat /= np.linalg.norm(root_quat, axis=1, keepdims=True)
-    tf = kin.link_transforms(root_pos, root_quat, q)
-    for f in range(2):
-        d.qpos[:3], d.qpos[3:7] = root_pos[f], root_quat[f, [3, 0, 1, 2]]
-        for name, value in zip(t1.joint_names, q[f]):
-            d.qpos[m.jnt_qposadr[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, name)]] = value
-        mujoco.mj_kinematics(m, d)
-        for i, link in enumerate(kin.link_names):
-            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, link)
-            np.testing.assert_allclose(tf[f, i, :3, 3], d.xpos[b], atol=1e-9)
-    assert kin.sole_points("left_foot_link").shape == (4, 3)  # one box sole
+    assert_kinematics_match_mujoco(t1, seed=1)
+    assert Kinematics(t1.description, t1.joint_names).sole_points("left_foot_link").shape == (4, 3)  # a box sole
 
 
 def _hold_default_pose(spec: RobotSpec, seconds: float = 2.0):
