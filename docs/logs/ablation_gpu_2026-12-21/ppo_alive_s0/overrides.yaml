@@ -1,0 +1,11 @@
+- algo=ppo
+- reward=alive
+- seed=0
+- +experiment=ablation
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=8.3
+- train.progress=False
+- sim.ground_contact=feet
+- terrain.resolution=0.4
