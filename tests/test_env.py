@@ -217,7 +217,7 @@ def test_the_action_adds_to_the_clips_pose_or_the_default_pose(offset):
     td["action"] = action
     env.step(td)
     offset_pose = ref_now if offset == "reference" else sim.default_joint_pos.expand(3, -1)
-    expected = (offset_pose + sim.robot.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
+    expected = (offset_pose + torch.tensor(sim.robot.action_scale) * action).clamp(sim.joint_lower, sim.joint_upper)
     torch.testing.assert_close(sent[0], expected)
     with pytest.raises(ValueError, match="frame 0 in env.target_frames"):
         make_env(num_envs=1, device="cpu", overrides=[*FLAT, "env.target_frames=[6]"])

@@ -42,7 +42,7 @@ def test_onnx_and_torchscript_match_the_torch_policy(exported):
     ref_now = raw[:, base.observation_layout["ref_joint_pos"]][:, :16]  # frame 0: the clip's pose now
     torch.testing.assert_close(ref_now[:4], base._action_offset)  # what the env's step adds the action to
     offset = ref_now
-    targets = (offset + sim.robot.action_scale * expected).clamp(sim.joint_lower, sim.joint_upper)
+    targets = (offset + torch.tensor(sim.robot.action_scale) * expected).clamp(sim.joint_lower, sim.joint_upper)
 
     session = ort.InferenceSession(str(paths["onnx"]))
     action, joint_targets = session.run(None, {"observation": raw.numpy()})
@@ -61,7 +61,7 @@ def test_metadata_says_what_a_controller_needs(exported):
     embedded = json.loads({p.key: p.value for p in onnx.load(str(paths["onnx"])).metadata_props}["humanoid_rl"])
     assert meta == embedded
     assert len(meta["joint_names"]) == len(meta["stiffness"]) == len(meta["default_joint_pos"]) == 16
-    assert meta["policy_hz"] == pytest.approx(60.0) and meta["action_scale"] == 0.5
+    assert meta["policy_hz"] == pytest.approx(60.0) and meta["action_scale"] == [0.5] * 16
     layout = meta["observation_layout"]
     assert layout["body_pos"][0] == 0 and layout["phase"][1] == len(meta["obs_loc"]) == 377
     assert min(meta["obs_scale"]) > 0
@@ -101,6 +101,8 @@ def test_default_pose_offset_exports_its_own_targets(tmp_path):
     raw = load_policy(run, num_envs=3, device="cpu").env.base_env.reset()["observation"]
     action, joint_targets = ort.InferenceSession(str(paths["onnx"])).run(None, {"observation": raw.numpy()})
     expected = np.clip(
-        np.asarray(meta["default_joint_pos"]) + meta["action_scale"] * action, meta["joint_lower"], meta["joint_upper"]
+        np.asarray(meta["default_joint_pos"]) + np.asarray(meta["action_scale"]) * action,
+        meta["joint_lower"],
+        meta["joint_upper"],
     )
     np.testing.assert_allclose(joint_targets, expected, atol=1e-5)

@@ -47,10 +47,10 @@ def test_mjcf_kinematics_match_mujocos_own(g1):
     assert sole.shape == (14, 3) and np.allclose(sole[:, 2], -0.035)
 
 
-def test_the_g1_stands_on_its_default_pose_for_2_s(g1):
+def test_the_g1_on_stiff_servos_stands_on_its_default_pose_for_2_s():
     from sims import make_sim
 
-    sim = make_sim(g1, 2)
+    sim = make_sim(load_robot_spec("g1_stiff"), 2)
     sim.reset(torch.ones(2, dtype=torch.bool))
     start = sim.root_pos[:, 2].clone()
     for _ in range(120):  # 2 s at 60 Hz
@@ -71,7 +71,8 @@ def test_the_g1s_generated_clip_is_plausible(g1):
 
 @pytest.mark.duration(60)
 def test_the_g1_env_passes_its_spec_check_trains_exports_and_runs_in_mujoco(tmp_path):
-    """``robot=g1`` alone selects the G1's clip; a two-iteration run's export drives plain MuJoCo."""
+    """``robot=g1`` alone selects the G1's clip and its deployed gains; a two-iteration run's export,
+    per-joint action scales included, drives plain MuJoCo."""
     from torchrl.envs.utils import check_env_specs
 
     from humanoid_rl.agents import Trainer
@@ -89,6 +90,11 @@ def test_the_g1_env_passes_its_spec_check_trains_exports_and_runs_in_mujoco(tmp_
     exported = export_policy(tmp_path / "run", tmp_path / "exported")
     meta = json.loads(exported["metadata"].read_text())
     assert meta["robot"] == "g1" and len(meta["joint_names"]) == 29 and meta["description"].endswith("g1.xml")
+    # the deployed gains and mjlab's per-joint action scales travel with the policy
+    knee = meta["joint_names"].index("left_knee_joint")
+    assert meta["stiffness"][knee] == 150.0 and meta["damping"][knee] == 4.0
+    expected = 0.25 * np.divide(meta["joint_effort"], meta["stiffness"])
+    np.testing.assert_allclose(meta["action_scale"], expected)
     metrics = sim2sim([str(tmp_path / "exported"), "--episodes", "1", "--seconds", "0.5"])
     assert metrics["episodes"] == 1 and 0 < metrics["mean_survival_s"] <= 0.5
 
@@ -155,12 +161,13 @@ def test_deepmimic_motion_goes_onto_the_g1_by_limb_directions(tmp_path, g1):
 
 
 def test_the_viewer_draws_the_g1s_meshes_and_without_a_checkpoint_it_stands():
-    """``python -m humanoid_rl.view robot=g1``: the robot alone, holding its default pose, drawn with
-    its visual meshes (not its capsules)."""
+    """The viewer's robot alone (what ``python -m humanoid_rl.view robot=NAME`` shows for a robot with no
+    shipped policy): the G1 on its stiff servos holding its default pose, drawn with its visual meshes
+    (not its capsules)."""
     from humanoid_rl.config import compose_config
     from humanoid_rl.view import LiveWalk, _shape_meshes
 
-    walk = LiveWalk(None, training_config=compose_config(["robot=g1", "terrain=flat", "randomization=none"]))
+    walk = LiveWalk(None, training_config=compose_config(["robot=g1_stiff", "terrain=flat", "randomization=none"]))
     shapes = _shape_meshes(walk.sim)
     assert [kind for _, kind, _ in shapes].count("mesh") == 35 and {kind for _, kind, _ in shapes} == {"mesh"}
     body, _, mesh = next(s for s in shapes if walk.sim.body_names[s[0]] == "pelvis")
@@ -187,3 +194,38 @@ def test_only_the_collision_shapes_the_yaml_names_collide(g1):
     assert colliding == {"left_ankle_roll_link", "right_ankle_roll_link"}
     with pytest.raises(ValueError, match=r"robot.collision_shapes \['\*_fot_collision'\] name no collision shape"):
         make_sim(dataclasses.replace(g1, collision_shapes=("*_fot_collision",)), 1)
+
+
+def _survival(robot: str, actions=None, *, worlds: int = 8, steps: int = 90):
+    """Each world's time to its first fall [s] (at most ``steps``/60) under a zero or scripted action,
+    from the clip's own state (reference-state initialization) on flat ground, and the PD torques."""
+    from torchrl.envs.utils import step_mdp
+
+    from humanoid_rl.envs import make_env
+
+    overrides = [f"robot={robot}", "terrain=flat", "randomization=none", "env.autoreset=false", "seed=0"]
+    env = make_env(num_envs=worlds, device="cpu", overrides=[*overrides, "env.command.fixed=[1.0,0.0]"])
+    sim, td = env.base_env.sim, env.reset()
+    fell_at, torques = torch.full((worlds,), steps / 60), []
+    for i in range(steps):
+        td["action"] = torch.zeros(worlds, sim.num_joints) if actions is None else actions[i].clamp(-1, 1)
+        td = env.step(td)
+        fell = (td["next", "info", "fallen"] | td["next", "info", "invalid"]).reshape(worlds)
+        fell_at = torch.where(fell & (fell_at == steps / 60), torch.tensor((i + 1) / 60), fell_at)
+        torques.append(sim.joint_torque.clone())
+        td = step_mdp(td)
+    return fell_at, torch.stack(torques), sim.robot
+
+
+@pytest.mark.duration(60)
+def test_the_deployed_gains_action_range_can_do_what_the_stiff_servos_do():
+    """On the deployed gains the clip's pose alone (a zero action) falls sooner than on the stiff
+    servos; the stiff servos' own torques, scripted open loop as actions of the deployed robot
+    (torque / stiffness / action scale, clamped to [-1, 1]), keep it up longer than the zero action:
+    the per-joint action range reaches what held the stiff robot up."""
+    stiff, torques, _ = _survival("g1_stiff")
+    zero, _, deployed = _survival("g1")
+    k, scale = torch.tensor(deployed.stiffness), torch.tensor(deployed.action_scale)
+    scripted, _, _ = _survival("g1", torques / (k * scale))
+    assert zero.mean() < stiff.mean() - 0.1, (zero, stiff)
+    assert scripted.mean() > zero.mean() + 0.1, (scripted, zero)

@@ -97,10 +97,28 @@ def test_spec_resolves_patterns_per_joint(spec, robot_dict):
     assert re.stiffness[re.joint_names.index("right_knee")] == spec.stiffness[i]
 
 
+def test_action_scale_is_a_number_patterns_or_mjlabs_rule(robot_dict):
+    one = RobotSpec.from_dict({**robot_dict, "action_scale": 0.25}, source="test.yaml")
+    assert one.action_scale == (0.25,) * 16
+    knees = RobotSpec.from_dict({**robot_dict, "action_scale": {"*_knee": 0.5, "*": 0.25}}, source="test.yaml")
+    assert [knees.action_scale[knees.joint_names.index(j)] for j in ("left_knee", "left_elbow")] == [0.5, 0.25]
+    rule = {"rule": "effort_over_stiffness", "factor": 0.25}
+    ruled = RobotSpec.from_dict({**robot_dict, "action_scale": rule}, source="test.yaml")
+    np.testing.assert_allclose(ruled.action_scale, 0.25 * np.divide(ruled.joint_effort, ruled.stiffness))
+    re = ruled.reordered(list(reversed(ruled.joint_names)))  # the scales follow their joints
+    i = ruled.joint_names.index("right_knee")
+    assert re.action_scale[re.joint_names.index("right_knee")] == ruled.action_scale[i]
+
+
 @pytest.mark.parametrize(
     "change, message",
     [
         ({"stifness": 1}, "unknown key"),
+        ({"action_scale": {"rule": "effort", "factor": 0.25}}, r"as a rule must be .*effort_over_stiffness"),
+        ({"action_scale": {"rule": "effort_over_stiffness"}}, "action_scale as a rule must be"),
+        ({"action_scale": {"rule": "effort_over_stiffness", "factor": -1}}, "action_scale.factor must be"),
+        ({"action_scale": {"*_knee": 0.5}}, "'action_scale' has no value for joint"),
+        ({"action_scale": {"*": 0.0}}, "action_scale for joint 'left_hip_yaw' must be a finite number > 0"),
         ({"description": "assets/nope.urdf"}, "not found"),
         ({"feet": ["left_foot", "left_toe"]}, "left_toe"),
         ({"stiffness": {"*_hip_*": 100}}, "no value for joint"),

@@ -128,7 +128,7 @@ class HumanoidWalkEnv(EnvBase):
         self.generator = torch.Generator(device=dev).manual_seed(seed)
         self.dt = sim.cfg.policy_dt
         self.ee_ids = torch.tensor(sim.end_effector_ids, device=dev)
-        self.action_scale = sim.robot.action_scale
+        self.action_scale = torch.tensor(sim.robot.action_scale, device=dev)  # (J,) rad per unit action
         # the paper's start stands at zero angles: its base height puts the lowest sole on the ground
         kin = Kinematics(sim.robot.description, sim.joint_names)
         zero = np.zeros((1, sim.num_joints))

@@ -39,7 +39,7 @@ class ExportedPolicy(nn.Module):
         loc: torch.Tensor,
         scale: torch.Tensor,
         default_pos: torch.Tensor,
-        action_scale: float,
+        action_scale: torch.Tensor,
         lower: torch.Tensor,
         upper: torch.Tensor,
         offset_slice: slice | None = None,
@@ -52,9 +52,9 @@ class ExportedPolicy(nn.Module):
             ("default_pos", default_pos),
             ("lower", lower),
             ("upper", upper),
+            ("action_scale", action_scale),  # (J,) rad per unit action
         ):
             self.register_buffer(name, t.detach().clone().float())
-        self.action_scale = float(action_scale)
         self.offset_start = -1 if offset_slice is None else offset_slice.start
         self.offset_stop = -1 if offset_slice is None else offset_slice.stop
 
@@ -83,8 +83,9 @@ def export_policy(checkpoint: str | Path, out_dir: str | Path) -> dict[str, Path
         loc, scale = torch.zeros(obs_dim), torch.ones(obs_dim)
     mean_net = actor.module[0].module[0]  # TensorDictModule(Sequential(MLP, scale)) -> the MLP
     offset = _offset_slice(base)
+    scales = torch.tensor(sim.robot.action_scale)
     model = ExportedPolicy(
-        mean_net, loc, scale, sim.default_joint_pos, sim.robot.action_scale, sim.joint_lower, sim.joint_upper, offset
+        mean_net, loc, scale, sim.default_joint_pos, scales, sim.joint_lower, sim.joint_upper, offset
     ).eval()
 
     out_dir = Path(out_dir)
@@ -144,7 +145,7 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
         "stiffness": list(robot.stiffness),
         "damping": list(robot.damping),
         "default_joint_pos": list(robot.default_joint_pos),
-        "action_scale": robot.action_scale,
+        "action_scale": list(robot.action_scale),  # rad per unit action, per joint (joint_names order)
         "action_offset": base.cfg.action_offset,
         "action_offset_observation": None if offset is None else [offset.start, offset.stop],
         "joint_lower": sim.joint_lower.tolist(),

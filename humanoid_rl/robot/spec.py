@@ -91,6 +91,31 @@ def _per_joint(table: Any, joints: list[str], *, field: str, source: str, defaul
     return tuple(values)
 
 
+ACTION_SCALE_RULES = ("effort_over_stiffness",)
+
+
+def _action_scales(
+    value: Any, joints: list[str], *, effort: tuple[float, ...], stiffness: tuple[float, ...], source: str
+) -> tuple[float, ...]:
+    """Each joint's action scale [rad per unit action]: a number for every joint, a mapping of
+    joint-name patterns to numbers, or a rule, ``{rule: effort_over_stiffness, factor: 0.25}``:
+    factor x effort / stiffness (mjlab's, so that a full action asks a joint for about ``factor`` of
+    its effort whatever its gain)."""
+    if isinstance(value, Mapping) and "rule" in value:
+        expected = f"{{rule: one of {list(ACTION_SCALE_RULES)}, factor: a number > 0}}"
+        if set(value) != {"rule", "factor"} or value["rule"] not in ACTION_SCALE_RULES:
+            raise RobotError(f"{source}: action_scale as a rule must be {expected}; got {dict(value)!r}")
+        factor = _positive(value["factor"], field="action_scale.factor", source=source)
+        soft = [j for j, k in zip(joints, stiffness) if k <= 0]
+        if soft:
+            raise RobotError(f"{source}: action_scale's rule effort_over_stiffness needs stiffness > 0; {soft} have 0")
+        return tuple(factor * e / k for e, k in zip(effort, stiffness))
+    scales = _per_joint(value, joints, field="action_scale", source=source, default=None)
+    for joint, v in zip(joints, scales):
+        _positive(v, field=f"action_scale for joint '{joint}'", source=source)
+    return scales
+
+
 def _sole_spheres(value: Any, source: str) -> tuple[int, int, float, float] | None:
     """``sole_spheres: {grid: [nx, ny], radius: r, below: d}`` (or null) as (nx, ny, r, d)."""
     if value is None:
@@ -149,7 +174,7 @@ class RobotSpec:
     joint_upper: tuple[float, ...]
     joint_effort: tuple[float, ...]  # N m, from the description or the yaml's `effort`
     armature: tuple[float, ...]  # kg m^2 added to each joint (reflected rotor inertia)
-    action_scale: float  # rad per unit action
+    action_scale: tuple[float, ...]  # rad per unit action, per joint
     spawn_height: float  # m, base height above the ground at the default pose
     # (nx, ny, radius, below): an nx x ny grid of sphere studs under each foot's box sole, their
     # lowest points `below` metres under it (the box still collides); None: the box alone
@@ -180,7 +205,7 @@ class RobotSpec:
         for key in ("feet", "end_effectors"):
             if not isinstance(data[key], (list, tuple)) or not all(isinstance(v, str) for v in data[key]):
                 raise RobotError(f"{source}: {key} must be a list of link names, got {data[key]!r}")
-        scalars = {key: _positive(data[key], field=key, source=source) for key in ("action_scale", "spawn_height")}
+        spawn_height = _positive(data["spawn_height"], field="spawn_height", source=source)
         path = Path(str(data["description"]))
         path = path if path.is_absolute() else root / path
         if not path.is_file():
@@ -200,6 +225,8 @@ class RobotSpec:
                 raise RobotError(
                     f"{source}: default_pose {q} for '{j.name}' is outside its limits [{j.lower}, {j.upper}]"
                 )
+        stiffness = _per_joint(data["stiffness"], names, field="stiffness", source=source, default=None)
+        effort = _efforts(data.get("effort"), described, path=path, source=source)
         spec = cls(
             name=str(data["name"]),
             description=path,
@@ -207,15 +234,15 @@ class RobotSpec:
             base_link=str(data["base_link"]),
             feet=tuple(data["feet"]),
             end_effectors=tuple(data["end_effectors"]),
-            stiffness=_per_joint(data["stiffness"], names, field="stiffness", source=source, default=None),
+            stiffness=stiffness,
             damping=_per_joint(data["damping"], names, field="damping", source=source, default=None),
             default_joint_pos=default,
             joint_lower=tuple(j.lower for j in described),
             joint_upper=tuple(j.upper for j in described),
-            joint_effort=_efforts(data.get("effort"), described, path=path, source=source),
+            joint_effort=effort,
             armature=_per_joint(data["armature"], names, field="armature", source=source, default=None),
-            action_scale=scalars["action_scale"],
-            spawn_height=scalars["spawn_height"],
+            action_scale=_action_scales(data["action_scale"], names, effort=effort, stiffness=stiffness, source=source),
+            spawn_height=spawn_height,
             sole_spheres=_sole_spheres(data.get("sole_spheres"), source),
             roles=resolve_roles(data.get("roles"), names, source=source),
             collision_shapes=_patterns(data.get("collision_shapes"), field="collision_shapes", source=source),
@@ -254,6 +281,7 @@ class RobotSpec:
             "joint_upper",
             "joint_effort",
             "armature",
+            "action_scale",
         )
         return dataclasses.replace(
             self, joint_names=tuple(joint_names), **{f: tuple(getattr(self, f)[i] for i in idx) for f in per_joint}
