@@ -332,3 +332,37 @@ def test_training_with_autoreset_has_finite_losses_and_episode_stats(tmp_path):
     terms = [k for k in m if k.startswith("reward/")]
     assert "reward/joint_pos" in terms and all(math.isfinite(m[k]) for k in terms), {k: m[k] for k in terms}
     assert m["episode/count"] >= 4 and 0 < m["episode/length_s"] <= 0.25 + 1e-6 and m["episode/return"] > 0
+
+
+def test_observation_noise_reaches_the_sensed_parts_of_the_observation_only():
+    noisy = ["randomization.observation_noise.enabled=true", "randomization.observation_noise.joint_vel=0.5"]
+    env = make_env(num_envs=3, device="cpu", overrides=[*FLAT, *noisy])
+    base, sim = env.base_env, env.base_env.sim
+    env.reset()
+    layout = base.observation_layout
+    first, second = (base._observe(info=False)["observation"] for _ in range(2))  # one state, sensed twice
+    diff = (first - second).abs()
+    for name, half_width in (("joint_pos", 0.01), ("joint_vel", 0.5), ("body_ang_vel", 0.2), ("body_rot6d", 0.05)):
+        part = diff[:, layout[name]]
+        assert 0.2 * half_width < part.max() <= 2 * half_width, (name, float(part.max()))
+    for name in ("body_pos", "body_lin_vel", "ref_joint_pos", "command"):  # not sensed: exact
+        assert diff[:, layout[name]].max() == 0, name
+    exact = first[:, layout["joint_pos"]] - sim.joint_pos
+    assert exact.abs().max() <= 0.01 + 1e-6
+
+
+def test_encoder_offsets_shift_the_observed_angle_and_the_pd_target_alike():
+    env = make_env(num_envs=3, device="cpu", overrides=[*FLAT, "randomization.encoder_offset.enabled=true"])
+    base, sim = env.base_env, env.base_env.sim
+    offset = base.encoder_offset
+    assert offset.abs().max() <= 0.02 and offset.abs().min() > 0 and offset.std() > 0.005
+    td = env.reset()
+    observed = td["observation"][:, base.observation_layout["joint_pos"]]
+    torch.testing.assert_close(observed, sim.joint_pos + offset)
+    sent = []
+    real = sim.set_joint_targets
+    sim.set_joint_targets = lambda q: (sent.append(q.clone()), real(q))
+    td["action"] = torch.zeros(3, sim.num_joints)
+    intended = base._action_offset.clamp(sim.joint_lower, sim.joint_upper)  # a zero action: the clip's pose
+    env.step(td)
+    torch.testing.assert_close(sent[0], intended - offset)  # the servo closes its loop on the measured angle

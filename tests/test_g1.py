@@ -71,8 +71,8 @@ def test_the_g1s_generated_clip_is_plausible(g1):
 
 @pytest.mark.duration(60)
 def test_the_g1_env_passes_its_spec_check_trains_exports_and_runs_in_mujoco(tmp_path):
-    """``robot=g1`` alone selects the G1's clip and its deployed gains; a two-iteration run's export,
-    per-joint action scales included, drives plain MuJoCo."""
+    """``robot=g1`` alone selects the G1's clip and its deployed gains; a two-iteration run under
+    ``randomization=sim2real`` exports, per-joint action scales included, and drives plain MuJoCo."""
     from torchrl.envs.utils import check_env_specs
 
     from humanoid_rl.agents import Trainer
@@ -83,6 +83,7 @@ def test_the_g1_env_passes_its_spec_check_trains_exports_and_runs_in_mujoco(tmp_
 
     overrides = ["+experiment=ppo", "robot=g1", "device=cpu", "env.num_envs=2", "train.max_iterations=2"]
     overrides += ["train.progress=false", "logger.backends=[csv]", "train.walk_test_every=0", "terrain=flat"]
+    overrides += ["randomization=sim2real"]  # and what a real robot's policy is trained with
     cfg = compose_config(overrides)
     assert cfg["clip"]["path"] == "clips/g1_walk.txt"
     check_env_specs(env_from_config(cfg, num_envs=2, device="cpu"))

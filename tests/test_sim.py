@@ -317,3 +317,44 @@ def test_buffer_overflow_flags_the_world_but_iteration_limits_do_not(spec):
     sim = make_sim(zero_gains(spec), 2, sim=SimConfig(nconmax=8, njmax=64))
     sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
     assert ever(sim, "invalid", 3.0).all()
+
+
+def test_gain_randomization_scales_each_worlds_pd_loops_in_the_solver(spec):
+    from humanoid_rl.sim import GainRandomization
+
+    cfg = dataclasses.replace(NO_RANDOMIZATION, gains=GainRandomization(enabled=True, stiffness=(0.8, 1.2)))
+    sim = make_sim(spec, 4, randomization=cfg)
+    scale = sim.gain_scale.cpu().numpy()
+    assert ((scale >= 0.8) & (scale <= 1.2)).all() and np.ptp(scale[:, 0]) > 0.05 and np.ptp(scale[:, 1]) > 0.05
+    gain = sim.solver.mjw_model.actuator_gainprm.numpy()[..., 0]  # (worlds, actuators): kp
+    bias = sim.solver.mjw_model.actuator_biasprm.numpy()  # [0, -kp, -kd]
+    kp, kd = np.asarray(spec.reordered(sim.joint_names).stiffness), np.asarray(spec.reordered(sim.joint_names).damping)
+    for w in range(4):  # MuJoCo's actuator order may differ from ours: compare the sorted gains
+        np.testing.assert_allclose(np.sort(gain[w]), np.sort(kp * scale[w, 0]), rtol=1e-5)
+        np.testing.assert_allclose(np.sort(-bias[w, :, 2]), np.sort(kd * scale[w, 1]), rtol=1e-5)
+    plain = make_sim(spec, 1, randomization=NO_RANDOMIZATION)
+    np.testing.assert_allclose(
+        np.sort(plain.solver.mjw_model.actuator_gainprm.numpy()[0, :, 0]), np.sort(kp), rtol=1e-6
+    )
+
+
+def test_payload_randomization_reaches_the_solvers_base_mass_and_centre_of_mass(spec):
+    from humanoid_rl.sim import PayloadRandomization
+
+    plain = make_sim(spec, 1, randomization=NO_RANDOMIZATION)
+    cfg = dataclasses.replace(NO_RANDOMIZATION, payload=PayloadRandomization(enabled=True, mass=(1.0, 3.0), com=0.04))
+    sim = make_sim(spec, 4, randomization=cfg)
+    added, shift = sim.payload[:, 0].cpu().numpy(), sim.payload[:, 1:].cpu().numpy()
+    assert ((added >= 1.0) & (added <= 3.0)).all() and (np.abs(shift) <= 0.04).all() and np.ptp(added) > 0.1
+    np.testing.assert_allclose(sim.world_mass.cpu().numpy(), float(plain.world_mass[0]) + added, rtol=1e-5)
+    m = sim.solver.mjw_model
+    base = int(
+        np.argmax(np.isclose(plain.solver.mjw_model.body_mass.numpy()[0], plain.model.body_mass.numpy()[plain.base_id]))
+    )
+    np.testing.assert_allclose(
+        m.body_mass.numpy()[:, base], plain.model.body_mass.numpy()[plain.base_id] + added, rtol=1e-5
+    )
+    ipos0 = plain.solver.mjw_model.body_ipos.numpy()[0, base]
+    np.testing.assert_allclose(m.body_ipos.numpy()[:, base], ipos0 + shift, atol=1e-6)
+    with pytest.raises(ValueError, match=r"randomization.payload.mass \[-50.0, -40.0\] would leave the base"):
+        make_sim(spec, 1, randomization=dataclasses.replace(cfg, payload=PayloadRandomization(True, (-50.0, -40.0))))

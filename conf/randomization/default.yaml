@@ -10,3 +10,22 @@ push:
   enabled: true
   interval_s: 5.0
   max_velocity: 0.5   # m/s velocity change of the base (an impulse; 12.5 N s on 25 kg at most)
+# What sim-to-real work adds (docs/guide.md, "A policy for a real robot"); off here, where they would
+# change the paper's setup. randomization=sim2real turns them all on.
+gains:                # each world's PD stiffness and damping scaled, drawn once
+  enabled: false
+  stiffness: [0.8, 1.2]
+  damping: [0.8, 1.2]
+payload:              # kg added to the base, and its centre of mass moved by up to com m on each axis
+  enabled: false
+  mass: [-1.0, 3.0]
+  com: 0.05
+observation_noise:    # uniform noise each step on what the policy sees (half-widths)
+  enabled: false
+  joint_pos: 0.01     # rad
+  joint_vel: 1.5      # rad/s
+  ang_vel: 0.2        # rad/s, every body's (the base's is the IMU's gyro)
+  orientation: 0.05   # the bodies' rotation-matrix columns (they carry the gravity direction)
+encoder_offset:       # each world's constant error of each measured joint angle, up to range rad
+  enabled: false
+  range: 0.02

@@ -129,6 +129,13 @@ class HumanoidWalkEnv(EnvBase):
         self.dt = sim.cfg.policy_dt
         self.ee_ids = torch.tensor(sim.end_effector_ids, device=dev)
         self.action_scale = torch.tensor(sim.robot.action_scale, device=dev)  # (J,) rad per unit action
+        self.obs_noise = sim.rand_cfg.observation_noise
+        enc = sim.rand_cfg.encoder_offset
+        # each world's encoder error [rad]: observed angle = true + error; the PD loop closes on the observed one
+        self.encoder_offset = torch.zeros(n, sim.num_joints, device=dev)
+        if enc.enabled:
+            u = torch.rand(n, sim.num_joints, generator=self.generator, device=dev)
+            self.encoder_offset = (2 * u - 1) * enc.range
         # the paper's start stands at zero angles: its base height puts the lowest sole on the ground
         kin = Kinematics(sim.robot.description, sim.joint_names)
         zero = np.zeros((1, sim.num_joints))
@@ -337,14 +344,21 @@ class HumanoidWalkEnv(EnvBase):
         cmd3 = torch.cat([self.command, torch.zeros(n, 1, device=self.device)], -1)
         cmd_local = rotate_inv(f.rot, cmd3)[:, :2]
         phase = now.phase * (2 * math.pi)
+        joint_pos, joint_vel = sim.joint_pos + self.encoder_offset, sim.joint_vel
+        if self.obs_noise.enabled:  # what the sensors add (randomization.observation_noise)
+            noise = self.obs_noise
+            joint_pos = joint_pos + self._uniform(joint_pos, noise.joint_pos)
+            joint_vel = joint_vel + self._uniform(joint_vel, noise.joint_vel)
+            body_ang = body_ang + self._uniform(body_ang, noise.ang_vel)
+            body_rot = body_rot + self._uniform(body_rot, noise.orientation)
         obs = torch.cat(
             [
                 body_pos.reshape(n, -1),
                 body_rot.reshape(n, -1),
                 body_lin.reshape(n, -1),
                 body_ang.reshape(n, -1),
-                sim.joint_pos,
-                sim.joint_vel,
+                joint_pos,
+                joint_vel,
                 ref_q.reshape(n, -1),
                 ref_root_local.reshape(n, -1),
                 f.ref_lin_vel,
@@ -354,6 +368,10 @@ class HumanoidWalkEnv(EnvBase):
             -1,
         )
         return torch.where(sim.invalid[:, None], torch.zeros_like(obs), obs)  # a broken world shows no NaN
+
+    def _uniform(self, like: torch.Tensor, half_width: float) -> torch.Tensor:
+        """Noise uniform in +-``half_width``, shaped like ``like``."""
+        return (2 * torch.rand(like.shape, generator=self.generator, device=like.device) - 1) * half_width
 
     def _info(self, now: ReferenceFrame, f: _Frames) -> TensorDict:
         sim, n = self.sim, self.sim.world_count
@@ -448,7 +466,7 @@ class HumanoidWalkEnv(EnvBase):
         # targets to a joint limit, a jerk that no policy asked for
         action = torch.nan_to_num(action, nan=0.0, posinf=0.0, neginf=0.0).clamp(-1.0, 1.0)
         targets = (self._action_offset + self.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
-        sim.set_joint_targets(targets)
+        sim.set_joint_targets(targets - self.encoder_offset)  # a PD loop on the measured angle
         sim.step()
         self.t = self.t + self.dt
         self.since_command = self.since_command + self.dt

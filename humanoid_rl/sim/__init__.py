@@ -2,8 +2,12 @@
 
 from .build import sim_from_config
 from .config import (
+    EncoderOffset,
     FrictionRandomization,
+    GainRandomization,
     MassRandomization,
+    ObservationNoise,
+    PayloadRandomization,
     PushRandomization,
     RandomizationConfig,
     SimConfig,
@@ -12,9 +16,13 @@ from .config import (
 from .simulator import HumanoidSim
 
 __all__ = [
+    "EncoderOffset",
     "FrictionRandomization",
+    "GainRandomization",
     "HumanoidSim",
     "MassRandomization",
+    "ObservationNoise",
+    "PayloadRandomization",
     "PushRandomization",
     "RandomizationConfig",
     "SimConfig",

@@ -12,8 +12,12 @@ from humanoid_rl.config import register_dataclass
 from humanoid_rl.errors import ConfigError
 
 __all__ = [
+    "EncoderOffset",
     "FrictionRandomization",
+    "GainRandomization",
     "MassRandomization",
+    "ObservationNoise",
+    "PayloadRandomization",
     "PushRandomization",
     "RandomizationConfig",
     "SimConfig",
@@ -156,7 +160,80 @@ class PushRandomization:
 
 @register_dataclass
 @dataclass(frozen=True)
+class GainRandomization:
+    """Per-world scale of every joint's PD stiffness and of its damping, each uniform in its range
+    and drawn once at start-up: a real servo's gains are not the datasheet's (sim-to-real work draws
+    0.8-1.2). Off by default: the paper's setup has fixed gains."""
+
+    enabled: bool = False
+    stiffness: tuple[float, float] = (0.8, 1.2)
+    damping: tuple[float, float] = (0.8, 1.2)
+
+    def __post_init__(self) -> None:
+        _check_range(self.stiffness, "randomization.gains.stiffness", minimum=0.0)
+        _check_range(self.damping, "randomization.gains.damping", minimum=0.0)
+
+
+@register_dataclass
+@dataclass(frozen=True)
+class PayloadRandomization:
+    """Per-world mass added to the base [kg], uniform in ``mass``, and a shift of the base's centre of
+    mass [m], uniform in +-``com`` on each axis, drawn once at start-up: a battery, a sensor, an
+    error of the model. Off by default (not in the paper's setup)."""
+
+    enabled: bool = False
+    mass: tuple[float, float] = (-1.0, 3.0)
+    com: float = 0.05
+
+    def __post_init__(self) -> None:
+        if len(self.mass) != 2 or not self.mass[0] <= self.mass[1] or self.com < 0:
+            raise ConfigError(
+                f"randomization.payload needs mass [low, high] (kg) and com >= 0 (m), got {list(self.mass)}, {self.com}"
+            )
+
+
+@register_dataclass
+@dataclass(frozen=True)
+class ObservationNoise:
+    """Uniform noise, drawn every step, on what the policy observes: joint positions [rad] and
+    velocities [rad/s], the bodies' angular velocities [rad/s] (the base's is the IMU's gyro) and
+    orientations (the rotation matrices' columns, which carry the gravity direction the IMU gives).
+    Each value is the noise's half-width. Off by default (the paper's observation is exact)."""
+
+    enabled: bool = False
+    joint_pos: float = 0.01
+    joint_vel: float = 1.5
+    ang_vel: float = 0.2
+    orientation: float = 0.05
+
+    def __post_init__(self) -> None:
+        if min(self.joint_pos, self.joint_vel, self.ang_vel, self.orientation) < 0:
+            raise ConfigError("randomization.observation_noise: every half-width must be >= 0")
+
+
+@register_dataclass
+@dataclass(frozen=True)
+class EncoderOffset:
+    """A per-world constant error of each joint's measured angle, uniform in +-``range`` rad, drawn
+    once at start-up: an encoder's calibration. The policy observes the angle plus the error, and the
+    PD loop, which closes on the measured angle as a real servo's does, holds the true angle at the
+    target minus the error. Off by default."""
+
+    enabled: bool = False
+    range: float = 0.02
+
+    def __post_init__(self) -> None:
+        if self.range < 0:
+            raise ConfigError(f"randomization.encoder_offset.range must be >= 0 rad, got {self.range}")
+
+
+@register_dataclass
+@dataclass(frozen=True)
 class RandomizationConfig:
     friction: FrictionRandomization = field(default_factory=FrictionRandomization)
     mass: MassRandomization = field(default_factory=MassRandomization)
     push: PushRandomization = field(default_factory=PushRandomization)
+    gains: GainRandomization = field(default_factory=GainRandomization)
+    payload: PayloadRandomization = field(default_factory=PayloadRandomization)
+    observation_noise: ObservationNoise = field(default_factory=ObservationNoise)
+    encoder_offset: EncoderOffset = field(default_factory=EncoderOffset)

@@ -246,9 +246,65 @@ class HumanoidSim:
             scale = np.ones((n, self.bodies_per_world), dtype=np.float32)
             scale[:, chosen] = self._np_rng.uniform(lo, hi, size=(n, len(chosen)))
             self.set_mass_scale(torch.as_tensor(scale, device=self.device))
+        self._randomize_gains()
+        self._randomize_payload()
         self.solver.notify_model_changed(
-            newton.ModelFlags.SHAPE_PROPERTIES | newton.ModelFlags.BODY_INERTIAL_PROPERTIES
+            newton.ModelFlags.SHAPE_PROPERTIES
+            | newton.ModelFlags.BODY_INERTIAL_PROPERTIES
+            | newton.ModelFlags.JOINT_DOF_PROPERTIES
         )
+
+    def _randomize_gains(self) -> None:
+        """Start-up: each world's PD stiffness and damping scaled (``randomization.gains``);
+        ``gain_scale`` (N, 2) keeps each world's (stiffness, damping) factors."""
+        n, rc = self.world_count, self.rand_cfg.gains
+        self.gain_scale = torch.ones(n, 2, device=self.device)
+        if not rc.enabled:
+            return
+        scale = np.stack([self._np_rng.uniform(*rc.stiffness, size=n), self._np_rng.uniform(*rc.damping, size=n)], -1)
+        dofs = self.model.joint_dof_count // n
+        for name, column in (("joint_target_ke", 0), ("joint_target_kd", 1)):
+            gains = getattr(self.model, name).numpy().reshape(n, dofs)
+            gains[:, _ROOT_DOFS:] *= scale[:, column : column + 1]
+            getattr(self.model, name).assign(gains.reshape(-1))
+        self.gain_scale.copy_(torch.as_tensor(scale, dtype=torch.float32))
+
+    def _randomize_payload(self) -> None:
+        """Start-up: a mass added to each world's base and a shift of its centre of mass
+        (``randomization.payload``); ``payload`` (N, 4) keeps each world's (kg, dx, dy, dz in m)."""
+        n, rc = self.world_count, self.rand_cfg.payload
+        self.payload = torch.zeros(n, 4, device=self.device)
+        if not rc.enabled:
+            return
+        b = self.bodies_per_world
+        mass = self.model.body_mass.numpy().reshape(n, b)
+        added = self._np_rng.uniform(*rc.mass, size=n)
+        if (mass[:, self.base_id] + added <= 0).any():
+            raise ConfigError(
+                f"randomization.payload.mass {list(rc.mass)} would leave the base ({mass[0, self.base_id]:.2f} kg) "
+                "without mass; give a low end above minus the base's mass"
+            )
+        ratio = (mass[:, self.base_id] + added) / mass[:, self.base_id]
+        shift = self._np_rng.uniform(-rc.com, rc.com, size=(n, 3))
+        ids = np.arange(n) * b + self.base_id
+        mass = mass.reshape(-1)
+        mass[ids] *= ratio
+        inertia = self.model.body_inertia.numpy()
+        inertia[ids] *= ratio[:, None, None]  # the added mass spread as the base's own: its inertia scales too
+        com = self.model.body_com.numpy()
+        com[ids] += shift
+        inv_mass, inv_inertia = self.model.body_inv_mass.numpy(), self.model.body_inv_inertia.numpy()
+        inv_mass[ids] = 1.0 / mass[ids]
+        inv_inertia[ids] = np.linalg.inv(inertia[ids])
+        for name, value in (
+            ("body_mass", mass),
+            ("body_inv_mass", inv_mass),
+            ("body_inertia", inertia),
+            ("body_inv_inertia", inv_inertia),
+            ("body_com", com),
+        ):
+            getattr(self.model, name).assign(value)
+        self.payload.copy_(torch.as_tensor(np.concatenate([added[:, None], shift], -1), dtype=torch.float32))
 
     def leg_links(self) -> set[int]:
         """Body indices of the base, the links welded to it, and every link below a hip joint (the
