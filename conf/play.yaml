@@ -1,7 +1,7 @@
 # python -m humanoid_rl.play [checkpoint=<run dir or .pt>] [key=value ...] [training-config overrides]
 # A headless video of a policy. Overrides of the training config (terrain=flat,
 # randomization.push.enabled=false, ...) change the checkpoint's stored config before the env is built.
-checkpoint: null       # a run directory (its best.pt) or a .pt; null: the shipped pretrained/ppo_walk.pt
+checkpoint: null       # a run directory (its best.pt) or a .pt; null: the robot's shipped policy (humanoid_rl/cli.py)
 device: cpu
 seconds: 10.0
 width: 640

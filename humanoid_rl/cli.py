@@ -1,13 +1,32 @@
-"""What the commands that play a checkpoint (evaluate, play, view, export) share: the shipped policy
-as the default checkpoint. Their arguments are Hydra overrides (:func:`humanoid_rl.config.compose_command_line`)."""
+"""What the commands that play a checkpoint (evaluate, play, view, export) share: each robot's shipped
+policy as the default checkpoint. Their arguments are Hydra overrides
+(:func:`humanoid_rl.config.compose_command_line`).
+
+The shipped policies (``pretrained/README.md`` says where each comes from):
+
+- ``humanoid16``: ``pretrained/steer_walk.pt``, trained on a clip family with a stand, so it slows
+  down and stops when asked (the viewer's W/S and X);
+- ``g1`` and ``g1_stiff``: ``pretrained/g1_walk.pt``, the Unitree G1 on the stiff servos of
+  ``robot=g1_stiff`` (its checkpoint carries them); no policy on the deployed gains of ``robot=g1``
+  has been trained yet.
+
+``pretrained/ppo_walk.pt`` is the paper's policy (one clip, one speed: Table 2's PPO row); pass it
+as ``checkpoint=pretrained/ppo_walk.pt``.
+"""
 
 from __future__ import annotations
 
 from humanoid_rl import PROJECT_ROOT
 
-__all__ = ["SHIPPED_POLICY", "checkpoint_or_shipped", "required_checkpoint"]
+__all__ = ["PAPER_POLICY", "SHIPPED_POLICIES", "checkpoint_or_shipped", "required_checkpoint"]
 
-SHIPPED_POLICY = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
+PRETRAINED = PROJECT_ROOT / "pretrained"
+PAPER_POLICY = PRETRAINED / "ppo_walk.pt"
+SHIPPED_POLICIES = {
+    "humanoid16": PRETRAINED / "steer_walk.pt",
+    "g1": PRETRAINED / "g1_walk.pt",
+    "g1_stiff": PRETRAINED / "g1_walk.pt",
+}
 
 
 def required_checkpoint(cfg: dict, command: str) -> str:
@@ -18,13 +37,33 @@ def required_checkpoint(cfg: dict, command: str) -> str:
     return str(checkpoint)
 
 
-def checkpoint_or_shipped(cfg: dict, command: str) -> str:
-    """``cfg["checkpoint"]``, or the shipped policy when it is not given."""
-    if cfg.get("checkpoint"):
+def requested_robot(cfg: dict) -> str:
+    """The robot that a ``robot=NAME`` override names (``humanoid16`` without one)."""
+    return str((cfg.get("changes") or {}).get("robot", {}).get("name", "humanoid16"))
+
+
+def checkpoint_or_shipped(cfg: dict, command: str, *, required: bool = True) -> str | None:
+    """``cfg["checkpoint"]``, or else the shipped policy of the robot that ``robot=NAME`` names.
+
+    A shipped policy carries its own robot (gains, scales, description), so the ``robot`` override
+    that picked it is taken out of ``cfg["changes"]``. A robot without a shipped policy is an error
+    that names the ones there are, or ``None`` when ``required`` is false (the viewer then shows
+    that robot without a policy)."""
+    if cfg.get("checkpoint") not in (None, "", "???"):
         return str(cfg["checkpoint"])
-    if not SHIPPED_POLICY.is_file():
+    robot = requested_robot(cfg)
+    path = SHIPPED_POLICIES.get(robot)
+    if path is None:
+        if not required:
+            return None
+        raise SystemExit(
+            f"python -m humanoid_rl.{command}: robot={robot} has no shipped policy (there are: "
+            f"{', '.join(sorted(SHIPPED_POLICIES))}); give checkpoint=<run dir or .pt>"
+        )
+    if not path.is_file():
         raise SystemExit(
             f"python -m humanoid_rl.{command}: checkpoint=<run dir or .pt> is required "
-            f"(the default, {SHIPPED_POLICY}, is not in this checkout)"
+            f"(the default for robot={robot}, {path}, is not in this checkout)"
         )
-    return str(SHIPPED_POLICY)
+    (cfg.get("changes") or {}).pop("robot", None)
+    return str(path)

@@ -1,5 +1,6 @@
-"""``python -m humanoid_rl.evaluate checkpoint=<path>``: the walking test, written to metrics.json
-(with trace.npz, world 0's time series, and its figures joints.png and heading.png).
+"""``python -m humanoid_rl.evaluate [checkpoint=<path>]``: the walking test, written to metrics.json
+(with trace.npz, world 0's time series, and its figures joints.png and heading.png). Without
+``checkpoint`` it tests the robot's shipped policy (``robot=g1``: the G1's; :mod:`humanoid_rl.cli`).
 
 Overrides: ``checkpoint``, ``device``, ``eval.episodes``, ``eval.seconds``, ``eval.output``,
 ``eval.command=[vx,vy]``, ``eval.reset_mode``, ``eval.criteria.*`` (``conf/eval/default.yaml``);
@@ -19,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from humanoid_rl.cli import required_checkpoint
+from humanoid_rl.cli import checkpoint_or_shipped
 from humanoid_rl.config import compose_command_line
 from humanoid_rl.errors import reported
 
@@ -74,7 +75,7 @@ def main(argv: list[str] | None = None) -> None:
     logging.basicConfig(level=logging.INFO, format="%(message)s")
     out = Path(cfg["eval"]["output"] or Path("runs", "eval", time.strftime("%Y-%m-%d_%H-%M-%S")))
     m = evaluate(
-        required_checkpoint(cfg, "evaluate"),
+        checkpoint_or_shipped(cfg, "evaluate"),
         device=str(cfg["device"]),
         eval_cfg=cfg["eval"],
         output=out,

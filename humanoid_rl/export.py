@@ -1,4 +1,4 @@
-"""``python -m humanoid_rl.export checkpoint=<run dir or .pt> [out=exported/]``: the trained actor for
+"""``python -m humanoid_rl.export [checkpoint=<run dir or .pt>] [out=exported/]``: the trained actor for
 deployment, ``policy.onnx``, ``policy.pt`` (TorchScript) and ``policy.json``
 (:mod:`humanoid_rl.evaluation.export` says what they hold).
 
@@ -8,7 +8,8 @@ deployment, ``policy.onnx``, ``policy.pt`` (TorchScript) and ``policy.json``
 ``policy_checkpoint`` writes the policy alone as a small checkpoint (actor, normalization, config)
 that ``humanoid_rl.play``, ``humanoid_rl.view`` and ``humanoid_rl.evaluate`` read; with it, ``out``
 is optional. The arguments are Hydra overrides of ``conf/export.yaml``. The export carries the
-physics the policy was trained in, so it takes no overrides of the training config.
+physics the policy was trained in, so it takes no overrides of the training config; ``robot=NAME``
+without ``checkpoint`` exports that robot's shipped policy (:mod:`humanoid_rl.cli`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from humanoid_rl.cli import required_checkpoint
+from humanoid_rl.cli import checkpoint_or_shipped
 from humanoid_rl.config import compose_command_line
 from humanoid_rl.errors import reported
 
@@ -26,12 +27,12 @@ def main(argv: list[str] | None = None) -> None:
     cfg = compose_command_line(
         sys.argv[1:] if argv is None else argv, config_name="export", doc=__doc__, prog="python -m humanoid_rl.export"
     )
+    checkpoint = checkpoint_or_shipped(cfg, "export")  # robot=NAME without checkpoint: that robot's shipped policy
     if cfg["changes"]:
         raise SystemExit(
             f"python -m humanoid_rl.export: {sorted(cfg['changes'])} would change the training config, and an export "
             "carries the checkpoint's own; train or fine-tune with the change instead"
         )
-    checkpoint = required_checkpoint(cfg, "export")
     import warp as wp
 
     from humanoid_rl.agents.checkpoint import save_policy_checkpoint

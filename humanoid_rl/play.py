@@ -1,7 +1,7 @@
 """``python -m humanoid_rl.play [checkpoint=<path>]``: a headless video of the policy, ``walk.mp4``.
 
-Without ``checkpoint`` it plays the shipped policy, ``pretrained/ppo_walk.pt``. The arguments are
-Hydra overrides of ``conf/play.yaml``:
+Without ``checkpoint`` it plays the robot's shipped policy (``robot=g1``: the G1's;
+:mod:`humanoid_rl.cli`). The arguments are Hydra overrides of ``conf/play.yaml``:
 
     python -m humanoid_rl.play checkpoint=runs/ppo/<date_time> [seconds=10 width=640 height=480
         fps=30 output=walk.mp4 'command=[0.866,0.5]' device=cpu frames_dir=frames/]

@@ -1,9 +1,10 @@
 """``python -m humanoid_rl.view [checkpoint=<path>]``: drive the walking robot live in a browser.
 
-Without ``checkpoint`` it loads the shipped policy, ``pretrained/ppo_walk.pt``; with ``robot=<name>``
-and no checkpoint it shows that robot (its meshes, if its description has them) holding its default
-pose under its PD gains from rest, no policy and no pushes but the button's: a look at a new robot
-before training it. It prints a URL
+Without ``checkpoint`` it loads the robot's shipped policy (:mod:`humanoid_rl.cli`):
+``pretrained/steer_walk.pt`` for humanoid16, ``pretrained/g1_walk.pt`` with ``robot=g1``. With
+``robot=<name>`` of a robot that has none, it shows that robot (its meshes, if its description has
+them) holding its default pose under its PD gains from rest, no policy and no pushes but the
+button's: a look at a new robot before training it. It prints a URL
 (``http://localhost:8080`` by default); open it and steer:
 
 - **W / S** (or the speed slider): faster / slower; **A / D** (or the buttons): turn the command
@@ -83,8 +84,10 @@ class LiveWalk:
             self.env, self.actor = self.policy.env, self.policy.actor
         self.base, self.sim = self.env.base_env, self.env.base_env.sim
         self._deterministic = set_exploration_type(ExplorationType.DETERMINISTIC)
-        lo, hi = self.base.cfg.command.speed_range
-        self.speed_range = (float(lo), float(hi))
+        c = self.base.cfg.command
+        lo, hi = c.speed_range
+        self.speed_range = (float(lo), float(hi))  # the speeds it was trained on: W/S and the slider stay in them
+        self.can_stand = self.policy is None or c.stand_fraction > 0  # trained on "stand still" commands (X)
         self.speed, self.direction = 1.0 if lo <= 1.0 <= hi else float(hi), 0.0  # m/s; rad, world frame
         self.falls, self.steps, self._down_steps = 0, 0, 0
         self.reward_terms: dict[str, float] = {}
@@ -105,9 +108,17 @@ class LiveWalk:
     def velocity(self) -> np.ndarray:
         return self.sim.root_lin_vel[0, :2].cpu().numpy()
 
+    def trained_speed(self, speed: float) -> float:
+        """``speed`` [m/s] brought into what the policy was trained on: its speed range, or 0 (stop) for
+        a policy trained to stand; one that was not stops at its slowest speed."""
+        lo, hi = self.speed_range
+        if speed < lo - 1e-6:
+            return 0.0 if self.can_stand and speed <= lo - 0.05 else lo
+        return min(float(speed), hi)
+
     def set_command(self, *, speed: float | None = None, direction: float | None = None) -> None:
         with self.lock:
-            self.speed = self.speed if speed is None else max(0.0, float(speed))
+            self.speed = self.speed if speed is None else self.trained_speed(float(speed))
             self.direction = self.direction if direction is None else float(direction)
             self.base.set_command(torch.tensor(self.command, dtype=torch.float32, device=self.base.device).view(1, 2))
 
@@ -228,8 +239,11 @@ class Viewer:
     def _build_gui(self) -> None:
         gui, w = self.server.gui, self.walk
         lo, hi = w.speed_range
-        gui.add_markdown(f"**humanoid_rl** — drive the robot. Trained speeds: {lo:.1f}-{hi:.1f} m/s.")
-        self.speed_slider = gui.add_slider("Speed (m/s)", min=0.0, max=1.5, step=0.05, initial_value=w.speed)
+        stand = "X stops it (trained to stand)" if w.can_stand else f"no stand trained: X slows it to {lo:.1f} m/s"
+        gui.add_markdown(f"**humanoid_rl** — drive the robot. Trained speeds: {lo:.1f}-{hi:.1f} m/s; {stand}.")
+        self.speed_slider = gui.add_slider(
+            "Speed (m/s)", min=0.0 if w.can_stand else lo, max=hi, step=0.05, initial_value=w.speed
+        )
         self.speed_slider.on_update(lambda _: w.set_command(speed=self.speed_slider.value))
         left, right = gui.add_button("Turn left 45°"), gui.add_button("Turn right 45°")
         left.on_click(lambda _: w.turn(45.0))
@@ -241,7 +255,7 @@ class Viewer:
         self.follow = gui.add_checkbox("Camera follows", initial_value=True)
         self.panel = gui.add_markdown("")
         keys = {
-            "W": lambda: self._set_speed(w.speed + 0.1),
+            "W": lambda: self._set_speed(max(w.speed + 0.1, lo)),  # from a stop: the slowest trained speed
             "S": lambda: self._set_speed(w.speed - 0.1),
             "A": lambda: w.turn(45.0),
             "D": lambda: w.turn(-45.0),
@@ -263,9 +277,8 @@ class Viewer:
             cmd.on_trigger(lambda _, action=action: action())
 
     def _set_speed(self, speed: float) -> None:
-        speed = min(max(speed, 0.0), 1.5)
-        self.walk.set_command(speed=speed)
-        self.speed_slider.value = speed
+        self.walk.set_command(speed=speed)  # held to the trained speeds (LiveWalk.trained_speed)
+        self.speed_slider.value = self.walk.speed
 
     # ------------------------------------------------------------------ frames
     def update(self) -> None:
@@ -336,12 +349,10 @@ def main(argv: list[str] | None = None) -> None:
     argv = sys.argv[1:] if argv is None else argv
     cfg = compose_command_line(argv, config_name="view", doc=__doc__, prog="python -m humanoid_rl.view")
     training = None
-    if not cfg["checkpoint"] and "robot" in cfg["changes"]:  # a robot to look at, no policy
+    checkpoint = checkpoint_or_shipped(cfg, "view", required=False)
+    if checkpoint is None:  # a robot with no shipped policy: look at it, no policy
         _, overrides = split_overrides(argv, own=cfg, prog="python -m humanoid_rl.view")
         training = compose_config([text for text, _ in overrides])
-        checkpoint = None
-    else:
-        checkpoint = checkpoint_or_shipped(cfg, "view")
     import warp as wp
 
     wp.config.log_level = wp.LOG_WARNING

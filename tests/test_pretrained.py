@@ -59,3 +59,59 @@ def test_the_shipped_policy_walks_towards_the_command_in_short_episodes(tmp_path
     assert m["velocity_error"] <= 0.20 and m["heading_error_deg"] <= 15.0, m
     assert m["mean_distance_m"] > 6.5, m  # ~1 m/s for 8 s, falls included
     assert (tmp_path / "metrics.json").is_file() and (tmp_path / "heading.png").is_file()
+
+
+def test_each_robot_has_a_shipped_policy_that_the_commands_pick_without_a_checkpoint():
+    from humanoid_rl.cli import SHIPPED_POLICIES, checkpoint_or_shipped
+    from humanoid_rl.config import compose_command_line
+
+    cfg = compose_command_line(["robot=g1"], config_name="evaluate")
+    assert checkpoint_or_shipped(cfg, "evaluate") == str(SHIPPED_POLICIES["g1"])
+    assert "robot" not in cfg["changes"]  # the shipped checkpoint carries its own robot
+    assert checkpoint_or_shipped(compose_command_line([], config_name="play"), "play") == str(
+        SHIPPED_POLICIES["humanoid16"]
+    )
+    t1 = compose_command_line(["robot=t1"], config_name="view")
+    assert checkpoint_or_shipped(t1, "view", required=False) is None  # the viewer shows the robot alone
+    with pytest.raises(SystemExit, match=r"robot=t1 has no shipped policy \(there are: g1, g1_stiff, humanoid16\)"):
+        checkpoint_or_shipped(t1, "evaluate")
+    for robot, path in SHIPPED_POLICIES.items():
+        ckpt = load_checkpoint(path)
+        assert ckpt["kind"] == "policy" and path.stat().st_size < 4_000_000, robot
+        assert ckpt["config"]["robot"]["name"] == robot.removesuffix("_stiff"), robot
+
+
+@pytest.mark.duration(40)
+def test_the_shipped_g1_policy_walks_towards_the_command_in_short_episodes(tmp_path):
+    """pretrained/g1_walk.pt (2026-12-21, H200): on a 2-core CPU machine its full walking test
+    (16 episodes of 20 s, eval.seed=11) had 0 falls, 0.097 m/s and 5.8 degrees (docs/results.md)."""
+    from humanoid_rl.cli import SHIPPED_POLICIES
+
+    eval_cfg = {
+        "episodes": 8,
+        "seconds": 6.0,
+        "command": [0.8660254, 0.5],
+        "reset_mode": None,
+        "seed": 0,
+        "output": None,
+        "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 3.0},
+    }
+    m = evaluate(str(SHIPPED_POLICIES["g1"]), device="cpu", eval_cfg=eval_cfg, output=tmp_path)
+    assert m["fall_rate"] <= 1 / 8 and m["velocity_error"] <= 0.20 and m["heading_error_deg"] <= 15.0, m
+    assert m["mean_distance_m"] > 4.5, m  # ~1 m/s for 6 s
+
+
+def test_the_viewer_keeps_the_command_to_what_the_policy_was_trained_on():
+    """W/S and the slider stay within the trained speeds; X stops a policy trained to stand (the
+    steering policy's clip family has a stand) and slows one that was not to its slowest speed."""
+    from humanoid_rl.cli import PAPER_POLICY, SHIPPED_POLICIES
+    from humanoid_rl.view import LiveWalk
+
+    steer = LiveWalk(SHIPPED_POLICIES["humanoid16"])
+    assert steer.can_stand and steer.speed_range == (0.3, 1.2)
+    assert [steer.trained_speed(v) for v in (0.0, 0.2, 0.28, 0.5, 1.5)] == [0.0, 0.0, 0.3, 0.5, 1.2]
+    paper = LiveWalk(PAPER_POLICY)
+    assert not paper.can_stand and paper.speed_range == (0.8, 1.2)
+    assert [paper.trained_speed(v) for v in (0.0, 0.7, 1.0, 1.3)] == [0.8, 0.8, 1.0, 1.2]
+    paper.set_command(speed=0.0)
+    assert paper.speed == 0.8 and float(paper.base.command[0].norm()) == pytest.approx(0.8)

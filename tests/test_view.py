@@ -1,5 +1,6 @@
 """The live browser viewer, driven as a person would: a real (headless) Chromium opens the page,
-the scene must render, and a click on the page's turn button must turn the robot."""
+the scene must render, and a click on the page's turn button must turn the robot; for humanoid16's
+and the G1's shipped policies."""
 
 from __future__ import annotations
 
@@ -12,8 +13,6 @@ import time
 
 import numpy as np
 import pytest
-
-from humanoid_rl import PROJECT_ROOT
 
 CHROMIUM, CHROMEDRIVER = shutil.which("chromium"), shutil.which("chromedriver")
 pytestmark = pytest.mark.skipif(
@@ -49,11 +48,13 @@ def browser():
     driver.quit()
 
 
-@pytest.fixture()
-def viewer():
+@pytest.fixture(params=["humanoid16", "g1"])
+def viewer(request):
+    """The viewer of each robot's shipped policy, as ``python -m humanoid_rl.view [robot=g1]`` starts it."""
+    from humanoid_rl.cli import SHIPPED_POLICIES
     from humanoid_rl.view import LiveWalk, Viewer
 
-    walk = LiveWalk(PROJECT_ROOT / "pretrained" / "ppo_walk.pt")
+    walk = LiveWalk(SHIPPED_POLICIES[request.param])
     v = Viewer(walk, port=_free_port())
     thread = threading.Thread(target=v.run, daemon=True)
     thread.start()
@@ -115,3 +116,7 @@ def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser
     browser.find_element(By.TAG_NAME, "body").click()
     ActionChains(browser).send_keys("w").perform()
     assert _wait(lambda: abs(walk.speed - (speed + 0.1)) < 1e-6, 10), (speed, walk.speed)
+    # X stops a policy trained to stand; one that was not slows to its slowest trained speed
+    ActionChains(browser).send_keys("x").perform()
+    stop = 0.0 if walk.can_stand else walk.speed_range[0]
+    assert _wait(lambda: abs(walk.speed - stop) < 1e-6, 10), (stop, walk.speed)
