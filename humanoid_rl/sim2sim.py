@@ -104,9 +104,24 @@ def _description_path(meta: dict) -> Path:
     raise InputError(f"policy.json: {key} '{meta[key]}' not found (nor {local})")
 
 
-def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limits: bool = False) -> mujoco.MjModel:
-    """The robot of ``policy.json`` on a floor (``flat``) or a heightfield (``rough``), compiled by MuJoCo."""
-    spec = mujoco.MjSpec.from_file(str(_description_path(meta)))
+def build_model(
+    meta: dict,
+    *,
+    terrain: str = "flat",
+    seed: int = 0,
+    effort_limits: bool = False,
+    robot_model: str | Path | None = None,
+) -> mujoco.MjModel:
+    """The robot of ``policy.json`` on a floor (``flat``) or a heightfield (``rough``), compiled by MuJoCo.
+
+    ``robot_model``: another MJCF of the same robot (its joints matched to ``policy.json``'s by name)
+    instead of the description the policy was trained on. That model keeps its own armature, joint
+    damping and friction loss; its actuators on the policy's joints give way to the policy's PD
+    servos, which keep their torque ranges as force limits."""
+    path = Path(robot_model) if robot_model is not None else _description_path(meta)
+    if not path.is_file():
+        raise InputError(f"--model {path}: no such file")
+    spec = mujoco.MjSpec.from_file(str(path))
     spec.compiler.fusestatic = False  # keep torso and hands as bodies: the observation has their poses
     phys = meta["physics"]
     spec.option.timestep = 1.0 / (meta["policy_hz"] * phys["substeps"])
@@ -117,7 +132,7 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
     for kind, names in (("body", [meta["base_link"], *meta["feet"]]), ("joint", meta["joint_names"])):
         missing = [n for n in names if getattr(spec, kind)(n) is None]
         if missing:
-            raise InputError(f"{_description_path(meta)}: no {kind} named {missing} (policy.json names it)")
+            raise InputError(f"{path}: no {kind} named {missing} (policy.json names it)")
     base = spec.body(meta["base_link"])
     if not any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in base.joints):  # an MJCF may bring its own
         base.add_freejoint()
@@ -156,16 +171,19 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
                     )
     armature = meta["armature"]  # one value for every joint in exports made before per-joint armature
     armature = [float(armature)] * len(meta["joint_names"]) if np.isscalar(armature) else armature
+    own_limits = _take_actuators(spec, meta["joint_names"]) if robot_model is not None else {}
     for name, kp, kd, effort, arm in zip(
         meta["joint_names"], meta["stiffness"], meta["damping"], meta["joint_effort"], armature, strict=True
     ):
-        spec.joint(name).armature = float(arm)
+        if robot_model is None or spec.joint(name).armature == 0:  # another model keeps its own
+            spec.joint(name).armature = float(arm)
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.gaintype, act.biastype = mujoco.mjtGain.mjGAIN_FIXED, mujoco.mjtBias.mjBIAS_AFFINE
         act.gainprm[0] = kp
         act.biasprm[:3] = [0.0, -kp, -kd]  # position servo: kp (target - q) - kd qd, damping implicit
-        if effort_limits:
-            act.forcelimited, act.forcerange = True, [-effort, effort]
+        limit = own_limits.get(name, effort if effort_limits else None)
+        if limit is not None:
+            act.forcelimited, act.forcerange = True, [-limit, limit]
     world = spec.worldbody
     if terrain == "flat":
         world.add_geom(
@@ -211,6 +229,23 @@ def build_model(meta: dict, *, terrain: str = "flat", seed: int = 0, effort_limi
     return spec.compile()
 
 
+def _take_actuators(spec: mujoco.MjSpec, joints: list[str]) -> dict[str, float]:
+    """Remove ``spec``'s actuators on ``joints`` (the policy's servos replace them) and return each
+    one's largest torque [N m]: its control range times its gear (a motor), or its force range."""
+    limits = {}
+    for act in list(spec.actuators):
+        if act.trntype != mujoco.mjtTrn.mjTRN_JOINT or act.target not in joints:
+            continue
+        gear = abs(float(act.gear[0])) or 1.0
+        ranges = [abs(float(v)) for v in act.forcerange] if act.forcelimited == mujoco.mjtLimited.mjLIMITED_TRUE else []
+        if not ranges and any(act.ctrlrange) and act.gaintype == mujoco.mjtGain.mjGAIN_FIXED:
+            ranges = [abs(float(v)) * gear * abs(float(act.gainprm[0])) for v in act.ctrlrange]
+        if ranges and max(ranges) > 0:
+            limits[act.target] = max(ranges)
+        spec.delete(act)
+    return limits
+
+
 @dataclass
 class EpisodeResult:
     fell: bool
@@ -224,16 +259,27 @@ class MujocoWalk:
     """One robot in MuJoCo driven by a :class:`WalkController`."""
 
     def __init__(
-        self, export_dir: str | Path, *, terrain: str = "flat", seed: int = 0, effort_limits: bool = False
+        self,
+        export_dir: str | Path,
+        *,
+        terrain: str = "flat",
+        seed: int = 0,
+        effort_limits: bool = False,
+        robot_model: str | Path | None = None,
     ) -> None:
         self.ctrl = WalkController(export_dir)
         self.meta = self.ctrl.meta
         check_model_metadata(self.meta, Path(export_dir) / "policy.json")
-        self.model = build_model(self.meta, terrain=terrain, seed=seed, effort_limits=effort_limits)
+        self.model = build_model(
+            self.meta, terrain=terrain, seed=seed, effort_limits=effort_limits, robot_model=robot_model
+        )
         self.data = mujoco.MjData(self.model)
         m = self.model
         name = lambda kind, i: mujoco.mj_id2name(m, kind, i)  # noqa: E731
         self.body_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, n) for n in self.ctrl.link_names])
+        if (self.body_ids < 0).any():  # the observation reads every link the policy was trained with
+            missing = [n for n, b in zip(self.ctrl.link_names, self.body_ids) if b < 0]
+            raise InputError(f"{robot_model or 'the robot model'}: no body named {missing} (policy.json's link_names)")
         joints = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, n) for n in self.ctrl.joint_names]
         self.qpos_adr, self.dof_adr = m.jnt_qposadr[joints], m.jnt_dofadr[joints]
         self.act_ids = np.array([mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n) for n in self.ctrl.joint_names])
@@ -425,11 +471,18 @@ def main(argv: list[str] | None = None) -> dict:
         "--effort-limits", action="store_true", help="clip each actuator to its URDF effort (training does not)"
     )
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--model",
+        help="another MJCF of the same robot, e.g. assets/g1_unitree/g1_29dof.xml: joints and links matched by "
+        "name, its own armature, damping and friction loss, its actuators' torque ranges as the servos' limits",
+    )
     p.add_argument("--video", help="write the first episode as an mp4 here")
     p.add_argument("--out", help="write the metrics as JSON here")
     args = p.parse_args(argv)
     criteria = yaml.safe_load((PROJECT_ROOT / "conf" / "eval" / "default.yaml").read_text())["criteria"]
-    walk = MujocoWalk(args.export_dir, terrain=args.terrain, seed=args.seed, effort_limits=args.effort_limits)
+    walk = MujocoWalk(
+        args.export_dir, terrain=args.terrain, seed=args.seed, effort_limits=args.effort_limits, robot_model=args.model
+    )
     frames: list = []
     fps_every = max(1, int(round(walk.ctrl.policy_hz / 30)))
     draw = None
@@ -460,7 +513,8 @@ def main(argv: list[str] | None = None) -> dict:
             "command": list(args.command),
             "pushes": args.pushes,
             "seconds": args.seconds,
-            "effort_limits": args.effort_limits,
+            "effort_limits": args.effort_limits or args.model is not None,
+            "robot_model": args.model or str(_description_path(walk.meta)),
             "simulator": f"mujoco {mujoco.__version__}",
         }
     )

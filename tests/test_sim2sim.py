@@ -153,3 +153,34 @@ def test_the_controller_names_a_bad_export(tmp_path):
         WalkController(tmp_path)
     with pytest.raises(ValueError, match="cannot read the policy's metadata"):
         WalkController(tmp_path / "missing")
+
+
+UNITREE_G1 = PROJECT_ROOT / "assets" / "g1_unitree" / "g1_29dof.xml"
+
+
+@pytest.mark.duration(40)
+def test_the_shipped_g1_policy_walks_in_unitrees_own_g1_model(tmp_path):
+    """``sim2sim --model``: the G1 policy, trained on mjlab's MJCF, drives Unitree's own MJCF of the
+    G1 (``assets/g1_unitree``, another mass, armature, joint friction and collision meshes) from
+    ``policy.json`` and ``policy.onnx`` alone; that model's motors' torque ranges limit the servos."""
+    import mujoco
+
+    from humanoid_rl.cli import SHIPPED_POLICIES
+    from humanoid_rl.sim2sim import MujocoWalk
+    from humanoid_rl.sim2sim import main as sim2sim
+
+    export_policy(SHIPPED_POLICIES["g1"], tmp_path)
+    walk = MujocoWalk(tmp_path, robot_model=UNITREE_G1)
+    m = walk.model
+    knee = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "left_knee_joint")
+    assert m.nu == 29 and m.actuator_forcerange[knee].tolist() == [-139.0, 139.0]  # Unitree's ctrlrange
+    assert m.dof_armature[walk.dof_adr].max() == pytest.approx(0.01)  # Unitree's armature, not mjlab's
+    metrics = sim2sim([str(tmp_path), "--model", str(UNITREE_G1), "--episodes", "2", "--seconds", "4"])
+    assert metrics["fall_rate"] == 0 and metrics["velocity_error"] < 0.15, metrics
+    assert metrics["robot_model"] == str(UNITREE_G1) and metrics["effort_limits"]
+    armless = tmp_path / "armless.xml"  # a model that lacks a link the policy observes: named
+    spec = mujoco.MjSpec.from_file(str(UNITREE_G1))
+    spec.delete(spec.body("left_wrist_yaw_link"))
+    armless.write_text(spec.to_xml().replace('meshdir="meshes"', f'meshdir="{UNITREE_G1.parent / "meshes"}"'))
+    with pytest.raises(ValueError, match=r"no joint named \['left_wrist_yaw_joint'\]"):
+        MujocoWalk(tmp_path, robot_model=armless)
