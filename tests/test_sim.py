@@ -358,3 +358,27 @@ def test_payload_randomization_reaches_the_solvers_base_mass_and_centre_of_mass(
     np.testing.assert_allclose(m.body_ipos.numpy()[:, base], ipos0 + shift, atol=1e-6)
     with pytest.raises(ValueError, match=r"randomization.payload.mass \[-50.0, -40.0\] would leave the base"):
         make_sim(spec, 1, randomization=dataclasses.replace(cfg, payload=PayloadRandomization(True, (-50.0, -40.0))))
+
+
+def test_action_latency_holds_the_previous_targets_for_each_worlds_lag(spec):
+    """Two worlds from the same rest pose get the same new knee target; the one whose lag is 3 of
+    the 4 substeps has moved its knee less after one policy step than the one without a lag."""
+    from humanoid_rl.sim import ActionLatency
+
+    cfg = dataclasses.replace(NO_RANDOMIZATION, latency=ActionLatency(enabled=True, max_substeps=3))
+    sim = make_sim(spec, 8, randomization=cfg)
+    lags = sim.latency_substeps.cpu()
+    assert lags.min() >= 0 and lags.max() <= 3 and len(set(lags.tolist())) > 1  # drawn per world
+    sim.latency_substeps.copy_(torch.tensor([0, 3] * 4, dtype=torch.int32))
+    sim.reset(torch.ones(8, dtype=torch.bool), random_xy=False)
+    knee = sim.joint_names.index("left_knee")
+    before = sim.joint_pos[:, knee].clone()
+    targets = sim.default_joint_pos.expand(8, -1).clone()
+    targets[:, knee] += 0.5
+    sim.set_joint_targets(targets)
+    sim.step()
+    moved = (sim.joint_pos[:, knee] - before).cpu()
+    assert (moved[0::2] > 0).all() and (moved[1::2] < 0.7 * moved[0::2]).all(), moved
+    torch.testing.assert_close(sim._applied_targets, targets)  # by the last substep every lag is over
+    none = make_sim(spec, 1, randomization=NO_RANDOMIZATION)
+    assert none.latency_substeps.tolist() == [0] and none.joint_targets.data_ptr() == none._applied_targets.data_ptr()

@@ -29,3 +29,6 @@ observation_noise:    # uniform noise each step on what the policy sees (half-wi
 encoder_offset:       # each world's constant error of each measured joint angle, up to range rad
   enabled: false
   range: 0.02
+latency:              # each world's PD targets act 0..max_substeps physics substeps late (of sim.substeps)
+  enabled: false
+  max_substeps: 2

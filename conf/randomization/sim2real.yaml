@@ -7,3 +7,4 @@ gains: {enabled: true}
 payload: {enabled: true}
 observation_noise: {enabled: true}
 encoder_offset: {enabled: true}
+latency: {enabled: true}

@@ -2,6 +2,7 @@
 
 from .build import sim_from_config
 from .config import (
+    ActionLatency,
     EncoderOffset,
     FrictionRandomization,
     GainRandomization,
@@ -16,6 +17,7 @@ from .config import (
 from .simulator import HumanoidSim
 
 __all__ = [
+    "ActionLatency",
     "EncoderOffset",
     "FrictionRandomization",
     "GainRandomization",

@@ -12,6 +12,7 @@ from humanoid_rl.config import register_dataclass
 from humanoid_rl.errors import ConfigError
 
 __all__ = [
+    "ActionLatency",
     "EncoderOffset",
     "FrictionRandomization",
     "GainRandomization",
@@ -229,6 +230,23 @@ class EncoderOffset:
 
 @register_dataclass
 @dataclass(frozen=True)
+class ActionLatency:
+    """Each world's PD targets take effect ``0..max_substeps`` physics substeps after the policy
+    sets them (the previous targets held until then), the lag drawn per world once at start-up: a
+    real robot's observation-to-actuation delay. Off by default (the paper's targets act at once)."""
+
+    enabled: bool = False
+    max_substeps: int = 2
+
+    def __post_init__(self) -> None:
+        if isinstance(self.max_substeps, bool) or not isinstance(self.max_substeps, int) or self.max_substeps < 0:
+            raise ConfigError(
+                f"randomization.latency.max_substeps must be a whole number >= 0, got {self.max_substeps!r}"
+            )
+
+
+@register_dataclass
+@dataclass(frozen=True)
 class RandomizationConfig:
     friction: FrictionRandomization = field(default_factory=FrictionRandomization)
     mass: MassRandomization = field(default_factory=MassRandomization)
@@ -237,3 +255,4 @@ class RandomizationConfig:
     payload: PayloadRandomization = field(default_factory=PayloadRandomization)
     observation_noise: ObservationNoise = field(default_factory=ObservationNoise)
     encoder_offset: EncoderOffset = field(default_factory=EncoderOffset)
+    latency: ActionLatency = field(default_factory=ActionLatency)

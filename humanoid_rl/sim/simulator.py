@@ -137,6 +137,9 @@ class HumanoidSim:
         self._world_mask = torch.zeros(n + 1, dtype=torch.bool, device=self.device)  # + global world -1
         self._world_mask_wp = wp.from_torch(self._world_mask, dtype=wp.bool)
         self.joint_targets.copy_(self.default_joint_pos.expand(n, -1))
+        if self.rand_cfg.latency.enabled:
+            self._held_targets.copy_(self.joint_targets)
+            self._applied_targets.copy_(self.joint_targets)
 
         self.graph = None
         self._sync()
@@ -353,7 +356,21 @@ class HumanoidSim:
         self.body_pos, self.body_quat = body_q[..., 0:3], body_q[..., 3:7]
         self.body_lin_vel, self.body_ang_vel = body_qd[..., 0:3], body_qd[..., 3:6]
         self.root_lin_vel, self.root_ang_vel = self.body_lin_vel[:, self.base_id], self.body_ang_vel[:, self.base_id]
-        self.joint_targets = wp.to_torch(self.control.joint_target_q).view(n, _ROOT_COORDS + j)[:, _ROOT_COORDS:]
+        self._applied_targets = wp.to_torch(self.control.joint_target_q).view(n, _ROOT_COORDS + j)[:, _ROOT_COORDS:]
+        self.joint_targets = self._applied_targets  # what the policy set; with latency, applied some substeps later
+        self.latency_substeps = torch.zeros(n, dtype=torch.int32, device=self.device)
+        if self.rand_cfg.latency.enabled:
+            top = min(self.rand_cfg.latency.max_substeps, self.cfg.substeps)
+            self.latency_substeps = torch.randint(
+                0, top + 1, (n,), generator=self.generator, device=self.device, dtype=torch.int32
+            )
+            self.joint_targets = torch.zeros(n, j, device=self.device)
+            self._held_targets = torch.zeros(n, j, device=self.device)  # the previous step's, until the lag is over
+            self._latency_wp = (
+                wp.from_torch(self.joint_targets),
+                wp.from_torch(self._held_targets),
+                wp.from_torch(self.latency_substeps),
+            )
         self.joint_torque = wp.to_torch(self.observables.qfrc_actuator).view(n, _ROOT_DOFS + j)[:, _ROOT_DOFS:]
         self._overflow = wp.to_torch(self.observables.overflow)
         self._contact_force = wp.to_torch(self.contact_sensor.force_matrix).view(n, b, -1, 3)
@@ -379,6 +396,8 @@ class HumanoidSim:
         dt, k = self.cfg.physics_dt, self.cfg.substeps
         for i in range(k):
             last = i == k - 1
+            if self.rand_cfg.latency.enabled:
+                self._apply_lagged_targets(i)
             self.state_0.clear_forces()
             self.solver.step(
                 self.state_0,
@@ -393,6 +412,20 @@ class HumanoidSim:
             else:
                 self.state_0, self.state_1 = self.state_1, self.state_0
         self.contact_sensor.update(self.state_0, self.contacts, observables=self.observables)
+        if self.rand_cfg.latency.enabled:  # the next step's lag holds these
+            commanded, held, _ = self._latency_wp
+            wp.copy(held, commanded)
+
+    def _apply_lagged_targets(self, substep: int) -> None:
+        """Substep ``substep``'s PD targets: the previous step's in a world whose lag is not over yet."""
+        commanded, held, lag = self._latency_wp
+        wp.launch(
+            _lagged_targets,
+            dim=commanded.shape,
+            inputs=[commanded, held, lag, substep, _ROOT_COORDS + self.num_joints, _ROOT_COORDS],
+            outputs=[self.control.joint_target_q],
+            device=self.wp_device,
+        )
 
     def _capture(self) -> None:
         # One uncaptured step first (the solver allocates lazily), then restore the state. Build
@@ -512,6 +545,8 @@ class HumanoidSim:
         self._q.copy_(torch.where(m, q, self._q))
         self._qd.copy_(torch.where(m, qd, self._qd))
         self.joint_targets.copy_(torch.where(m, joint_pos.to(dev), self.joint_targets))
+        if self.rand_cfg.latency.enabled:  # a fresh episode starts with no earlier targets to lag behind
+            self._held_targets.copy_(torch.where(m, joint_pos.to(dev), self._held_targets))
         self._world_mask[:n].copy_(m.view(n))
         with self._warp_after_torch():
             newton.eval_fk(
@@ -542,6 +577,23 @@ class HumanoidSim:
         self.push(due, dv)
         self._time_since_push.masked_fill_(due, 0.0)
         self._push_phase.masked_fill_(due, 0.0)
+
+
+@wp.kernel
+def _lagged_targets(
+    commanded: wp.array2d(dtype=wp.float32),
+    held: wp.array2d(dtype=wp.float32),
+    lag: wp.array(dtype=wp.int32),
+    substep: int,
+    coords: int,
+    root: int,
+    out: wp.array(dtype=wp.float32),
+):
+    w, j = wp.tid()
+    value = commanded[w, j]
+    if substep < lag[w]:
+        value = held[w, j]
+    out[w * coords + root + j] = value
 
 
 def _spheres_for_soles(b: newton.ModelBuilder, spec: RobotSpec) -> None:
