@@ -25,13 +25,15 @@ from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
 
 # the defaults (every shape collides, sole studs), box soles, the cheaper rough ground (feet or studs
-# alone on the heightfield at its bump grid) and the Unitree G1, so that each config's modules are compiled
+# alone on the heightfield at its bump grid), the Unitree G1 under the sim-to-real randomization (its
+# action latency has a kernel of its own) and the Booster T1, so that each config's modules are compiled
 for extra in (
     [],
     ["robot.sole_spheres=null"],
     ["sim.ground_contact=feet", "terrain.resolution=0.4"],
     ["sim.ground_contact=studs", "terrain.resolution=0.4"],
-    ["robot=g1"],
+    ["robot=g1", "randomization=sim2real"],
+    ["robot=t1"],
 ):
     with tempfile.TemporaryDirectory() as d:
         cfg = compose_config(
