@@ -116,6 +116,19 @@ def test_implausible_clips_are_reported(spec, tmp_path):
     assert main(["check", str(WALK)]) == 0
 
 
+def test_the_report_measures_the_fastest_joint_across_the_seam(spec):
+    """``max_joint_speed_rad_s``: a committed walk's fastest joint, and one hip swung 1.2 rad for three
+    frames (what a flipped IK branch does) read as 1.2 rad in one frame."""
+    import dataclasses
+
+    walk = load_clip(PROJECT_ROOT / "clips" / "walk_fast.txt")
+    assert 5.0 < clip_report(walk, spec)["max_joint_speed_rad_s"] < 15.0
+    q = walk.joint_pos.copy()
+    q[10:13, walk.joint_names.index("right_hip_pitch")] -= 1.2
+    flipped = clip_report(dataclasses.replace(walk, joint_pos=q), spec)["max_joint_speed_rad_s"]
+    assert flipped == pytest.approx(1.2 * walk.fps, rel=0.1)
+
+
 def test_stand_clip_keeps_soles_on_the_ground(spec):
     r = clip_report(load_clip(STAND), spec)
     assert abs(r["lowest_sole_point_m"]) < 1e-6 and r["speed_m_s"] == 0.0 and r["max_stance_slide_mm"] == 0.0

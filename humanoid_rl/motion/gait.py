@@ -201,6 +201,11 @@ def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
     out["swing_clearance_m"] = 0.0 if clear_all == np.inf else clear_all
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     margin = np.minimum(clip.joint_pos - lo, hi - clip.joint_pos).min(0)
+    # the fastest joint between two frames (across the seam of a looping clip): a walk's joints stay
+    # under about 15 rad/s (the committed clips: 5.5-15.3); a flipped IK branch shows as tens of rad/s.
+    # Measured, not yet bounded: real imports still reach 20-41 rad/s at the ankle (docs/results.md).
+    q = np.concatenate([clip.joint_pos, clip.joint_pos[:1]]) if clip.loop == "wrap" else clip.joint_pos
+    out["max_joint_speed_rad_s"] = float(np.abs(np.diff(q, axis=0)).max() * clip.fps) if len(q) > 1 else 0.0
     out["min_joint_margin_rad"] = float(margin.min())
     out["min_joint_margin_pct"] = float((margin / (hi - lo)).min() * 100)
     corr = []
