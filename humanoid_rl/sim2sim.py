@@ -468,7 +468,9 @@ def main(argv: list[str] | None = None) -> dict:
     p.add_argument("--pushes", action="store_true", help="a push of up to 0.5 m/s every 5 s, as in training")
     p.add_argument("--episodes", type=int, default=16)
     p.add_argument(
-        "--effort-limits", action="store_true", help="clip each actuator to its URDF effort (training does not)"
+        "--effort-limits",
+        action="store_true",
+        help="clip each actuator to the robot's effort, as the training simulator does",
     )
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(

@@ -84,7 +84,7 @@ def test_each_robot_has_a_shipped_policy_that_the_commands_pick_without_a_checkp
 @pytest.mark.duration(40)
 def test_the_shipped_g1_policy_walks_towards_the_command_in_short_episodes(tmp_path):
     """pretrained/g1_walk.pt (2026-12-21, H200): on a 2-core CPU machine its full walking test
-    (16 episodes of 20 s, eval.seed=11) had 0 falls, 0.097 m/s and 5.8 degrees (docs/results.md)."""
+    (16 episodes of 20 s, eval.seed=11) had 0 falls, 0.098 m/s and 6.0 degrees (docs/results.md)."""
     from humanoid_rl.cli import SHIPPED_POLICIES
 
     eval_cfg = {

@@ -382,3 +382,25 @@ def test_action_latency_holds_the_previous_targets_for_each_worlds_lag(spec):
     torch.testing.assert_close(sim._applied_targets, targets)  # by the last substep every lag is over
     none = make_sim(spec, 1, randomization=NO_RANDOMIZATION)
     assert none.latency_substeps.tolist() == [0] and none.joint_targets.data_ptr() == none._applied_targets.data_ptr()
+
+
+def test_the_robots_efforts_limit_its_joints_in_the_solver_and_motor_strength_scales_them():
+    """The G1's MJCF has no actuators: its yaml's efforts (knee 139 N m) are the solver's torque
+    limits, not Newton's default of 1e6; ``randomization.motor_strength`` scales them per world."""
+    from humanoid_rl.robot import load_robot_spec
+    from humanoid_rl.sim import MotorStrength
+
+    g1 = load_robot_spec("g1")
+    plain = make_sim(g1, 1)
+    knee = g1.reordered(plain.joint_names).joint_effort[plain.joint_names.index("left_knee_joint")]
+    assert knee == 139.0
+    limits = plain.solver.mjw_model.jnt_actfrcrange.numpy()  # (worlds or 1, joints, 2)
+    assert limits[0, 1:, 1].max() == pytest.approx(139.0) and limits[0, 1:, 1].min() == pytest.approx(
+        5.0
+    )  # 0: the free joint
+    cfg = dataclasses.replace(NO_RANDOMIZATION, motor_strength=MotorStrength(enabled=True, range=(0.5, 0.9)))
+    sim = make_sim(g1, 3, randomization=cfg)
+    scale = sim.effort_scale.cpu().numpy()
+    assert ((scale >= 0.5) & (scale <= 0.9)).all() and np.ptp(scale) > 0.02
+    upper = sim.solver.mjw_model.jnt_actfrcrange.numpy()[..., 1]  # (worlds, joints)
+    np.testing.assert_allclose(upper[:, 1:].max(axis=1), 139.0 * scale, rtol=1e-5)

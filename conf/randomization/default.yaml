@@ -16,6 +16,9 @@ gains:                # each world's PD stiffness and damping scaled, drawn once
   enabled: false
   stiffness: [0.8, 1.2]
   damping: [0.8, 1.2]
+motor_strength:       # each world's joint torque limits (the robot's efforts) scaled, drawn once
+  enabled: false
+  range: [0.8, 1.2]
 payload:              # kg added to the base, and its centre of mass moved by up to com m on each axis
   enabled: false
   mass: [-1.0, 3.0]

@@ -4,6 +4,7 @@ defaults:
   - default
   - _self_
 gains: {enabled: true}
+motor_strength: {enabled: true}
 payload: {enabled: true}
 observation_noise: {enabled: true}
 encoder_offset: {enabled: true}

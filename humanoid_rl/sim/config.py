@@ -17,6 +17,7 @@ __all__ = [
     "FrictionRandomization",
     "GainRandomization",
     "MassRandomization",
+    "MotorStrength",
     "ObservationNoise",
     "PayloadRandomization",
     "PushRandomization",
@@ -177,6 +178,20 @@ class GainRandomization:
 
 @register_dataclass
 @dataclass(frozen=True)
+class MotorStrength:
+    """Per-world scale of every joint's torque limit (the robot's efforts), uniform in ``range`` and
+    drawn once at start-up: a motor's strength varies with its temperature, its battery and its
+    unit. Off by default (the paper's setup has none)."""
+
+    enabled: bool = False
+    range: tuple[float, float] = (0.8, 1.2)
+
+    def __post_init__(self) -> None:
+        _check_range(self.range, "randomization.motor_strength.range", minimum=1e-3)
+
+
+@register_dataclass
+@dataclass(frozen=True)
 class PayloadRandomization:
     """Per-world mass added to the base [kg], uniform in ``mass``, and a shift of the base's centre of
     mass [m], uniform in +-``com`` on each axis, drawn once at start-up: a battery, a sensor, an
@@ -252,6 +267,7 @@ class RandomizationConfig:
     mass: MassRandomization = field(default_factory=MassRandomization)
     push: PushRandomization = field(default_factory=PushRandomization)
     gains: GainRandomization = field(default_factory=GainRandomization)
+    motor_strength: MotorStrength = field(default_factory=MotorStrength)
     payload: PayloadRandomization = field(default_factory=PayloadRandomization)
     observation_noise: ObservationNoise = field(default_factory=ObservationNoise)
     encoder_offset: EncoderOffset = field(default_factory=EncoderOffset)

@@ -198,6 +198,7 @@ class HumanoidSim:
             dof = _ROOT_DOFS + i
             b.joint_target_ke[dof] = spec.stiffness[i]
             b.joint_target_kd[dof] = spec.damping[i]
+            b.joint_effort_limit[dof] = spec.joint_effort[i]  # the motor's torque limit (an MJCF gives none)
             b.joint_target_mode[dof] = int(newton.JointTargetMode.POSITION)
             b.joint_armature[dof] = spec.armature[i]
             b.joint_q[_ROOT_COORDS + i] = spec.default_joint_pos[i]
@@ -250,11 +251,13 @@ class HumanoidSim:
             scale[:, chosen] = self._np_rng.uniform(lo, hi, size=(n, len(chosen)))
             self.set_mass_scale(torch.as_tensor(scale, device=self.device))
         self._randomize_gains()
+        self._randomize_motor_strength()
         self._randomize_payload()
         self.solver.notify_model_changed(
             newton.ModelFlags.SHAPE_PROPERTIES
             | newton.ModelFlags.BODY_INERTIAL_PROPERTIES
             | newton.ModelFlags.JOINT_DOF_PROPERTIES
+            | newton.ModelFlags.JOINT_PROPERTIES
         )
 
     def _randomize_gains(self) -> None:
@@ -271,6 +274,20 @@ class HumanoidSim:
             gains[:, _ROOT_DOFS:] *= scale[:, column : column + 1]
             getattr(self.model, name).assign(gains.reshape(-1))
         self.gain_scale.copy_(torch.as_tensor(scale, dtype=torch.float32))
+
+    def _randomize_motor_strength(self) -> None:
+        """Start-up: each world's joint torque limits scaled (``randomization.motor_strength``);
+        ``effort_scale`` (N,) keeps each world's factor."""
+        n, rc = self.world_count, self.rand_cfg.motor_strength
+        self.effort_scale = torch.ones(n, device=self.device)
+        if not rc.enabled:
+            return
+        scale = self._np_rng.uniform(*rc.range, size=n)
+        dofs = self.model.joint_dof_count // n
+        limit = self.model.joint_effort_limit.numpy().reshape(n, dofs)
+        limit[:, _ROOT_DOFS:] *= scale[:, None]
+        self.model.joint_effort_limit.assign(limit.reshape(-1))
+        self.effort_scale.copy_(torch.as_tensor(scale, dtype=torch.float32))
 
     def _randomize_payload(self) -> None:
         """Start-up: a mass added to each world's base and a shift of its centre of mass
