@@ -1,14 +1,12 @@
-# The Unitree G1 (29 joints) as it is deployed: the PD gains a real G1 runs its RL policies on.
-# - Legs: the gains of Unitree's own RL code for the G1 (unitreerobotics/unitree_rl_gym,
-#   legged_gym/envs/g1/g1_config.py, BSD-3-Clause; the same in its deploy configs): hips 100, knees 150,
-#   ankles 40 N m/rad, damping 2, 4 and 2 N m s/rad.
-# - Waist and arms (which Unitree's walking policies hold still): mjlab's rule, each joint a PD loop of
-#   damping ratio 2 at 10 Hz on its armature (mjlab/asset_zoo/robots/unitree_g1/g1_constants.py).
-# - Action scales: mjlab's 0.25 x effort / stiffness per joint, so that a full action asks each joint for
-#   about a quarter of its effort whatever its gain (a fixed 0.25 rad gives a 28.5 N m/rad waist 7 N m).
+# The Unitree G1 (29 joints) as it is deployed: the PD gains a real G1 runs its RL policies on, those of
+# Unitree's own deployment config for the real robot (unitreerobotics/unitree_rl_gym,
+# deploy/deploy_real/configs/g1.yaml, BSD-3-Clause): hips 100, knees 150, ankles 40 N m/rad (damping 2,
+# 4, 2); waist 150 (3); shoulder pitch and roll 100 (2), shoulder yaw and elbow 50 (2), wrists 20 (1).
+# Action scales: mjlab's 0.25 x effort / stiffness per joint, so that a full action asks each joint for
+# about a quarter of its effort whatever its gain (a fixed 0.25 rad gives a 40 N m/rad ankle 10 N m).
 # At these gains the ankles give 40 N m/rad against the 227 (m g h) the G1 needs to stand still at its
 # default pose: it does not stand without a policy, which must balance it as on the real robot.
-# robot=g1_stiff is the same robot on 3.6-9x stiffer servos (what pretrained/g1_walk.pt was trained on).
+# robot=g1_stiff is the same robot on 3.6-9x stiffer leg servos (what pretrained/g1_walk.pt was trained on).
 #
 # The MJCF, efforts and armatures are mjlab 1.6.0's (Apache-2.0; assets/g1/README.md; the 4-bar waist and
 # ankles count two 5020 motors). The default pose is mjlab's "knees bent" keyframe.
@@ -20,30 +18,30 @@ end_effectors: [left_wrist_yaw_link, right_wrist_yaw_link, left_ankle_roll_link,
 spawn_height: 0.762    # m: pelvis height in the knees-bent pose with the foot capsules on z = 0 (0.757) plus 5 mm
 action_scale: {rule: effort_over_stiffness, factor: 0.25}   # rad per unit action, per joint (mjlab's)
 sole_spheres: null     # the feet are 7 capsules each: no box soles to stud
-stiffness:             # N m / rad
-  "*_hip_pitch_joint": 100.0   # Unitree's deployed leg gains
+stiffness:             # N m / rad (Unitree's deploy_real/configs/g1.yaml)
+  "*_hip_pitch_joint": 100.0
   "*_hip_roll_joint": 100.0
   "*_hip_yaw_joint": 100.0
   "*_knee_joint": 150.0
   "*_ankle_*_joint": 40.0
-  waist_yaw_joint: 40.18       # mjlab's rule: armature x (2 pi 10 Hz)^2
-  "waist_roll_joint": 28.50
-  "waist_pitch_joint": 28.50
-  "*_wrist_pitch_joint": 16.78
-  "*_wrist_yaw_joint": 16.78
-  "*": 14.25                   # shoulders, elbows, wrist roll (5020 motors)
-damping:               # N m s / rad
+  "waist_*_joint": 150.0
+  "*_shoulder_pitch_joint": 100.0
+  "*_shoulder_roll_joint": 100.0
+  "*_shoulder_yaw_joint": 50.0
+  "*_elbow_joint": 50.0
+  "*_wrist_*_joint": 20.0
+damping:               # N m s / rad (the same file)
   "*_hip_pitch_joint": 2.0
   "*_hip_roll_joint": 2.0
   "*_hip_yaw_joint": 2.0
   "*_knee_joint": 4.0
   "*_ankle_*_joint": 2.0
-  waist_yaw_joint: 2.558       # 2 x damping ratio 2 x armature x (2 pi 10 Hz)
-  "waist_roll_joint": 1.814
-  "waist_pitch_joint": 1.814
-  "*_wrist_pitch_joint": 1.068
-  "*_wrist_yaw_joint": 1.068
-  "*": 0.907
+  "waist_*_joint": 3.0
+  "*_shoulder_pitch_joint": 2.0
+  "*_shoulder_roll_joint": 2.0
+  "*_shoulder_yaw_joint": 2.0
+  "*_elbow_joint": 2.0
+  "*_wrist_*_joint": 1.0
 armature:              # kg m^2, the motors' reflected inertia
   "*_hip_roll_joint": 0.025102
   "*_knee_joint": 0.025102

@@ -1,5 +1,5 @@
 # The Unitree G1 on stiff servos (robot=g1_stiff): conf/robot/g1.yaml with every joint at 30 Hz on its
-# armature, 3.6-9x the stiffness the real robot is deployed with. For simulation studies: at these gains
+# armature, the legs at 3.6-9x the stiffness the real robot is deployed with. For simulation studies: at these gains
 # the G1 stands at its default pose without a policy (tests/test_g1.py), and pretrained/g1_walk.pt was
 # trained on them (docs/results.md). Not a policy a real G1 can run: that is robot=g1, the deployed gains.
 #
