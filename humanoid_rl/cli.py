@@ -2,7 +2,7 @@
 policy as the default checkpoint. Their arguments are Hydra overrides
 (:func:`humanoid_rl.config.compose_command_line`).
 
-The shipped policies (``pretrained/README.md`` says where each comes from):
+The shipped policies (the README's table and ``docs/results.md`` say where each comes from):
 
 - ``humanoid16``: ``pretrained/steer_walk.pt``, trained on a clip family with a stand, so it slows
   down and stops when asked (the viewer's W/S and X);
