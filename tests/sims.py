@@ -69,3 +69,16 @@ def assert_kinematics_match_mujoco(spec: RobotSpec, frames: int = 3, seed: int =
             b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, link)
             np.testing.assert_allclose(tf[f, i, :3, 3], d.xpos[b], atol=1e-9)
             np.testing.assert_allclose(tf[f, i, :3, :3], d.xmat[b].reshape(3, 3), atol=1e-9)
+
+
+def offscreen_gl_problem() -> str | None:
+    """Why MuJoCo cannot render offscreen here (no EGL/OSMesa library), or None when it can."""
+    import mujoco
+
+    try:
+        ctx = mujoco.GLContext(16, 16)
+        ctx.make_current()
+        ctx.free()
+        return None
+    except Exception as e:  # no EGL/OSMesa library on this machine
+        return f"no offscreen OpenGL ({type(e).__name__}: {e}); install Mesa's EGL (libegl-mesa0) or set MUJOCO_GL"

@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 from sims import TINY_TRAINING as TINY
+from sims import offscreen_gl_problem
 
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
@@ -127,20 +128,8 @@ def test_evaluate_cli_takes_the_documented_overrides(tiny_run, tmp_path):
     assert m["changes"] == {"randomization": {"push": {"enabled": False}}}
 
 
-def _gl_available() -> str | None:
-    import mujoco
-
-    try:
-        ctx = mujoco.GLContext(16, 16)
-        ctx.make_current()
-        ctx.free()
-        return None
-    except Exception as e:  # no EGL/OSMesa library on this machine
-        return f"no offscreen OpenGL ({type(e).__name__}: {e}); install Mesa's EGL (libegl-mesa0) or set MUJOCO_GL"
-
-
 def test_play_renders_the_requested_frames(tiny_run, tmp_path):
-    reason = _gl_available()
+    reason = offscreen_gl_problem()
     if reason:
         pytest.skip(reason)
     import imageio.v2 as imageio

@@ -23,6 +23,20 @@ from humanoid_rl.evaluate import evaluate
 PRETRAINED = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
 
 
+def _short_walking_test(checkpoint, *, episodes: int, seconds: float, output) -> dict:
+    """The walking test's command and criteria (conf/eval/default.yaml) in fewer, shorter episodes."""
+    eval_cfg = {
+        "episodes": episodes,
+        "seconds": seconds,
+        "command": [0.8660254, 0.5],
+        "reset_mode": None,
+        "seed": 0,
+        "output": None,
+        "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 3.0},
+    }
+    return evaluate(str(checkpoint), device="cpu", eval_cfg=eval_cfg, output=output)
+
+
 def test_the_shipped_policy_is_small_and_policy_only():
     assert PRETRAINED.is_file(), f"{PRETRAINED} is missing: the repository ships a trained policy"
     assert PRETRAINED.stat().st_size < 4_000_000
@@ -45,16 +59,7 @@ def test_a_config_key_added_since_a_checkpoint_loads_at_the_value_it_was_trained
 
 @pytest.mark.duration(35)
 def test_the_shipped_policy_walks_towards_the_command_in_short_episodes(tmp_path):
-    eval_cfg = {
-        "episodes": 16,
-        "seconds": 8.0,
-        "command": [0.8660254, 0.5],
-        "reset_mode": None,
-        "seed": 0,
-        "output": None,
-        "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 3.0},
-    }
-    m = evaluate(str(PRETRAINED), device="cpu", eval_cfg=eval_cfg, output=tmp_path)
+    m = _short_walking_test(PRETRAINED, episodes=16, seconds=8.0, output=tmp_path)
     assert m["fall_rate"] <= 3 / 16, m  # rough ground, friction and mass randomization, pushes
     assert m["velocity_error"] <= 0.20 and m["heading_error_deg"] <= 15.0, m
     assert m["mean_distance_m"] > 6.5, m  # ~1 m/s for 8 s, falls included
@@ -87,16 +92,7 @@ def test_the_shipped_g1_policy_walks_towards_the_command_in_short_episodes(tmp_p
     (16 episodes of 20 s, eval.seed=11) had 0 falls, 0.098 m/s and 6.0 degrees (docs/results.md)."""
     from humanoid_rl.cli import SHIPPED_POLICIES
 
-    eval_cfg = {
-        "episodes": 8,
-        "seconds": 6.0,
-        "command": [0.8660254, 0.5],
-        "reset_mode": None,
-        "seed": 0,
-        "output": None,
-        "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 3.0},
-    }
-    m = evaluate(str(SHIPPED_POLICIES["g1"]), device="cpu", eval_cfg=eval_cfg, output=tmp_path)
+    m = _short_walking_test(SHIPPED_POLICIES["g1"], episodes=8, seconds=6.0, output=tmp_path)
     assert m["fall_rate"] <= 1 / 8 and m["velocity_error"] <= 0.20 and m["heading_error_deg"] <= 15.0, m
     assert m["mean_distance_m"] > 4.5, m  # ~1 m/s for 6 s
 

@@ -131,8 +131,9 @@ class HumanoidWalkEnv(EnvBase):
         self.action_scale = torch.tensor(sim.robot.action_scale, device=dev)  # (J,) rad per unit action
         self.obs_noise = sim.rand_cfg.observation_noise
         enc = sim.rand_cfg.encoder_offset
-        # each world's encoder error [rad]: observed angle = true + error; the PD loop closes on the observed one
-        self.encoder_offset = torch.zeros(n, sim.num_joints, device=dev)
+        # each world's encoder error [rad]: observed angle = true + error; the PD loop closes on the observed
+        # one. None when off: the step then adds nothing
+        self.encoder_offset: torch.Tensor | None = None
         if enc.enabled:
             u = torch.rand(n, sim.num_joints, generator=self.generator, device=dev)
             self.encoder_offset = (2 * u - 1) * enc.range
@@ -344,7 +345,9 @@ class HumanoidWalkEnv(EnvBase):
         cmd3 = torch.cat([self.command, torch.zeros(n, 1, device=self.device)], -1)
         cmd_local = rotate_inv(f.rot, cmd3)[:, :2]
         phase = now.phase * (2 * math.pi)
-        joint_pos, joint_vel = sim.joint_pos + self.encoder_offset, sim.joint_vel
+        joint_pos, joint_vel = sim.joint_pos, sim.joint_vel
+        if self.encoder_offset is not None:
+            joint_pos = joint_pos + self.encoder_offset
         if self.obs_noise.enabled:  # what the sensors add (randomization.observation_noise)
             noise = self.obs_noise
             joint_pos = joint_pos + self._uniform(joint_pos, noise.joint_pos)
@@ -466,7 +469,9 @@ class HumanoidWalkEnv(EnvBase):
         # targets to a joint limit, a jerk that no policy asked for
         action = torch.nan_to_num(action, nan=0.0, posinf=0.0, neginf=0.0).clamp(-1.0, 1.0)
         targets = (self._action_offset + self.action_scale * action).clamp(sim.joint_lower, sim.joint_upper)
-        sim.set_joint_targets(targets - self.encoder_offset)  # a PD loop on the measured angle
+        if self.encoder_offset is not None:
+            targets = targets - self.encoder_offset  # the servo closes its loop on the measured angle
+        sim.set_joint_targets(targets)
         sim.step()
         self.t = self.t + self.dt
         self.since_command = self.since_command + self.dt
