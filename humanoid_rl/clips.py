@@ -6,6 +6,8 @@ python -m humanoid_rl.clips check clips/walk.txt
 python -m humanoid_rl.clips show clips/walk.txt [--out walk.png]
 python -m humanoid_rl.clips import-deepmimic humanoid3d_walk.txt --out clips/dm_walk.txt
 python -m humanoid_rl.clips import-bvh walk.bvh --cycle auto --out clips/mocap_walk.txt [--robot g1]
+python -m humanoid_rl.clips import-bvh DATASET_DIR [more files, folders or globs] --out OUTDIR --jobs 4 [--robot g1]
+python -m humanoid_rl.clips family OUTDIR --speeds 0.4 0.7 1.0 --out conf/clip/NAME.yaml [--stand clips/stand.txt]
 python -m humanoid_rl.clips export-bvh clips/walk.txt --out walk.bvh
 """
 
@@ -13,18 +15,21 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import os
 import sys
+from collections import Counter
 from pathlib import Path
 
 import yaml
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.errors import reported
+from humanoid_rl.errors import InputError, reported
 from humanoid_rl.motion import (
     GaitParams,
     clip_report,
     generate_stand,
     generate_walk,
+    import_report,
     load_clip,
     plausibility_problems,
     save_clip,
@@ -46,7 +51,7 @@ def _print_report(report: dict[str, float]) -> None:
 
 def _write_imported(clip, info: dict[str, float], spec: RobotSpec, out: str, *, walking: bool = True) -> int:
     """Save an imported clip with its measured numbers, print them, and exit 1 if it is implausible."""
-    report = clip_report(clip, spec)
+    report = import_report(clip, spec, info)
     save_clip(clip, out, comments=["measured:", *(f"  {k} = {v:.4f}" for k, v in report.items())])
     print(f"wrote {out} ({clip.num_frames} rows; {int(info['clamped'])} angles clamped to the joint limits)")
     if "root_lowered_m" in info:
@@ -95,8 +100,14 @@ def _parser() -> argparse.ArgumentParser:
     imp.add_argument("--scale", type=float, default=None, help="root path scale (default: leg-length ratio)")
     imp.add_argument("--no-contact", action="store_true", help="copy the angles only: no stance detection or foot lock")
     bvh = sub.add_parser("import-bvh", help="retarget a BVH motion (CMU, LAFAN1, Bandai Namco, Mixamo, ...)")
-    bvh.add_argument("motion", help="BVH file")
-    bvh.add_argument("--out", required=True)
+    bvh.add_argument(
+        "motion",
+        nargs="+",
+        help="BVH file; or several, folders or globs: a batch (the cleanest cycle of each, one clip per file "
+        "that passes, and a table import.csv / import.md of every file in --out)",
+    )
+    bvh.add_argument("--out", required=True, help="the clip; for a batch, the folder")
+    bvh.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="a batch's files imported at once")
     bvh.add_argument("--skeleton", help="skeleton map naming joints the names don't tell: a name in conf/bvh or a path")
     bvh.add_argument("--robot", default="humanoid16")
     bvh.add_argument("--fps", type=float, default=60.0)
@@ -112,6 +123,12 @@ def _parser() -> argparse.ArgumentParser:
     bvh.add_argument("--scale", type=float, default=None, help="root path scale (default: leg-length ratio)")
     bvh.add_argument("--no-contact", action="store_true", help="limb directions only: no stance detection or foot lock")
     bvh.add_argument("--force", action="store_true", help="write the clip even if it fails the check")
+    fam = sub.add_parser("family", help="a clip family config from a batch import: the clip nearest each speed")
+    fam.add_argument("folder", help="a batch import's --out folder (its import.csv and clips)")
+    fam.add_argument("--speeds", type=float, nargs="+", required=True, help="m/s: one clip for each")
+    fam.add_argument("--out", required=True, help="the config to write, e.g. conf/clip/bandai_family.yaml")
+    fam.add_argument("--stand", help="a standing clip to add at speed 0 (then a tenth of the commands stand)")
+    fam.add_argument("--robot", default="humanoid16", help="the robot the clips are for (each is checked again)")
     exp = sub.add_parser("export-bvh", help="write a clip as BVH on a skeleton made from the robot's URDF")
     exp.add_argument("clip")
     exp.add_argument("--out", required=True)
@@ -159,6 +176,36 @@ def _import_deepmimic(args, spec: RobotSpec) -> int:
 
 
 def _import_bvh(args, spec: RobotSpec) -> int:
+    from humanoid_rl.motion.batch import bvh_files, import_folder
+
+    if len(args.motion) > 1 or Path(args.motion[0]).is_dir() or not Path(args.motion[0]).exists():
+        return _import_bvh_batch(args, bvh_files, import_folder)
+    args.motion = args.motion[0]
+    return _import_bvh_file(args, spec)
+
+
+def _import_bvh_batch(args, bvh_files, import_folder) -> int:
+    """A folder (or several files) at once: cycle auto, the robot's defaults, the table at the end."""
+    for flag in ("skeleton", "frames", "up", "forward", "units", "scale"):
+        if getattr(args, flag) is not None:
+            raise InputError(f"--{flag} names one file's conventions or joints: import that file alone to give it")
+    if args.no_contact or args.force or args.loop != "none":
+        raise InputError("a batch imports each file's cleanest cycle, feet planted: no --no-contact, --force or --loop")
+    if Path(args.out).suffix == ".txt":
+        raise InputError(f"--out {args.out}: a batch writes one clip per file and a table: give a folder")
+    rows = import_folder(args.motion, args.robot, args.out, jobs=args.jobs, kind=args.kind)
+    counts = Counter(r.verdict for r in rows)
+    print(
+        f"{len(rows)} files onto {args.robot}: {counts['plausible']} plausible, {counts['refused']} refused, "
+        f"{counts['failed']} failed; the table: {Path(args.out) / 'import.md'} (and import.csv)"
+    )
+    for row in rows:
+        if row.verdict != "plausible":
+            print(f"  {row.verdict}: {Path(row.source).name}: {row.reason}")
+    return 0 if counts["plausible"] else 1
+
+
+def _import_bvh_file(args, spec: RobotSpec) -> int:
     from humanoid_rl.motion.bvh import import_bvh, load_skeleton_map
 
     skeleton = None
@@ -192,7 +239,7 @@ def _import_bvh(args, spec: RobotSpec) -> int:
         )
     walking = args.kind == "walk" and (args.loop == "wrap" or args.cycle == "auto")
     print(f"  bounds: {'walk' if walking else 'any motion (no speed, period, clearance or arm-swing bounds)'}")
-    report = clip_report(clip, spec)
+    report = import_report(clip, spec, info)
     problems = plausibility_problems(report, walking=walking)
     if problems and not args.force:
         print(f"{args.motion}: not written: the imported clip fails the check:", file=sys.stderr)
@@ -206,6 +253,36 @@ def _import_bvh(args, spec: RobotSpec) -> int:
         )
         return 1
     return _write_imported(clip, info, spec, args.out, walking=walking)
+
+
+def _family(args, spec: RobotSpec) -> int:
+    from humanoid_rl.motion.batch import family_from_table
+
+    members = family_from_table(args.folder, args.speeds)
+    for m in members:  # each member passes the check again, as it is on disk now
+        problems = plausibility_problems(clip_report(load_clip(m["path"]), spec))
+        if problems:
+            raise InputError(f"{m['path']}: {problems[0]} (is --robot {args.robot} the robot it was imported for?)")
+    entries = [{"path": m["path"], "speed": m["speed"]} for m in members]
+    if args.stand:
+        entries.insert(0, {"path": args.stand, "speed": 0.0})
+    speeds = [m["speed"] for m in members]
+    config = {
+        "family": entries,
+        "command_speed": [round(max(0.1, speeds[0] - 0.1), 2), round(speeds[-1] + 0.2, 2)],
+        "stand_fraction": 0.1 if args.stand else 0.0,
+    }
+    lines = [
+        f"# A clip family made from a batch import ({args.folder}) by `python -m humanoid_rl.clips family`:",
+        "# for each asked speed, the plausible clip nearest it. Sources:",
+        *(f"#   {m['speed']:.3f} m/s: {m['source']}" for m in members),
+        "# Use as clip=NAME (this file's name) with env.command.direction_frame=heading for steering.",
+    ]
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text("\n".join(lines) + "\n" + yaml.safe_dump(config, sort_keys=False))
+    print(f"wrote {out}: " + ", ".join(f"{m['speed']:.2f} m/s {Path(m['path']).name}" for m in members))
+    return 0
 
 
 def _export_bvh(args, spec: RobotSpec) -> int:
@@ -241,6 +318,7 @@ _COMMANDS = {
     "import-deepmimic": _import_deepmimic,
     "import-bvh": _import_bvh,
     "export-bvh": _export_bvh,
+    "family": _family,
 }
 
 

@@ -1,10 +1,19 @@
 """Reference motion: clip files, kinematics, the gait generator and the batched reference."""
 
 from .clip import Clip, ClipError, load_clip, save_clip
-from .gait import GaitParams, clip_report, generate_stand, generate_walk, plausibility_problems
+from .gait import (
+    MAX_JOINT_SPEED,
+    GaitParams,
+    clip_report,
+    generate_stand,
+    generate_walk,
+    import_report,
+    plausibility_problems,
+)
 from .kinematics import Kinematics
 
 __all__ = [
+    "MAX_JOINT_SPEED",
     "Clip",
     "ClipError",
     "GaitParams",
@@ -12,6 +21,7 @@ __all__ = [
     "clip_report",
     "generate_stand",
     "generate_walk",
+    "import_report",
     "load_clip",
     "plausibility_problems",
     "save_clip",

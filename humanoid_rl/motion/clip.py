@@ -9,6 +9,7 @@ last row closes the cycle: the same joint angles as the first row, the root one 
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -68,7 +69,8 @@ class Clip:
 
 
 def save_clip(clip: Clip, path: str | Path, *, comments: list[str] | tuple[str, ...] = ()) -> None:
-    """Write ``clip``; ``comments`` become free-text ``#`` lines after the header."""
+    """Write ``clip``; ``comments`` become free-text ``#`` lines after the header. The file appears whole
+    or not at all (written beside it, then renamed): an interrupted import leaves no half-written clip."""
     lines = [
         f"# robot: {clip.robot}",
         f"# fps: {clip.fps:g}",
@@ -81,7 +83,13 @@ def save_clip(clip: Clip, path: str | Path, *, comments: list[str] | tuple[str, 
     wxyz = clip.root_quat[:, [3, 0, 1, 2]]
     data = np.concatenate([clip.root_pos, wxyz, clip.joint_pos], axis=1)
     body = "\n".join(" ".join(f"{v:.6f}" for v in row) for row in data)
-    Path(path).write_text("\n".join(lines) + "\n" + body + "\n")
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text("\n".join(lines) + "\n" + body + "\n")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 def load_clip(

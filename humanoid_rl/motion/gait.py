@@ -19,7 +19,17 @@ from humanoid_rl.robot import RobotSpec
 from .clip import Clip, robot_path
 from .kinematics import Kinematics, gauss_newton, quat_to_matrix, smooth_step
 
-__all__ = ["GaitParams", "clip_report", "generate_stand", "generate_walk", "plausibility_problems", "sole_corners"]
+__all__ = [
+    "MAX_JOINT_SPEED",
+    "MAX_STANCE_ERROR_MM",
+    "GaitParams",
+    "clip_report",
+    "generate_stand",
+    "generate_walk",
+    "import_report",
+    "plausibility_problems",
+    "sole_corners",
+]
 
 
 @dataclass(frozen=True)
@@ -202,8 +212,7 @@ def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     margin = np.minimum(clip.joint_pos - lo, hi - clip.joint_pos).min(0)
     # the fastest joint between two frames (across the seam of a looping clip): a walk's joints stay
-    # under about 15 rad/s (the committed clips: 5.5-15.3); a flipped IK branch shows as tens of rad/s.
-    # Measured, not yet bounded: real imports still reach 20-41 rad/s at the ankle (docs/results.md).
+    # under about 15 rad/s; a flipped IK branch shows as tens of rad/s (bounded below)
     q = np.concatenate([clip.joint_pos, clip.joint_pos[:1]]) if clip.loop == "wrap" else clip.joint_pos
     out["max_joint_speed_rad_s"] = float(np.abs(np.diff(q, axis=0)).max() * clip.fps) if len(q) > 1 else 0.0
     out["min_joint_margin_rad"] = float(margin.min())
@@ -227,11 +236,30 @@ def clip_report(clip: Clip, spec: RobotSpec) -> dict[str, float]:
     return out
 
 
+def import_report(clip: Clip, spec: RobotSpec, info: dict) -> dict[str, float]:
+    """:func:`clip_report` of an imported clip, with the importer's largest stance-foot error (``info``'s
+    ``max_stance_error_m``, where the feet were planted) as ``max_stance_error_mm``."""
+    report = clip_report(clip, spec)
+    if "max_stance_error_m" in info:
+        report["max_stance_error_mm"] = float(info["max_stance_error_m"]) * 1e3
+    return report
+
+
+# rad/s: the fastest a joint may move between two frames. Human walking joints stay under about 10-15
+# rad/s (the knee at swing, the ankle at push-off); a brisk walk's elbow pumps at up to about 23
+# (Bandai-Namco's angry walk at 1.5 m/s). Faster is an inverse-kinematics branch that flipped, or a
+# glitch in the capture (29-121 rad/s where seen), and teaches the policy a jerk.
+MAX_JOINT_SPEED = {"walk": 25.0, "other": 35.0}
+# mm: the farthest a retargeted stance foot may stay from where it is planted (a leg that cannot reach)
+MAX_STANCE_ERROR_MM = 10.0
+
+
 def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> list[str]:
     """What a clip's report fails of the checks a usable walk must pass (empty when it passes).
 
     ``walking=False`` skips the checks that only a walk has to meet (speed, period, clearance,
-    arm swing), for a standing clip or a motion that is not a walk (a run, a turn keeps its own speed)."""
+    arm swing) and allows faster joints, for a standing clip or a motion that is not a walk (a run, a
+    turn keeps its own speed). An importer's report may add ``max_stance_error_mm``, which is bounded too."""
     problems = []
 
     def need(ok: bool, text: str) -> None:
@@ -251,6 +279,16 @@ def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> 
         f"the lowest sole point is {report['lowest_sole_point_m'] * 1e3:.1f} mm above the ground (<= 5): the feet hang",
     )
     need(report["min_joint_margin_rad"] >= 0.0, "a joint is outside its limits")
+    fastest = MAX_JOINT_SPEED["walk" if walking else "other"]
+    need(
+        report["max_joint_speed_rad_s"] <= fastest,
+        f"a joint moves {report['max_joint_speed_rad_s']:.1f} rad/s between two frames (<= {fastest:g}): a jump",
+    )
+    if "max_stance_error_mm" in report:  # an import's: how far a planted foot stayed from its lock
+        need(
+            report["max_stance_error_mm"] <= MAX_STANCE_ERROR_MM,
+            f"a stance foot misses the ground by {report['max_stance_error_mm']:.1f} mm (<= {MAX_STANCE_ERROR_MM:g})",
+        )
     if "loop_pose_gap_rad" in report:
         need(report["loop_pose_gap_rad"] < 1e-3, f"the loop does not close ({report['loop_pose_gap_rad']:.4f} rad)")
     if walking:

@@ -170,12 +170,14 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True).clip(1e-9)
 
 
-def _level(d: np.ndarray, pitch: float) -> np.ndarray:
-    """Directions (F, 3) turned up by ``pitch`` [rad] about their horizontal normal (an ankle-to-toe line
-    into a foot's forward axis)."""
-    elevation = np.arcsin(np.clip(d[:, 2], -1, 1)) + pitch
-    heading = _unit(d * [1.0, 1.0, 0.0])
-    return heading * np.cos(elevation)[:, None] + np.array([0.0, 0.0, 1.0]) * np.sin(elevation)[:, None]
+def _level(d: np.ndarray, pitch: float, left: np.ndarray) -> np.ndarray:
+    """Directions (F, 3) turned up by ``pitch`` [rad] about the lateral axis ``left`` (F, 3) made square to
+    them: an ankle-to-toe line into a foot's forward axis. The lateral axis is the pelvis's, not the
+    direction's own horizontal normal: at toe-off a source's ankle-to-toe line can point almost straight
+    down, where its heading is noise and flips by half a turn as it passes the vertical (a foot that
+    turned backwards for a few frames, and an ankle thrown against its limit to follow it)."""
+    axis = _unit(left - d * np.sum(left * d, -1, keepdims=True))
+    return d * np.cos(pitch) + np.cross(d, axis) * np.sin(pitch)  # d x left: forward turns up, down forward
 
 
 def retarget_limbs(
@@ -229,7 +231,7 @@ def retarget_limbs(
         if source.get(f"{side}_toe") is not None:
             pitch = foot_pitch_at_stance(source[f"{side}_ankle"], source[f"{side}_toe"])
             info[f"{side}_foot_pitch_at_stance_deg"] = float(np.degrees(pitch))
-            foot = _level(_unit(source[f"{side}_toe"] - source[f"{side}_ankle"]), pitch)
+            foot = _level(_unit(source[f"{side}_toe"] - source[f"{side}_ankle"]), pitch, rot[:, :, 1])
         bones[f"{side}_leg"] = [leg, targets, foot, side]
         if f"{side}_arm" in limbs.dofs and source.get(f"{side}_elbow") is not None:
             arm = [(f"{side}_shoulder", f"{side}_elbow", 1.0)]

@@ -23,7 +23,8 @@ becomes a skating robot foot.
    rule: a box sole has no toe to stand on), the root path is lowered there by the shortfall, fading
    out over ``dip`` seconds either side, and the legs solved again; then all of it by
    ``reach_margin``. A swing sole lower than a ``clearance`` bump (0 at lift-off and landing) is
-   lifted. The arms keep their copied angles.
+   lifted. The arms keep their copied angles. A sole left a little below the ground (at most ``lift``)
+   raises the root by its depth; a deeper one is left for the check to refuse.
 """
 
 from __future__ import annotations
@@ -58,6 +59,7 @@ class ContactParams:
     stay: float = 0.003  # weight [m/rad] of staying near the copied angles, against the foot position error [m]
     spike: float = 0.5  # rad: a leg angle this far from its two neighbours' mean is solved again from that mean
     window: float = 1.5  # rad: the legs stay this close to the source's pose (no turning into another branch)
+    lift: float = 0.005  # m: a sole at most this far below the ground at the end lifts the root by as much
 
 
 def close_loop(
@@ -348,7 +350,7 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
                 below = np.maximum(0.0, clearance[:, k] - low)
                 if below.max() < 1e-3:
                     break
-                tgt[:, 2] += _envelope(below, max(2, int(round(0.1 * clip.fps))))
+                tgt[:, 2] += _dip(below, max(2, int(round(0.1 * clip.fps))), wrap)
             short = np.maximum(short, np.where(mask[:, k], err, 0.0))
         shortfall = float(short.max())
         if shortfall < 2e-3:
@@ -364,6 +366,10 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
         lowered += step
     if wrap:
         q[-1] = q[0]
+    # a sole a little below the ground (the solve's tolerance, a few tenths of a mm): the root up by as much
+    depth = -float(sole_corners_world(kin, clip.feet, root_pos, clip.root_quat, q)[..., 2].min())
+    lifted = depth if 0.0 < depth <= params.lift else 0.0
+    root_pos[:, 2] += lifted
     out = dataclasses.replace(
         clip,
         root_pos=root_pos,
@@ -380,5 +386,6 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
         "root_lowered_m": float(lowered.max()),
         "root_lowered_mean_m": float(lowered.mean()),
         "max_stance_error_m": shortfall,
+        "root_lifted_m": lifted,
     }
     return out, info
