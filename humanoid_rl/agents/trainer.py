@@ -696,6 +696,8 @@ class Trainer:
                     "iteration": self.iteration,
                     "frames": self.frames,
                     "train_minutes": self.train_seconds / 60,
+                    # the test's own figures at that pass (bench/time_to_walk.py tabulates them)
+                    **{k.removeprefix("walk/"): v for k, v in out.items() if k != "walk/passed"},
                 }
             self.save("walking.pt")  # the latest iteration that passed
         log.info(

@@ -1,0 +1,46 @@
+"""bench/time_to_walk.py on the CPU: a tiny config trained to its cap with the walking test on, the
+table written, and the same command again skipping the finished run."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import pytest
+
+from humanoid_rl import PROJECT_ROOT
+
+
+@pytest.mark.duration(40)
+def test_time_to_walk_tabulates_each_run_and_skips_finished_ones(tmp_path, capsys):
+    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
+    import time_to_walk
+
+    configs = tmp_path / "configs.yaml"
+    configs.write_text("baseline: []\n")
+    argv = [
+        *("--configs", str(configs), "--seeds", "3", "--device", "cpu", "--size", "tiny"),
+        *("--cap-iterations", "1", "--walk-test-every", "1", "--runs", str(tmp_path / "runs")),
+        *("--extra", "eval.episodes=2", "eval.seconds=0.5", "eval.criteria.settle_s=0.1"),
+    ]
+    assert time_to_walk.main(argv) == 0
+    (row,) = json.loads((tmp_path / "runs" / "table.json").read_text())
+    # a tiny net does not walk in one iteration: it stops at the cap, having had the device alone
+    assert row == {
+        "config": "baseline",
+        "seed": 3,
+        "shared_by": 1,
+        "status": "capped",
+        "iterations": 1,
+        "frames": 32,
+        "minutes": pytest.approx(row["minutes"]),
+    }
+    log = (tmp_path / "runs" / "baseline_s3" / "train.log").read_text()
+    assert (
+        "walking test at iteration 1: not walking" in log
+        and "seed=3" in (tmp_path / "runs").joinpath("baseline_s3", ".hydra", "overrides.yaml").read_text()
+    )
+    capsys.readouterr()
+    assert time_to_walk.main(argv) == 0  # again: nothing left to train
+    assert "1 runs, 0 to train" in capsys.readouterr().out
+    assert "| baseline | 0 of 1 | not all walked | - |" in (tmp_path / "runs" / "table.md").read_text()
