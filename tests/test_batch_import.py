@@ -108,7 +108,8 @@ def test_a_folder_imports_in_one_command_with_a_row_for_every_file(tmp_path, spe
         assert float(row["speed_m_s"]) == pytest.approx(GaitParams().speed, rel=0.15)
         assert float(row["max_joint_speed_rad_s"]) <= MAX_JOINT_SPEED["walk"]
         assert plausibility_problems(clip_report(load_clip(out / row["clip"]), spec)) == []
-    assert sorted(p.name for p in out.iterdir()) == ["import.csv", "import.md", "walk_a.txt", "walk_b.txt"]
+    written = ["best.png", "import.csv", "import.md", "import.png", "walk_a.txt", "walk_b.txt", "worst.png"]
+    assert sorted(p.name for p in out.iterdir()) == written  # the clips, the table and its pictures
     table = (out / "import.md").read_text()
     assert "2 plausible, 1 refused" in table
     assert table.count("\n| ") == 2 + 3  # the header, its rule and a row per file

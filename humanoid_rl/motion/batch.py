@@ -6,7 +6,9 @@ joint speed and stance-foot error included) and a table of every file, as ``impo
 ``import.md``: what was detected (up, forward, units), the cycle, speed, slide, clearance, the
 fastest joint, the stance-foot error and the verdict, with the reason for a refusal. A file that
 makes the importer fail is a row (``failed`` and the error), never the end of the batch; an
-interrupted batch writes the table of what it finished, and no clip is ever half written.
+interrupted batch writes the table of what it finished, and no clip is ever half written. With the
+table come its pictures: histograms of speed, slide and the fastest joint (``import.png``) and the
+best and worst plausible clip by their fastest joint (``best.png``, ``worst.png``).
 """
 
 from __future__ import annotations
@@ -28,7 +30,16 @@ from humanoid_rl.robot import RobotSpec, load_robot_spec
 from .clip import ClipError, save_clip
 from .gait import import_report, plausibility_problems
 
-__all__ = ["ImportRow", "bvh_files", "family_from_table", "import_folder", "import_one", "summary", "write_table"]
+__all__ = [
+    "ImportRow",
+    "bvh_files",
+    "family_from_table",
+    "import_folder",
+    "import_one",
+    "summary",
+    "write_figures",
+    "write_table",
+]
 
 
 @dataclass
@@ -211,7 +222,25 @@ def import_folder(
         pool.shutdown(wait=True, cancel_futures=True)
     ordered = [rows[i] for i in range(len(files))]
     write_table(ordered, out, robot)
+    write_figures(ordered, out, robot)
     return ordered
+
+
+def write_figures(rows: list[ImportRow], out_dir: Path, robot: str) -> list[Path]:
+    """``import.png``, the histograms of the batch (:func:`humanoid_rl.motion.plot.plot_dataset`), and the
+    pictures of its best and worst plausible clip by their fastest joint (``best.png``, ``worst.png``)."""
+    from .clip import load_clip
+    from .plot import plot_clip, plot_dataset
+
+    written = [out_dir / "import.png"]
+    plot_dataset(rows, str(written[0]), f"BVH import onto {robot}")
+    good = sorted((r for r in rows if r.verdict == "plausible"), key=lambda r: float(r.max_joint_speed_rad_s))
+    if good:
+        spec = load_robot_spec(robot)
+        for name, row in (("best", good[0]), ("worst", good[-1])):
+            plot_clip(load_clip(out_dir / row.clip), spec, str(out_dir / f"{name}.png"))
+            written.append(out_dir / f"{name}.png")
+    return written
 
 
 def family_from_table(out_dir: str | Path, speeds: list[float]) -> list[dict]:

@@ -13,7 +13,7 @@ from humanoid_rl.robot import RobotSpec  # noqa: E402
 from .clip import Clip  # noqa: E402
 from .kinematics import Kinematics  # noqa: E402
 
-__all__ = ["plot_clip"]
+__all__ = ["plot_clip", "plot_dataset"]
 
 
 def _plot_source(ax, points: dict[str, np.ndarray], keyframes: int, duration: float) -> None:
@@ -92,4 +92,37 @@ def plot_clip(
     ax1.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
+    plt.close(fig)
+
+
+def plot_dataset(rows: list, out: str, title: str) -> None:
+    """Write a PNG of a batch import's rows (:class:`humanoid_rl.motion.batch.ImportRow`): histograms of the
+    walking speed, the stance-foot slide and the fastest joint of every file that got that far, the
+    plausible ones and the refused ones stacked in two colours."""
+    from .gait import MAX_JOINT_SPEED
+
+    fields = [
+        ("speed_m_s", "speed [m/s]", None),
+        ("max_stance_slide_mm", "largest stance-foot slide per cycle [mm]", 20.0),
+        ("max_joint_speed_rad_s", "fastest joint between two frames [rad/s]", MAX_JOINT_SPEED["walk"]),
+    ]
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    for ax, (name, label, bound) in zip(axes, fields):
+        groups = [
+            [float(getattr(r, name)) for r in rows if r.verdict == v and getattr(r, name) != ""]
+            for v in ("plausible", "refused")
+        ]
+        values = groups[0] + groups[1]
+        if values:
+            bins = np.linspace(0.0, max(values) * 1.05 + 1e-9, 25)
+            ax.hist(groups, bins=bins, stacked=True, color=["tab:green", "tab:red"], label=["plausible", "refused"])
+        if bound is not None:
+            ax.axvline(bound, color="k", ls="--", lw=1, label=f"bound {bound:g}")
+        ax.set_xlabel(label)
+        ax.set_ylabel("files")
+        ax.legend(fontsize=8)
+    counts = {v: sum(r.verdict == v for r in rows) for v in ("plausible", "refused", "failed")}
+    fig.suptitle(f"{title}: {len(rows)} files, " + ", ".join(f"{n} {v}" for v, n in counts.items()))
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
     plt.close(fig)

@@ -23,7 +23,9 @@ becomes a skating robot foot.
    rule: a box sole has no toe to stand on), the root path is lowered there by the shortfall, fading
    out over ``dip`` seconds either side, and the legs solved again; then all of it by
    ``reach_margin``. A swing sole lower than a ``clearance`` bump (0 at lift-off and landing) is
-   lifted. The arms keep their copied angles. A sole left a little below the ground (at most ``lift``)
+   lifted. Where the legs so solved leave a stance foot off the ground or a joint that jumps, they are
+   solved again with each attempt started from the last one's legs, and the better of the two is
+   kept. The arms keep their copied angles. A sole left a little below the ground (at most ``lift``)
    raises the root by its depth; a deeper one is left for the check to refuse.
 """
 
@@ -193,6 +195,13 @@ def _dip(x: np.ndarray, width: int, wrap: bool) -> np.ndarray:
     return np.r_[out, out[0]]
 
 
+def _overshoot(q: np.ndarray, shortfall: float, fps: float) -> float:
+    """How far legs solved by :func:`plant_feet` miss its bounds: the larger of the stance-foot error over
+    10 mm and the fastest joint (between two frames) over 25 rad/s; at most 1 when within both."""
+    speed = float(np.abs(np.diff(q, axis=0)).max() * fps) if len(q) > 1 else 0.0
+    return max(shortfall / 0.01, speed / 25.0)
+
+
 def _nlerp(r0: np.ndarray, r1: np.ndarray, w: np.ndarray) -> np.ndarray:
     """Rotations (F, 3, 3) a fraction ``w`` (F,) of the way from ``r0`` (F, 3, 3) to ``r1`` (3, 3)."""
     q0, q1 = quat_from_matrix(r0), quat_from_matrix(r1)[None]
@@ -295,77 +304,105 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     # each leg's own joints: a joint both feet hang from (a waist below a chest base) stays as copied
     chains = [[spec.joint_names.index(n) for n in leg] for leg in kin.leg_joints(clip.feet)]
-    lowered, margin, attempts = np.zeros(len(root_pos)), params.reach_margin, 10
-    for attempt in range(attempts):
+    base = root_pos.copy()
+
+    def solve(warm: bool):
+        """The legs for the targets, lowering the root where a stance foot cannot reach; ``warm``: each
+        attempt starts from the last one's legs instead of the copied angles. Returns the angles, the
+        root path, its lowering and the largest stance-foot error [m]."""
+        root_pos = base.copy()
+        lowered, margin, attempts = np.zeros(len(root_pos)), params.reach_margin, 10
         q = q_src.copy()
-        short = np.zeros(len(root_pos))  # per frame, the farthest a stance foot is from its lock [m]
-        for k in range(2):
-            dofs, (tgt, tgt_rot, w) = chains[k], targets[k]
-            tgt = tgt.copy()
-            low_k = np.maximum(lo[dofs], q_src[:, dofs] - params.window)
-            high_k = np.minimum(hi[dofs], q_src[:, dofs] + params.window)
-            for _lift in range(4):  # a swing sole below its clearance: lift its target by as much, solve again
-                err = _track_foot(
-                    kin,
-                    root_pos,
-                    clip.root_quat,
-                    q,
-                    q_src,
-                    dofs,
-                    low_k,
-                    high_k,
-                    feet_idx[k],
-                    tgt,
-                    tgt_rot,
-                    w,
-                    params,
-                )
-                # a frame whose solve took another branch than its neighbours' (a leg flipped for one
-                # frame): start it again from their mean
-                for _retry in range(3):
-                    bad = 1 + np.flatnonzero(
-                        np.abs(q[1:-1, dofs] - (q[:-2, dofs] + q[2:, dofs]) / 2).max(1) > params.spike
-                    )
-                    if not len(bad):
-                        break
-                    qb = q[bad].copy()
-                    qb[:, dofs] = (q[bad - 1][:, dofs] + q[bad + 1][:, dofs]) / 2
-                    err[bad] = _track_foot(
+        # a frame's two neighbours (around the seam of a wrapping clip, whose last frame is its first)
+        prev_f, next_f = np.arange(-1, len(q) - 1), np.arange(1, len(q) + 1)
+        if wrap:
+            prev_f[0], next_f[-2], interior = len(q) - 2, 0, np.arange(0, len(q) - 1)
+        else:
+            interior = np.arange(1, len(q) - 1)
+        next_f[-1] = len(q) - 1  # (not an interior frame: never used)
+        for attempt in range(attempts):
+            if not warm:
+                q = q_src.copy()
+            short = np.zeros(len(root_pos))  # per frame, the farthest a stance foot is from its lock [m]
+            for k in range(2):
+                dofs, (tgt, tgt_rot, w) = chains[k], targets[k]
+                tgt = tgt.copy()
+                low_k = np.maximum(lo[dofs], q_src[:, dofs] - params.window)
+                high_k = np.minimum(hi[dofs], q_src[:, dofs] + params.window)
+                for _lift in range(4):  # a swing sole below its clearance: lift its target by as much, solve again
+                    err = _track_foot(
                         kin,
-                        root_pos[bad],
-                        clip.root_quat[bad],
-                        qb,
-                        qb.copy(),
+                        root_pos,
+                        clip.root_quat,
+                        q,
+                        q_src,
                         dofs,
-                        low_k[bad],
-                        high_k[bad],
+                        low_k,
+                        high_k,
                         feet_idx[k],
-                        tgt[bad],
-                        tgt_rot[bad],
-                        w[bad],
+                        tgt,
+                        tgt_rot,
+                        w,
                         params,
                     )
-                    q[bad] = qb
-                low = sole_corners_world(kin, clip.feet[k : k + 1], root_pos, clip.root_quat, q)[:, 0, :, 2].min(-1)
-                below = np.maximum(0.0, clearance[:, k] - low)
-                if below.max() < 1e-3:
+                    # a frame whose solve took another branch than its neighbours' (a leg flipped for one
+                    # frame): start it again from their mean
+                    for _retry in range(3):
+                        mean = (q[prev_f[interior]][:, dofs] + q[next_f[interior]][:, dofs]) / 2
+                        bad = interior[np.abs(q[interior][:, dofs] - mean).max(1) > params.spike]
+                        if not len(bad):
+                            break
+                        qb = q[bad].copy()
+                        qb[:, dofs] = (q[prev_f[bad]][:, dofs] + q[next_f[bad]][:, dofs]) / 2
+                        err[bad] = _track_foot(
+                            kin,
+                            root_pos[bad],
+                            clip.root_quat[bad],
+                            qb,
+                            qb.copy(),
+                            dofs,
+                            low_k[bad],
+                            high_k[bad],
+                            feet_idx[k],
+                            tgt[bad],
+                            tgt_rot[bad],
+                            w[bad],
+                            params,
+                        )
+                        q[bad] = qb
+                    low = sole_corners_world(kin, clip.feet[k : k + 1], root_pos, clip.root_quat, q)[:, 0, :, 2].min(-1)
+                    below = np.maximum(0.0, clearance[:, k] - low)
+                    if below.max() < 1e-3:
+                        break
+                    tgt[:, 2] += _dip(below, max(2, int(round(0.1 * clip.fps))), wrap)
+                short = np.maximum(short, np.where(mask[:, k], err, 0.0))
+            shortfall = float(short.max())
+            if shortfall < 2e-3:
+                if margin <= 0:
                     break
-                tgt[:, 2] += _dip(below, max(2, int(round(0.1 * clip.fps))), wrap)
-            short = np.maximum(short, np.where(mask[:, k], err, 0.0))
-        shortfall = float(short.max())
-        if shortfall < 2e-3:
-            if margin <= 0:
-                break
-            step, margin = margin, 0.0  # a stance leg at full stretch would kink: lower a little more
-        else:  # a stance foot could not reach: lower the root path there and solve again
-            need = np.where(short >= 2e-3, np.minimum(short, 0.01), 0.0)
-            step = _dip(need, max(1, round(params.dip * clip.fps)), wrap)
-        if attempt == attempts - 1:
-            break  # keep the root the legs were solved for; max_stance_error_m says what is left
-        root_pos[:, 2] -= step
-        lowered += step
-    if wrap:
-        q[-1] = q[0]
+                step, margin = margin, 0.0  # a stance leg at full stretch would kink: lower a little more
+            else:  # a stance foot could not reach: lower the root path there and solve again
+                need = np.where(short >= 2e-3, np.minimum(short, 0.01), 0.0)
+                step = _dip(need, max(1, round(params.dip * clip.fps)), wrap)
+            if attempt == attempts - 1:
+                break  # keep the root the legs were solved for; max_stance_error_m says what is left
+            root_pos[:, 2] -= step
+            lowered += step
+        if wrap:
+            q[-1] = q[0]
+        return q, root_pos, lowered, shortfall
+
+    # Each attempt from the copied angles, and where that leaves a stance foot off its lock or a leg that
+    # jumps, again from each attempt's own legs (the root moves a centimetre at most between attempts):
+    # far from the copied angles once the root is lowered, a fresh solve can stall at a limit or take
+    # another branch; but a warm one can carry a bad frame from attempt to attempt. The one that misses
+    # the bounds by less is kept.
+    q, root_pos, lowered, shortfall = solve(warm=False)
+    over = _overshoot(q, shortfall, clip.fps)
+    if over > 1.0:
+        other = solve(warm=True)
+        if _overshoot(other[0], other[3], clip.fps) < over:
+            q, root_pos, lowered, shortfall = other
     # a sole a little below the ground (the solve's tolerance, a few tenths of a mm): the root up by as much
     depth = -float(sole_corners_world(kin, clip.feet, root_pos, clip.root_quat, q)[..., 2].min())
     lifted = depth if 0.0 < depth <= params.lift else 0.0
