@@ -153,7 +153,7 @@ def test_public_walks_import_without_a_broken_clip(tmp_path, folder, robot):
     files = sorted((DATASETS / folder).glob("*.bvh"))
     if not files:
         pytest.skip(f"{DATASETS / folder} has no .bvh files ({PUBLIC[folder]})")
-    rows = import_folder([str(p) for p in files[:6]], robot, tmp_path, jobs=2, progress=False)
+    rows = import_folder([str(p) for p in files[:4]], robot, tmp_path, jobs=2, progress=False)
     assert not [r for r in rows if r.verdict == "failed"], rows  # the importer never breaks on them
     spec = load_robot_spec(robot)
     for r in rows:

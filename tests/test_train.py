@@ -18,8 +18,8 @@ from conftest import run_entry_point
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import CheckpointError, Trainer, load_checkpoint
 from humanoid_rl.agents.checkpoint import check_compatible, save_checkpoint
-from humanoid_rl.agents.trainer import TRAIN_INFO_KEYS
 from humanoid_rl.config import compose_config
+from humanoid_rl.envs.training import TRAIN_INFO_KEYS
 from humanoid_rl.train import main as train_main
 
 EXPERIMENTS = {

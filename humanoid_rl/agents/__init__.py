@@ -3,7 +3,7 @@
 from .checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from .losses import AlgoConfig, make_loss
 from .networks import NetworkConfig, make_actor, make_critic
-from .trainer import TrainConfig, Trainer, build_train_env
+from .trainer import TrainConfig, Trainer
 
 __all__ = [
     "AlgoConfig",
@@ -11,7 +11,6 @@ __all__ = [
     "NetworkConfig",
     "TrainConfig",
     "Trainer",
-    "build_train_env",
     "load_checkpoint",
     "make_actor",
     "make_critic",

@@ -22,7 +22,7 @@ import signal
 import threading
 import time
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -32,12 +32,13 @@ import yaml
 from tensordict import TensorDictBase
 from torchrl.collectors import Collector
 from torchrl.data import LazyTensorStorage, SamplerWithoutReplacement, TensorDictReplayBuffer
-from torchrl.envs import ExcludeTransform, TransformedEnv, VecNorm
+from torchrl.envs import VecNorm
 from torchrl.record.loggers import Logger
 from tqdm import tqdm
 
 from humanoid_rl.config import dataclass_from_dict, register_dataclass, resolve_device
-from humanoid_rl.envs import env_from_config, resolve_num_envs
+from humanoid_rl.envs import resolve_num_envs
+from humanoid_rl.envs.training import ObsNormConfig, build_train_env
 from humanoid_rl.errors import ConfigError
 from humanoid_rl.faults import kill_point
 
@@ -46,7 +47,7 @@ from .distributed import DistInfo, all_reduce_grads, broadcast_params, init_dist
 from .losses import CRITIC_LOSS_KEYS, AlgoConfig, compute_advantage, critic_loss, make_loss
 from .networks import NetworkConfig, make_actor, make_critic
 
-__all__ = ["EarlyStopConfig", "LoggerConfig", "TrainConfig", "Trainer", "build_train_env", "make_loggers"]
+__all__ = ["EarlyStopConfig", "LoggerConfig", "TrainConfig", "Trainer", "make_loggers"]
 
 log = logging.getLogger("humanoid_rl.train")
 
@@ -61,13 +62,6 @@ class EarlyStopConfig:
     patience: int = 500  # iterations; <= 0: never stop early
     min_delta: float = 0.002
     smoothing: float = 0.9  # exponential moving average of the iteration's mean reward
-
-
-@register_dataclass
-@dataclass(frozen=True)
-class ObsNormConfig:
-    enabled: bool = True
-    decay: float = 0.9999  # VecNorm's running-statistics decay, per collected step
 
 
 @dataclass(frozen=True)
@@ -133,39 +127,9 @@ class LoggerConfig:
             raise ConfigError(f"logger.backends: unknown {bad}; known: ['csv', 'tensorboard', 'wandb']")
 
 
-# The env's info entries the trainer reads (its logs); the others feed the reward transform only.
-TRAIN_INFO_KEYS = ("velocity_error", "heading_error")
 # What the update reads of a batch once its advantages are computed: the losses' inputs, and the
 # collecting policy's loc/scale for the adaptive learning rate's KL.
 UPDATE_KEYS = ("observation", "action", "action_log_prob", "loc", "scale", "state_value", "advantage", "value_target")
-
-
-def build_train_env(
-    cfg: dict,
-    *,
-    num_envs: int,
-    device: str,
-    obs_norm: ObsNormConfig,
-    seed: int,
-    info_keys: Sequence[str] | None = TRAIN_INFO_KEYS,
-) -> TransformedEnv:
-    """The env of :func:`humanoid_rl.envs.env_from_config` plus what training adds: observation
-    normalization, and dropping the info entries other than ``info_keys`` once the reward has
-    used them (so the collector neither copies them into the batch nor, under auto-reset,
-    rewrites them at done steps); ``info_keys=None`` keeps them all (the walking test reads them).
-    (Episode returns and lengths are summed by the trainer from the collected rewards, which works
-    the same with and without the env's auto-reset.)"""
-    env = env_from_config({**cfg, "seed": seed}, num_envs=num_envs, device=device)
-    if info_keys is not None:
-        dropped = [("info", k) for k in env.observation_spec["info"].keys() if k not in info_keys]
-        env.append_transform(ExcludeTransform(*dropped))
-    if obs_norm.enabled:
-        # The first VecNorm (sums over the batch): VecNormV2 synchronizes the host with the GPU on
-        # every step, which would stall the simulation pipeline.
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", FutureWarning)
-            env.append_transform(VecNorm(in_keys=["observation"], decay=obs_norm.decay, new_api=False))
-    return env
 
 
 def make_loggers(cfg: LoggerConfig, run_dir: Path, *, exp_name: str, config: dict) -> list[Logger]:

@@ -16,11 +16,11 @@ from typing import Any
 from torchrl.envs import TransformedEnv, VecNorm
 from torchrl.modules import ProbabilisticActor
 
-from humanoid_rl.agents import build_train_env, load_checkpoint, make_actor
+from humanoid_rl.agents import load_checkpoint, make_actor
 from humanoid_rl.agents.checkpoint import CheckpointError
 from humanoid_rl.agents.networks import NetworkConfig
-from humanoid_rl.agents.trainer import ObsNormConfig
 from humanoid_rl.config import dataclass_from_dict, resolve_device
+from humanoid_rl.envs.training import ObsNormConfig, build_train_env
 
 __all__ = ["LoadedPolicy", "build_env", "load_policy", "set_obs_norm"]
 

@@ -14,6 +14,7 @@ best and worst plausible clip by their fastest joint (``best.png``, ``worst.png`
 from __future__ import annotations
 
 import csv
+import dataclasses
 import glob
 import multiprocessing
 import os
@@ -238,7 +239,8 @@ def write_figures(rows: list[ImportRow], out_dir: Path, robot: str) -> list[Path
     if good:
         spec = load_robot_spec(robot)
         for name, row in (("best", good[0]), ("worst", good[-1])):
-            plot_clip(load_clip(out_dir / row.clip), spec, str(out_dir / f"{name}.png"))
+            clip = dataclasses.replace(load_clip(out_dir / row.clip), source=f"{name}: {Path(row.source).name}")
+            plot_clip(clip, spec, str(out_dir / f"{name}.png"))
             written.append(out_dir / f"{name}.png")
     return written
 
