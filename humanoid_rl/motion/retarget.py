@@ -250,11 +250,27 @@ def _unroll(clip: Clip) -> tuple[np.ndarray, np.ndarray, int]:
     return rot, shift * [1.0, 1.0, 0.0], clip.num_frames - 1
 
 
-def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParams()) -> tuple[Clip, dict[str, float]]:
-    """``clip`` with its legs re-solved so stance feet stay planted (module docstring).
+@dataclass
+class _Legs:
+    """What the leg solve of :func:`plant_feet` works on: the robot, the copied motion, and per foot its
+    targets (ankle positions, sole rotations, rotation weights), stance mask and swing clearance."""
 
-    Returns the new clip and what was done: stance frames per foot, the root lowering [m] and the
-    largest remaining stance-foot error [m]."""
+    spec: RobotSpec
+    kin: Kinematics
+    clip: Clip
+    q_src: np.ndarray  # (F, J) the copied angles
+    root_pos: np.ndarray  # (F, 3) the root path with the lowest sole on the ground
+    feet_idx: list[int]
+    targets: list[tuple[np.ndarray, np.ndarray, np.ndarray]]
+    mask: np.ndarray  # (F, 2) stance
+    clearance: np.ndarray  # (F, 2) m: the least sole height, 0 in stance
+    chains: list[list[int]]  # each leg's own joints
+    wrap: bool
+
+
+def _legs(clip: Clip, spec: RobotSpec, params: ContactParams) -> _Legs:
+    """Steps 1-3 of the module docstring: stance detected (over three cycles of a wrapping clip), each
+    stance locked, the swings' targets and clearances."""
     spec = spec.reordered(list(clip.joint_names)) if tuple(spec.joint_names) != clip.joint_names else spec
     kin = Kinematics(spec.description, clip.joint_names)
     q_src = clip.joint_pos.copy()
@@ -301,110 +317,130 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
                 clearance_e[start:end, k] = params.clearance * np.sin(np.pi * u)
     clearance = clearance_e[keep]
 
-    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     # each leg's own joints: a joint both feet hang from (a waist below a chest base) stays as copied
     chains = [[spec.joint_names.index(n) for n in leg] for leg in kin.leg_joints(clip.feet)]
-    base = root_pos.copy()
+    return _Legs(spec, kin, clip, q_src, root_pos, feet_idx, targets, mask, clearance, chains, wrap)
 
-    def solve(warm: bool):
-        """The legs for the targets, lowering the root where a stance foot cannot reach; ``warm``: each
-        attempt starts from the last one's legs instead of the copied angles. Returns the angles, the
-        root path, its lowering and the largest stance-foot error [m]."""
-        root_pos = base.copy()
-        lowered, margin, attempts = np.zeros(len(root_pos)), params.reach_margin, 10
-        q = q_src.copy()
-        # a frame's two neighbours (around the seam of a wrapping clip, whose last frame is its first)
-        prev_f, next_f = np.arange(-1, len(q) - 1), np.arange(1, len(q) + 1)
-        if wrap:
-            prev_f[0], next_f[-2], interior = len(q) - 2, 0, np.arange(0, len(q) - 1)
-        else:
-            interior = np.arange(1, len(q) - 1)
-        next_f[-1] = len(q) - 1  # (not an interior frame: never used)
-        for attempt in range(attempts):
-            if not warm:
-                q = q_src.copy()
-            short = np.zeros(len(root_pos))  # per frame, the farthest a stance foot is from its lock [m]
-            for k in range(2):
-                dofs, (tgt, tgt_rot, w) = chains[k], targets[k]
-                tgt = tgt.copy()
-                low_k = np.maximum(lo[dofs], q_src[:, dofs] - params.window)
-                high_k = np.minimum(hi[dofs], q_src[:, dofs] + params.window)
-                for _lift in range(4):  # a swing sole below its clearance: lift its target by as much, solve again
-                    err = _track_foot(
-                        kin,
-                        root_pos,
-                        clip.root_quat,
-                        q,
-                        q_src,
-                        dofs,
-                        low_k,
-                        high_k,
-                        feet_idx[k],
-                        tgt,
-                        tgt_rot,
-                        w,
-                        params,
-                    )
-                    # a frame whose solve took another branch than its neighbours' (a leg flipped for one
-                    # frame): start it again from their mean
-                    for _retry in range(3):
-                        mean = (q[prev_f[interior]][:, dofs] + q[next_f[interior]][:, dofs]) / 2
-                        bad = interior[np.abs(q[interior][:, dofs] - mean).max(1) > params.spike]
-                        if not len(bad):
-                            break
-                        qb = q[bad].copy()
-                        qb[:, dofs] = (q[prev_f[bad]][:, dofs] + q[next_f[bad]][:, dofs]) / 2
-                        err[bad] = _track_foot(
-                            kin,
-                            root_pos[bad],
-                            clip.root_quat[bad],
-                            qb,
-                            qb.copy(),
-                            dofs,
-                            low_k[bad],
-                            high_k[bad],
-                            feet_idx[k],
-                            tgt[bad],
-                            tgt_rot[bad],
-                            w[bad],
-                            params,
-                        )
-                        q[bad] = qb
-                    low = sole_corners_world(kin, clip.feet[k : k + 1], root_pos, clip.root_quat, q)[:, 0, :, 2].min(-1)
-                    below = np.maximum(0.0, clearance[:, k] - low)
-                    if below.max() < 1e-3:
-                        break
-                    tgt[:, 2] += _dip(below, max(2, int(round(0.1 * clip.fps))), wrap)
-                short = np.maximum(short, np.where(mask[:, k], err, 0.0))
-            shortfall = float(short.max())
-            if shortfall < 2e-3:
-                if margin <= 0:
-                    break
-                step, margin = margin, 0.0  # a stance leg at full stretch would kink: lower a little more
-            else:  # a stance foot could not reach: lower the root path there and solve again
-                need = np.where(short >= 2e-3, np.minimum(short, 0.01), 0.0)
-                step = _dip(need, max(1, round(params.dip * clip.fps)), wrap)
-            if attempt == attempts - 1:
-                break  # keep the root the legs were solved for; max_stance_error_m says what is left
-            root_pos[:, 2] -= step
-            lowered += step
-        if wrap:
-            q[-1] = q[0]
-        return q, root_pos, lowered, shortfall
 
+def _solve_leg(legs: _Legs, params: ContactParams, q: np.ndarray, root_pos: np.ndarray, k: int, frames) -> np.ndarray:
+    """Leg ``k``'s joints of ``q`` (in place) solved towards its targets from where they are, frames that
+    took another branch solved again, a swing sole below its clearance lifted; returns the (F,) foot
+    position error [m]. ``frames``: (the frames checked for a branch flip, each one's two neighbours)."""
+    spec, kin, clip, q_src, wrap = legs.spec, legs.kin, legs.clip, legs.q_src, legs.wrap
+    interior, prev_f, next_f = frames
+    lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
+    feet_idx = legs.feet_idx
+    dofs, (tgt, tgt_rot, w) = legs.chains[k], legs.targets[k]
+    tgt = tgt.copy()
+    low_k = np.maximum(lo[dofs], q_src[:, dofs] - params.window)
+    high_k = np.minimum(hi[dofs], q_src[:, dofs] + params.window)
+    for _lift in range(4):  # a swing sole below its clearance: lift its target by as much, solve again
+        err = _track_foot(
+            kin,
+            root_pos,
+            clip.root_quat,
+            q,
+            q_src,
+            dofs,
+            low_k,
+            high_k,
+            feet_idx[k],
+            tgt,
+            tgt_rot,
+            w,
+            params,
+        )
+        # a frame whose solve took another branch than its neighbours' (a leg flipped for one
+        # frame): start it again from their mean
+        for _retry in range(3):
+            mean = (q[prev_f[interior]][:, dofs] + q[next_f[interior]][:, dofs]) / 2
+            bad = interior[np.abs(q[interior][:, dofs] - mean).max(1) > params.spike]
+            if not len(bad):
+                break
+            qb = q[bad].copy()
+            qb[:, dofs] = (q[prev_f[bad]][:, dofs] + q[next_f[bad]][:, dofs]) / 2
+            err[bad] = _track_foot(
+                kin,
+                root_pos[bad],
+                clip.root_quat[bad],
+                qb,
+                qb.copy(),
+                dofs,
+                low_k[bad],
+                high_k[bad],
+                feet_idx[k],
+                tgt[bad],
+                tgt_rot[bad],
+                w[bad],
+                params,
+            )
+            q[bad] = qb
+        low = sole_corners_world(kin, clip.feet[k : k + 1], root_pos, clip.root_quat, q)[:, 0, :, 2].min(-1)
+        below = np.maximum(0.0, legs.clearance[:, k] - low)
+        if below.max() < 1e-3:
+            break
+        tgt[:, 2] += _dip(below, max(2, int(round(0.1 * clip.fps))), wrap)
+    return err
+
+
+def _solve_legs(legs: _Legs, params: ContactParams, *, warm: bool):
+    """Step 4: the legs for the targets, lowering the root where a stance foot cannot reach; ``warm``:
+    each attempt starts from the last one's legs instead of the copied angles. Returns the angles, the
+    root path, its lowering and the largest stance-foot error [m]."""
+    clip, q_src, mask, wrap = legs.clip, legs.q_src, legs.mask, legs.wrap
+    root_pos = legs.root_pos.copy()
+    lowered, margin, attempts = np.zeros(len(root_pos)), params.reach_margin, 10
+    q = q_src.copy()
+    # a frame's two neighbours (around the seam of a wrapping clip, whose last frame is its first)
+    prev_f, next_f = np.arange(-1, len(q) - 1), np.arange(1, len(q) + 1)
+    if wrap:
+        prev_f[0], next_f[-2], interior = len(q) - 2, 0, np.arange(0, len(q) - 1)
+    else:
+        interior = np.arange(1, len(q) - 1)
+    next_f[-1] = len(q) - 1  # (not an interior frame: never used)
+    for attempt in range(attempts):
+        if not warm:
+            q = q_src.copy()
+        short = np.zeros(len(root_pos))  # per frame, the farthest a stance foot is from its lock [m]
+        for k in range(2):
+            err = _solve_leg(legs, params, q, root_pos, k, (interior, prev_f, next_f))
+            short = np.maximum(short, np.where(mask[:, k], err, 0.0))
+        shortfall = float(short.max())
+        if shortfall < 2e-3:
+            if margin <= 0:
+                break
+            step, margin = margin, 0.0  # a stance leg at full stretch would kink: lower a little more
+        else:  # a stance foot could not reach: lower the root path there and solve again
+            need = np.where(short >= 2e-3, np.minimum(short, 0.01), 0.0)
+            step = _dip(need, max(1, round(params.dip * clip.fps)), wrap)
+        if attempt == attempts - 1:
+            break  # keep the root the legs were solved for; max_stance_error_m says what is left
+        root_pos[:, 2] -= step
+        lowered += step
+    if wrap:
+        q[-1] = q[0]
+    return q, root_pos, lowered, shortfall
+
+
+def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParams()) -> tuple[Clip, dict[str, float]]:
+    """``clip`` with its legs re-solved so stance feet stay planted (module docstring).
+
+    Returns the new clip and what was done: stance frames per foot, the root lowering [m] and the
+    largest remaining stance-foot error [m]."""
     # Each attempt from the copied angles, and where that leaves a stance foot off its lock or a leg that
     # jumps, again from each attempt's own legs (the root moves a centimetre at most between attempts):
     # far from the copied angles once the root is lowered, a fresh solve can stall at a limit or take
     # another branch; but a warm one can carry a bad frame from attempt to attempt. The one that misses
     # the bounds by less is kept.
-    q, root_pos, lowered, shortfall = solve(warm=False)
+    legs = _legs(clip, spec, params)
+    q, root_pos, lowered, shortfall = _solve_legs(legs, params, warm=False)
     over = _overshoot(q, shortfall, clip.fps)
     if over > 1.0:
-        other = solve(warm=True)
+        other = _solve_legs(legs, params, warm=True)
         if _overshoot(other[0], other[3], clip.fps) < over:
             q, root_pos, lowered, shortfall = other
     # a sole a little below the ground (the solve's tolerance, a few tenths of a mm): the root up by as much
-    depth = -float(sole_corners_world(kin, clip.feet, root_pos, clip.root_quat, q)[..., 2].min())
+    depth = -float(sole_corners_world(legs.kin, clip.feet, root_pos, clip.root_quat, q)[..., 2].min())
     lifted = depth if 0.0 < depth <= params.lift else 0.0
     root_pos[:, 2] += lifted
     out = dataclasses.replace(
@@ -418,8 +454,8 @@ def plant_feet(clip: Clip, spec: RobotSpec, params: ContactParams = ContactParam
         },
     )
     info = {
-        "left_stance_frames": float(mask[:, 0].sum()),
-        "right_stance_frames": float(mask[:, 1].sum()),
+        "left_stance_frames": float(legs.mask[:, 0].sum()),
+        "right_stance_frames": float(legs.mask[:, 1].sum()),
         "root_lowered_m": float(lowered.max()),
         "root_lowered_mean_m": float(lowered.mean()),
         "max_stance_error_m": shortfall,
