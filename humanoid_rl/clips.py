@@ -17,7 +17,6 @@ import argparse
 import dataclasses
 import os
 import sys
-from collections import Counter
 from pathlib import Path
 
 import yaml
@@ -176,16 +175,16 @@ def _import_deepmimic(args, spec: RobotSpec) -> int:
 
 
 def _import_bvh(args, spec: RobotSpec) -> int:
-    from humanoid_rl.motion.batch import bvh_files, import_folder
-
     if len(args.motion) > 1 or Path(args.motion[0]).is_dir() or not Path(args.motion[0]).exists():
-        return _import_bvh_batch(args, bvh_files, import_folder)
+        return _import_bvh_batch(args)
     args.motion = args.motion[0]
     return _import_bvh_file(args, spec)
 
 
-def _import_bvh_batch(args, bvh_files, import_folder) -> int:
+def _import_bvh_batch(args) -> int:
     """A folder (or several files) at once: cycle auto, the robot's defaults, the table at the end."""
+    from humanoid_rl.motion.batch import import_folder, summary
+
     for flag in ("skeleton", "frames", "up", "forward", "units", "scale"):
         if getattr(args, flag) is not None:
             raise InputError(f"--{flag} names one file's conventions or joints: import that file alone to give it")
@@ -194,7 +193,7 @@ def _import_bvh_batch(args, bvh_files, import_folder) -> int:
     if Path(args.out).suffix == ".txt":
         raise InputError(f"--out {args.out}: a batch writes one clip per file and a table: give a folder")
     rows = import_folder(args.motion, args.robot, args.out, jobs=args.jobs, kind=args.kind)
-    counts = Counter(r.verdict for r in rows)
+    counts = summary(rows)["verdicts"]
     print(
         f"{len(rows)} files onto {args.robot}: {counts['plausible']} plausible, {counts['refused']} refused, "
         f"{counts['failed']} failed; the table: {Path(args.out) / 'import.md'} (and import.csv)"

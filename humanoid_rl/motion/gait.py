@@ -22,6 +22,7 @@ from .kinematics import Kinematics, gauss_newton, quat_to_matrix, smooth_step
 __all__ = [
     "MAX_JOINT_SPEED",
     "MAX_STANCE_ERROR_MM",
+    "MAX_STANCE_SLIDE_MM",
     "GaitParams",
     "clip_report",
     "generate_stand",
@@ -252,6 +253,8 @@ def import_report(clip: Clip, spec: RobotSpec, info: dict) -> dict[str, float]:
 MAX_JOINT_SPEED = {"walk": 25.0, "other": 35.0}
 # mm: the farthest a retargeted stance foot may stay from where it is planted (a leg that cannot reach)
 MAX_STANCE_ERROR_MM = 10.0
+# mm: the most a stance foot may slide over one cycle
+MAX_STANCE_SLIDE_MM = 20.0
 
 
 def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> list[str]:
@@ -267,8 +270,8 @@ def plausibility_problems(report: dict[str, float], *, walking: bool = True) -> 
             problems.append(text)
 
     need(
-        report["max_stance_slide_mm"] < 20.0,
-        f"a stance foot slides {report['max_stance_slide_mm']:.1f} mm per cycle (< 20)",
+        report["max_stance_slide_mm"] < MAX_STANCE_SLIDE_MM,
+        f"a stance foot slides {report['max_stance_slide_mm']:.1f} mm per cycle (< {MAX_STANCE_SLIDE_MM:g})",
     )
     need(
         report["lowest_sole_point_m"] >= -1e-4,

@@ -99,11 +99,11 @@ def plot_dataset(rows: list, out: str, title: str) -> None:
     """Write a PNG of a batch import's rows (:class:`humanoid_rl.motion.batch.ImportRow`): histograms of the
     walking speed, the stance-foot slide and the fastest joint of every file that got that far, the
     plausible ones and the refused ones stacked in two colours."""
-    from .gait import MAX_JOINT_SPEED
+    from .gait import MAX_JOINT_SPEED, MAX_STANCE_SLIDE_MM
 
     fields = [
         ("speed_m_s", "speed [m/s]", None),
-        ("max_stance_slide_mm", "largest stance-foot slide per cycle [mm]", 20.0),
+        ("max_stance_slide_mm", "largest stance-foot slide per cycle [mm]", MAX_STANCE_SLIDE_MM),
         ("max_joint_speed_rad_s", "fastest joint between two frames [rad/s]", MAX_JOINT_SPEED["walk"]),
     ]
     fig, axes = plt.subplots(1, 3, figsize=(14, 4))

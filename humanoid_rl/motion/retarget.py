@@ -39,7 +39,7 @@ import numpy as np
 from humanoid_rl.robot import RobotSpec
 
 from .clip import Clip
-from .gait import sole_corners_world
+from .gait import MAX_JOINT_SPEED, MAX_STANCE_ERROR_MM, sole_corners_world
 from .kinematics import Kinematics, axis_angle_matrix, gauss_newton, quat_from_matrix, quat_to_matrix, smooth_step
 
 __all__ = ["ContactParams", "close_loop", "copies_hip_angles", "detect_stance", "plant_feet", "stance_segments"]
@@ -196,10 +196,11 @@ def _dip(x: np.ndarray, width: int, wrap: bool) -> np.ndarray:
 
 
 def _overshoot(q: np.ndarray, shortfall: float, fps: float) -> float:
-    """How far legs solved by :func:`plant_feet` miss its bounds: the larger of the stance-foot error over
-    10 mm and the fastest joint (between two frames) over 25 rad/s; at most 1 when within both."""
+    """How far legs solved by :func:`plant_feet` miss the check's bounds (:mod:`humanoid_rl.motion.gait`): the
+    larger of the stance-foot error and the fastest joint between two frames, each over its bound; at most
+    1 when within both."""
     speed = float(np.abs(np.diff(q, axis=0)).max() * fps) if len(q) > 1 else 0.0
-    return max(shortfall / 0.01, speed / 25.0)
+    return max(shortfall * 1e3 / MAX_STANCE_ERROR_MM, speed / MAX_JOINT_SPEED["walk"])
 
 
 def _nlerp(r0: np.ndarray, r1: np.ndarray, w: np.ndarray) -> np.ndarray:
