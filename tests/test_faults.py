@@ -23,13 +23,13 @@ CLEAN, BROKEN_STATE, BROKEN_ACTION = [0, 3], 1, 2
 
 def _recording(trainer: Trainer) -> list:
     """Wrap the trainer's update so that each iteration's collected batch is kept."""
-    batches, update = [], trainer._update
+    batches, update = [], trainer.policy_update.run
 
-    def keep(batch):
+    def keep(batch, **kw):
         batches.append(batch.detach().clone())
-        return update(batch)
+        return update(batch, **kw)
 
-    trainer._update = keep
+    trainer.policy_update.run = keep
     return batches
 
 
@@ -62,11 +62,11 @@ def test_a_nan_in_one_world_mid_training_resets_that_world_and_leaves_the_others
     seen_broken = _recording(broken)
     _break_at(broken, step=12)  # iteration 2 of 8 steps per iteration
     m = broken.train()
-    assert broken.iteration == 3 and all(math.isfinite(v) for v in m.values() if isinstance(v, float)), m
+    assert broken.progress.iteration == 3 and all(math.isfinite(v) for v in m.values() if isinstance(v, float)), m
     assert int(broken.base_env.invalid_resets) == 1  # the world with a NaN in its state: reset, and counted
     assert int(broken.base_env.invalid_actions) == 1  # the NaN action: held at the offset pose, and counted
     assert m["health/invalid_resets"] == 1 and m["health/invalid_actions"] == 1
-    assert broken.skipped_updates == 0  # no gradient step lost: the update learns from the action applied
+    assert broken.policy_update.skipped_updates == 0  # no gradient step lost: the update learns from the action applied
     assert not torch.isfinite(seen_broken[1]["action"][BROKEN_ACTION]).all()  # the fault was there
     for batch in seen_broken:  # what the policy saw and the rewards stayed finite throughout
         for key in ("observation", ("next", "reward")):
@@ -100,8 +100,8 @@ def test_a_run_killed_inside_a_checkpoint_write_resumes_and_its_logs_have_one_ro
     cfg = compose_config([*faults.TINY, *more])
     again = Trainer(cfg, run)
     # resumed from the newest whole checkpoint (a best.pt, when the kill came before the first last.pt)
-    assert (k["last_checkpoint"] or 0) <= again.iteration <= k["iteration_reached"]
-    assert k["iteration_reached"] - again.iteration <= args.checkpoint_every  # the iterations lost
+    assert (k["last_checkpoint"] or 0) <= again.progress.iteration <= k["iteration_reached"]
+    assert k["iteration_reached"] - again.progress.iteration <= args.checkpoint_every  # the iterations lost
     again.train()
     assert faults.checkpoint_health(run)[1:] == (0, [], 6) and not list((run / "checkpoints").glob(".*.tmp"))
     for steps in (faults.csv_steps(run), faults.tensorboard_steps(run)):
@@ -111,19 +111,19 @@ def test_a_run_killed_inside_a_checkpoint_write_resumes_and_its_logs_have_one_ro
 @pytest.mark.duration(30)
 def test_sigterm_stops_at_the_end_of_the_iteration_with_last_pt_and_exit_143(tmp_path):
     trainer = Trainer(tiny_cfg("+experiment=ppo", "terrain=flat", "train.max_iterations=200"), tmp_path)
-    update = trainer._update
+    update = trainer.policy_update.run
 
-    def update_then_signal(batch):  # SIGTERM arrives in the middle of the first update
-        out = update(batch)
-        if trainer.iteration == 0:
+    def update_then_signal(batch, **kw):  # SIGTERM arrives in the middle of the first update
+        out = update(batch, **kw)
+        if trainer.progress.iteration == 0:
             os.kill(os.getpid(), signal.SIGTERM)
         return out
 
-    trainer._update = update_then_signal
+    trainer.policy_update.run = update_then_signal
     before = signal.getsignal(signal.SIGTERM)
     with pytest.raises(SystemExit) as e:
         trainer.train()
-    assert e.value.code == 143 and trainer.iteration == 1  # the iteration under way was finished, no more
+    assert e.value.code == 143 and trainer.progress.iteration == 1  # the iteration under way was finished, no more
     last = load_checkpoint(tmp_path / "checkpoints" / "last.pt")
     assert last["iteration"] == 1
     assert signal.getsignal(signal.SIGTERM) == before  # the run's handler is gone with the run
@@ -139,5 +139,5 @@ def test_a_run_killed_before_its_first_last_pt_resumes_from_its_best_pt_and_drop
     stale = tmp_path / "checkpoints" / ".last.pt.abc123.tmp"
     stale.write_bytes(b"half a checkpoint")
     again = Trainer(tiny_cfg(*cfg, "train.max_iterations=3", "train.resume=auto"), tmp_path)
-    assert again.resumed_from.endswith("best.pt") and again.iteration >= 1
+    assert again.resumed_from.endswith("best.pt") and again.progress.iteration >= 1
     assert not stale.exists()

@@ -79,7 +79,7 @@ def ppo_run(tmp_path_factory):
 
 def test_ppo_run_completes_with_finite_losses_and_writes_logs_and_checkpoints(ppo_run):
     run, trainer, m = ppo_run
-    assert trainer.iteration == 2 and trainer.frames == 2 * 4 * 8
+    assert trainer.progress.iteration == 2 and trainer.progress.frames == 2 * 4 * 8
     for k in (
         "loss/actor",
         "loss/critic",
@@ -129,7 +129,11 @@ def test_adaptive_learning_rate_follows_the_kl_and_resumes(experiment, tmp_path)
     # still the collecting one: KL 0) or divide it by 1.5 (every later step)
     trainer, m = run(1e-7, tmp_path / "low", "train.max_iterations=2")
     assert m["train/lr"] == pytest.approx(1e-3 * 1.5**2 / 1.5**6)
-    assert all(g["lr"] == m["train/lr"] for o in (trainer.actor_optim, trainer.critic_optim) for g in o.param_groups)
+    assert all(
+        g["lr"] == m["train/lr"]
+        for o in (trainer.policy_update.actor_optim, trainer.policy_update.critic_optim)
+        for g in o.param_groups
+    )
     _, high = run(100.0, tmp_path / "high", "train.max_iterations=2")
     assert high["train/lr"] == pytest.approx(1e-2)  # 1e-3 x 1.5^8, capped at 1e-2
     resumed = Trainer(
@@ -141,10 +145,12 @@ def test_adaptive_learning_rate_follows_the_kl_and_resumes(experiment, tmp_path)
         ),
         tmp_path / "unused",
     )
-    assert resumed.actor_optim.param_groups[0]["lr"] == pytest.approx(m["train/lr"])
+    assert resumed.policy_update.actor_optim.param_groups[0]["lr"] == pytest.approx(m["train/lr"])
     # the rate lives in one device tensor both optimizers read; the checkpoint holds it as a float
-    groups = resumed.actor_optim.param_groups + resumed.critic_optim.param_groups
-    assert all(g["lr"] is resumed.lr for g in groups) and resumed.lr.device == resumed.device
+    groups = resumed.policy_update.actor_optim.param_groups + resumed.policy_update.critic_optim.param_groups
+    assert (
+        all(g["lr"] is resumed.policy_update.lr for g in groups) and resumed.policy_update.lr.device == resumed.device
+    )
     saved = load_checkpoint(tmp_path / "low")
     assert isinstance(saved["actor_optim"]["param_groups"][0]["lr"], float) and saved["schedulers"] == []
 
@@ -170,24 +176,29 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
     import torch._dynamo
 
     from humanoid_rl.agents.losses import compute_advantage, critic_loss
-    from humanoid_rl.agents.trainer import UPDATE_KEYS
+    from humanoid_rl.agents.update import UPDATE_KEYS
 
     torch._dynamo.reset()
     trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=1", "train.compile_update=true"), tmp_path)
     with torch.no_grad():
         batch = trainer.env.rollout(8, trainer.actor, break_when_any_done=False)
         batch.set(("next", "observation"), torch.nan_to_num(batch.get(("next", "observation"))))
-        compute_advantage(trainer.algo, trainer.estimator, batch)
-        for p in trainer.actor_params:
+        compute_advantage(trainer.algo, trainer.policy_update.estimator, batch)
+        for p in trainer.policy_update.actor_params:
             p.add_(0.01 * torch.randn_like(p))
     mb = batch.reshape(-1).select(*UPDATE_KEYS)[:16]
     pairs = {
-        "actor": (trainer._actor_loss, trainer.loss_module, "loss_objective", trainer.actor_params),
+        "actor": (
+            trainer.policy_update.actor_loss,
+            trainer.policy_update.loss_module,
+            "loss_objective",
+            trainer.policy_update.actor_params,
+        ),
         "critic": (
-            trainer._critic_loss,
-            lambda b: critic_loss(trainer.loss_module, b),
+            trainer.policy_update.critic_loss,
+            lambda b: critic_loss(trainer.policy_update.loss_module, b),
             "loss_critic",
-            trainer.critic_params,
+            trainer.policy_update.critic_params,
         ),
     }
     for name, (compiled, eager, key, params) in pairs.items():
@@ -202,19 +213,23 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
         for gc, ge in zip(got[0][1], got[1][1], strict=True):  # fused kernels sum in another order: relative norms
             assert (gc - ge).norm() <= 1e-4 * ge.norm() + 1e-8, (name, (gc - ge).norm().item(), ge.norm().item())
     with torch.no_grad():
-        kl_c, kl_e = trainer._kl(mb.clone()), trainer._policy_kl(mb.clone())
+        kl_c, kl_e = trainer.policy_update.kl(mb.clone()), trainer.policy_update.policy_kl(mb.clone())
     assert kl_e > 0
     torch.testing.assert_close(kl_c, kl_e, rtol=1e-4, atol=1e-7)
     assert torch._dynamo.utils.counters["stats"]["unique_graphs"] > 0
     m = trainer.train()
-    assert math.isfinite(m["loss/actor"]) and math.isfinite(m["loss/critic"]) and trainer.skipped_updates == 0
+    assert (
+        math.isfinite(m["loss/actor"])
+        and math.isfinite(m["loss/critic"])
+        and trainer.policy_update.skipped_updates == 0
+    )
 
 
 def test_max_minutes_stops_after_the_iteration_that_passes_it(tmp_path, caplog):
     with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
         trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=50", "train.max_minutes=0.0001"), tmp_path)
         m = trainer.train()
-    assert trainer.iteration == 1 and m["train/minutes"] > 0
+    assert trainer.progress.iteration == 1 and m["train/minutes"] > 0
     assert any("train.max_minutes=0.0001 reached" in r.message for r in caplog.records)
     assert load_checkpoint(tmp_path)["progress"]["train_seconds"] == pytest.approx(60 * m["train/minutes"])
     with pytest.raises(ValueError, match="train.max_minutes must be > 0"):
@@ -224,7 +239,7 @@ def test_max_minutes_stops_after_the_iteration_that_passes_it(tmp_path, caplog):
 def test_vpg_run_completes_with_finite_losses(tmp_path):
     trainer = Trainer(tiny_cfg("+experiment=vpg_alive", "train.max_iterations=2"), tmp_path)
     m = trainer.train()
-    assert trainer.loss_module.__class__.__name__ == "ReinforceLoss"
+    assert trainer.policy_update.loss_module.__class__.__name__ == "ReinforceLoss"
     assert torch.isfinite(torch.tensor([m["loss/actor"], m["loss/critic"]])).all()
     assert m["reward/mean"] <= 1.0 and set(k for k in m if k.startswith("reward/")) == {"reward/mean", "reward/alive"}
     ckpt = load_checkpoint(tmp_path)
@@ -238,13 +253,16 @@ def test_resume_continues_from_the_saved_iteration(ppo_run, caplog):
         trainer = Trainer(
             tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.resume={run}"), "/tmp/unused-run-dir"
         )
-        assert trainer.iteration == 2 and trainer.run_dir == run
+        assert trainer.progress.iteration == 2 and trainer.run_dir == run
         for k, v in saved["actor"].items():  # weights, optimizer, normalizer and RNG came back
             torch.testing.assert_close(trainer.actor.state_dict()[k], v)
-        assert trainer.actor_optim.state_dict()["state"][0]["step"] == saved["actor_optim"]["state"][0]["step"]
+        assert (
+            trainer.policy_update.actor_optim.state_dict()["state"][0]["step"]
+            == saved["actor_optim"]["state"][0]["step"]
+        )
         assert torch.equal(trainer.base_env.generator.get_state(), saved["rng"]["env"])
         trainer.train()
-    assert trainer.iteration == 3
+    assert trainer.progress.iteration == 3
     assert any("resumed from" in r.message and "at iteration 2" in r.message for r in caplog.records)
     rows = (run / "csv" / "scalars" / "loss" / "critic.csv").read_text().split()
     assert [r.split(",")[0] for r in rows] == ["1", "2", "3"]
@@ -292,12 +310,12 @@ def test_a_run_started_from_a_policy_checkpoint_keeps_its_actor_while_the_critic
             ),
             tmp_path / "r",
         )
-    assert trainer.iteration == 0 and trainer.frames == 0
+    assert trainer.progress.iteration == 0 and trainer.progress.frames == 0
     assert any("critic and optimizers start fresh" in r.message for r in caplog.records)
     for k, v in src["actor"].items():
         torch.testing.assert_close(trainer.actor.state_dict()[k], v)
     for k, v in src["obs_norm"].items():
-        torch.testing.assert_close(trainer._obs_norm().state_dict()[k], v)
+        torch.testing.assert_close(trainer.obs_norm().state_dict()[k], v)
     critic0 = {k: v.clone() for k, v in trainer.critic.state_dict().items()}
     trainer.max_iterations = 1
     trainer.train()  # iteration 1: the warm-up, critic only
@@ -312,7 +330,7 @@ def test_a_run_started_from_a_policy_checkpoint_keeps_its_actor_while_the_critic
         tiny_cfg("+experiment=ppo", "train.max_iterations=3", f"train.init_policy={policy}", "train.resume=auto"),
         tmp_path / "r",
     )
-    assert again.iteration == 2
+    assert again.progress.iteration == 2
     with pytest.raises(
         CheckpointError, match=r"train.init_policy: checkpoint .*policy.pt does not fit this run's actor"
     ):
@@ -334,11 +352,11 @@ def test_a_checkpoint_saved_with_unfused_adam_resumes_with_the_fused_one(ppo_run
         tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", f"train.resume={tmp_path / 'old.pt'}"),
         tmp_path / "r",
     )
-    groups = trainer.actor_optim.param_groups + trainer.critic_optim.param_groups
+    groups = trainer.policy_update.actor_optim.param_groups + trainer.policy_update.critic_optim.param_groups
     assert all(g["fused"] is True and g["foreach"] is None for g in groups)
-    assert trainer.actor_optim.state_dict()["state"][0]["step"] == old["actor_optim"]["state"][0]["step"]
+    assert trainer.policy_update.actor_optim.state_dict()["state"][0]["step"] == old["actor_optim"]["state"][0]["step"]
     trainer.train()  # and it steps
-    assert trainer.iteration == it + 1
+    assert trainer.progress.iteration == it + 1
 
 
 def test_a_checkpoint_from_another_kind_of_device_resumes_with_new_env_streams(ppo_run, tmp_path, caplog):
@@ -354,10 +372,10 @@ def test_a_checkpoint_from_another_kind_of_device_resumes_with_new_env_streams(p
             tiny_cfg("+experiment=ppo", f"train.max_iterations={it + 1}", f"train.resume={tmp_path / 'gpu.pt'}"),
             tmp_path / "r",
         )
-    assert trainer.iteration == it
+    assert trainer.progress.iteration == it
     assert any("another kind of device" in r.message for r in caplog.records)
     trainer.train()
-    assert trainer.iteration == it + 1
+    assert trainer.progress.iteration == it + 1
 
 
 def test_a_run_continued_from_its_last_checkpoint_alone_is_tested_on_it(ppo_run, tmp_path):
@@ -456,20 +474,26 @@ def test_corrupt_foreign_and_mismatched_checkpoints_give_clear_errors(ppo_run, t
 
 def test_a_non_finite_gradient_skips_the_step_and_is_counted(ppo_run):
     _, trainer, _ = ppo_run
-    before = [p.detach().clone() for p in trainer.actor_params]
-    skipped = trainer.skipped_updates
+    before = [p.detach().clone() for p in trainer.policy_update.actor_params]
+    skipped = trainer.policy_update.skipped_updates
     from tensordict import TensorDict
 
-    state = {k: v.clone() for k, v in trainer.actor_optim.state[trainer.actor_params[0]].items()}
-    bad = trainer.actor_params[0].sum() * float("nan")
-    trainer._step(TensorDict({"loss_objective": bad}, []), "actor")
-    assert trainer.skipped_updates == skipped + 1
-    assert all(torch.equal(a, b) for a, b in zip(before, trainer.actor_params, strict=True))
-    after = trainer.actor_optim.state[trainer.actor_params[0]]  # Adam's moments and step count too
+    state = {
+        k: v.clone() for k, v in trainer.policy_update.actor_optim.state[trainer.policy_update.actor_params[0]].items()
+    }
+    bad = trainer.policy_update.actor_params[0].sum() * float("nan")
+    trainer.policy_update.step(TensorDict({"loss_objective": bad}, []), "actor")
+    assert trainer.policy_update.skipped_updates == skipped + 1
+    assert all(torch.equal(a, b) for a, b in zip(before, trainer.policy_update.actor_params, strict=True))
+    after = trainer.policy_update.actor_optim.state[
+        trainer.policy_update.actor_params[0]
+    ]  # Adam's moments and step count too
     assert all(torch.equal(v, after[k]) for k, v in state.items()), (state["step"], after["step"])
-    good = trainer.actor_params[0].sum()  # and the next finite step is taken
-    trainer._step(TensorDict({"loss_objective": good}, []), "actor")
-    assert trainer.skipped_updates == skipped + 1 and not torch.equal(before[0], trainer.actor_params[0])
+    good = trainer.policy_update.actor_params[0].sum()  # and the next finite step is taken
+    trainer.policy_update.step(TensorDict({"loss_objective": good}, []), "actor")
+    assert trainer.policy_update.skipped_updates == skipped + 1 and not torch.equal(
+        before[0], trainer.policy_update.actor_params[0]
+    )
 
 
 @pytest.mark.parametrize("coeff", [0.0, 0.01])
@@ -483,7 +507,7 @@ def test_the_ppo_loss_has_an_entropy_term_only_with_a_coefficient(ppo_run, coeff
     loss, _ = make_loss(replace(trainer.algo, entropy_coeff=coeff), trainer.actor, trainer.critic)
     with torch.no_grad():
         batch = trainer.env.rollout(4, trainer.actor, break_when_any_done=False)
-        trainer.estimator(batch)
+        trainer.policy_update.estimator(batch)
     out = loss(batch.reshape(-1))
     assert ("loss_entropy" in out.keys()) == (coeff > 0) and torch.isfinite(out["loss_objective"])
 
@@ -499,19 +523,19 @@ def test_the_critic_phase_loss_equals_the_loss_modules_critic_entry(experiment, 
     assert batch["next", "done"].any()  # a batch with resets, as in training
     # as the trainer's update does: under auto-reset a done step's next observation is NaN
     batch.set(("next", "observation"), torch.nan_to_num(batch.get(("next", "observation"))))
-    compute_advantage(trainer.algo, trainer.estimator, batch)
+    compute_advantage(trainer.algo, trainer.policy_update.estimator, batch)
     flat = batch.reshape(-1)
     assert torch.isfinite(flat["value_target"]).all()
-    full = trainer.loss_module(flat.clone())
+    full = trainer.policy_update.loss_module(flat.clone())
     (key,) = [k for k in full.keys() if k in CRITIC_LOSS_KEYS]
-    alone = critic_loss(trainer.loss_module, flat.clone())
+    alone = critic_loss(trainer.policy_update.loss_module, flat.clone())
     assert list(alone.keys()) == [key]
     torch.testing.assert_close(alone[key], full[key], rtol=1e-6, atol=0)
     grads = []
     for losses in (full, alone):
-        trainer.critic_optim.zero_grad(set_to_none=True)
+        trainer.policy_update.critic_optim.zero_grad(set_to_none=True)
         losses[key].backward()
-        grads.append([p.grad.clone() for p in trainer.critic_params])
+        grads.append([p.grad.clone() for p in trainer.policy_update.critic_params])
     for a, b in zip(*grads, strict=True):
         torch.testing.assert_close(a, b, rtol=1e-6, atol=1e-9)
     assert any(g.abs().sum() > 0 for g in grads[0])

@@ -6,13 +6,16 @@ need unpickling arbitrary objects. It is written to a temporary file in the same
 to disk, then renamed over the target: a crash mid-write never leaves a half-written checkpoint
 behind.
 
-A *policy* checkpoint (``kind: policy``, written by :func:`save_policy_checkpoint`) keeps only
-what acting needs: the actor, the observation normalization and the config, without the critic,
-optimizers and random states; it is what ``pretrained/`` ships and cannot resume training.
+A *training* checkpoint holds what a run continues from (:func:`newest_checkpoint` finds a run's
+newest; :func:`rng_state` and :func:`restore_rng` carry its random streams). A *policy* checkpoint
+(``kind: policy``, written by :func:`save_policy_checkpoint`) keeps only what acting needs: the
+actor, the observation normalization and the config, without the critic, optimizers and random
+states; it is what ``pretrained/`` ships and cannot resume training.
 """
 
 from __future__ import annotations
 
+import logging
 import os
 import tempfile
 from collections.abc import Mapping
@@ -28,10 +31,16 @@ __all__ = [
     "FORMAT",
     "CheckpointError",
     "check_compatible",
+    "checkpoint_to_resume",
     "load_checkpoint",
+    "newest_checkpoint",
+    "restore_rng",
+    "rng_state",
     "save_checkpoint",
     "save_policy_checkpoint",
 ]
+
+log = logging.getLogger("humanoid_rl.train")
 
 FORMAT = "humanoid_rl.checkpoint/1"
 REQUIRED = {
@@ -134,3 +143,60 @@ def check_compatible(
         )
     if ckpt["algo"] != algo:
         raise CheckpointError(f"{where} was trained with algo {ckpt['algo']!r}; this run uses {algo!r}")
+
+
+def newest_checkpoint(folder: Path) -> str | None:
+    """The training checkpoint of the highest iteration in ``folder`` (``last.pt``, ``iter_*.pt``, or the
+    ``best.pt`` a run killed before its first ``last.pt`` leaves), or None if it holds none."""
+    newest, best = None, -1
+    for path in sorted(folder.glob("*.pt")):
+        try:
+            ckpt = load_checkpoint(path)
+        except CheckpointError as e:
+            log.warning("train.resume=auto passes over %s: %s", path, e)
+            continue
+        if ckpt.get("kind", "training") == "training" and int(ckpt["iteration"]) > best:
+            newest, best = str(path), int(ckpt["iteration"])
+    return newest
+
+
+def checkpoint_to_resume(folder: Path, resume: str | None) -> str | None:
+    """What a run whose checkpoints go to ``folder`` continues from: ``resume`` (``train.resume``; "auto":
+    the newest in ``folder``, if any), or None to start afresh, which is refused over checkpoints
+    already there. A checkpoint write a killed run never finished (a temporary file) is removed."""
+    for stale in folder.glob(".*.tmp"):
+        log.info("removing %s, a checkpoint write that never finished", stale)
+        stale.unlink(missing_ok=True)
+    if resume == "auto":
+        resume = newest_checkpoint(folder)
+    if not resume and list(folder.glob("*.pt")):
+        raise FileExistsError(  # never overwrite a user's checkpoints by starting afresh over them
+            f"run directory {folder.parent} already holds checkpoints: pass train.resume={folder.parent} to "
+            "continue that run, or choose another hydra.run.dir"
+        )
+    return resume
+
+
+def rng_state(generators: Mapping[str, torch.Generator], device: torch.device) -> dict[str, torch.Tensor]:
+    """The global torch stream's state, the named generators' (the env's, the simulator's), and on a GPU
+    that device's stream: a checkpoint's ``rng``."""
+    rng = {"torch": torch.get_rng_state(), **{k: g.get_state() for k, g in generators.items()}}
+    if device.type == "cuda":
+        rng["cuda"] = torch.cuda.get_rng_state(device)
+    return rng
+
+
+def restore_rng(
+    rng: Mapping[str, torch.Tensor], generators: Mapping[str, torch.Generator], device: torch.device, *, where: str
+) -> None:
+    """Put the streams :func:`rng_state` saved back. The named generators live on the training device:
+    a CPU and a CUDA generator's states differ in size, so a run continued on another kind of device
+    starts new streams there (and says so)."""
+    torch.set_rng_state(rng["torch"].cpu())
+    if all(rng[k].numel() == g.get_state().numel() for k, g in generators.items()):
+        for k, g in generators.items():
+            g.set_state(rng[k].cpu())  # generator states are CPU byte tensors
+    else:
+        log.warning("%s was saved on another kind of device: the env's random streams start afresh", where)
+    if "cuda" in rng and device.type == "cuda":
+        torch.cuda.set_rng_state(rng["cuda"].cpu(), device)
