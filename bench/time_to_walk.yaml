@@ -1,6 +1,9 @@
 # Configs for bench/time_to_walk.py: each name's overrides are added to +experiment=ppo. The baseline
 # is the candidate rough ground (docs/performance.md); each lever changes one thing from it.
 baseline: [sim.ground_contact=feet, terrain.resolution=0.4]
+# left-right symmetry (agents/symmetry.py): mirrored twins of each minibatch, the mirror loss
+mirror_augment: [sim.ground_contact=feet, terrain.resolution=0.4, algo.symmetry.augment=true]
+mirror_loss: [sim.ground_contact=feet, terrain.resolution=0.4, algo.symmetry.loss_coeff=1.0]
 # the PPO schedule
 epochs_3: [sim.ground_contact=feet, terrain.resolution=0.4, algo.epochs=3]
 minibatches_2: [sim.ground_contact=feet, terrain.resolution=0.4, algo.minibatches=2]

@@ -76,3 +76,90 @@ def test_the_observation_mirror_is_a_signed_permutation_that_undoes_itself():
     assert np.allclose(obs_map(obs)[..., layout["joint_pos"]], act_map(joint_block))
     assert np.allclose(obs_map(obs)[..., layout["command"]], obs[..., layout["command"]] * [1, -1])
     env.close()
+
+
+@pytest.fixture(scope="module")
+def mirrored_trainer(tmp_path_factory):
+    """A tiny PPO run with both symmetry switches on, and a batch its actor collected (advantages in)."""
+    import torch
+
+    from humanoid_rl.agents import Trainer
+    from humanoid_rl.agents.losses import compute_advantage
+    from humanoid_rl.agents.update import UPDATE_KEYS
+    from humanoid_rl.config import compose_config
+
+    over = ["device=cpu", "+size=tiny", "+experiment=ppo", "train.max_iterations=2", "seed=5"]
+    over += ["algo.symmetry.augment=true", "algo.symmetry.loss_coeff=0.5"]
+    trainer = Trainer(compose_config(over), tmp_path_factory.mktemp("mirrored"))
+    with torch.no_grad():
+        batch = trainer.env.rollout(8, trainer.actor, break_when_any_done=False)  # VecNorm has statistics
+        batch.set(("next", "observation"), torch.nan_to_num(batch.get(("next", "observation"))))
+        compute_advantage(trainer.algo, trainer.policy_update.estimator, batch)
+    return trainer, batch.reshape(-1).select(*UPDATE_KEYS)
+
+
+def test_a_minibatch_is_updated_on_with_its_mirrored_twin(mirrored_trainer):
+    """algo.symmetry.augment: the twin's raw observation is the mirrored raw observation (through the
+    normalization's statistics), its action the mirrored action; what the update learns towards is
+    copied; the twin of the twin is the original."""
+    import torch
+
+    from humanoid_rl.envs.symmetry import action_mirror, observation_mirror
+
+    trainer, mb = mirrored_trainer
+    mirror = trainer.policy_update.mirror
+    mirror.refresh()
+    assert mirror.loc is not None  # the normalization's statistics are used, not the normalized values alone
+    obs_map, act_map = observation_mirror(trainer.base_env), action_mirror(trainer.base_env)
+    both = mirror.augment(mb)
+    n = mb.shape[0]
+    assert both.shape[0] == 2 * n and torch.equal(both[:n]["observation"], mb["observation"])
+    raw = (mb["observation"] * mirror.scale + mirror.loc).double().numpy()
+    twin_raw = (both[n:]["observation"] * mirror.scale + mirror.loc).double().numpy()
+    assert np.allclose(twin_raw, obs_map(raw), atol=1e-4)
+    assert np.allclose(both[n:]["action"].numpy(), act_map(mb["action"].numpy()))
+    assert np.allclose(both[n:]["loc"].numpy(), act_map(mb["loc"].numpy()))
+    assert np.allclose(both[n:]["scale"].numpy(), np.abs(act_map(mb["scale"].numpy())))
+    for key in ("action_log_prob", "state_value", "advantage", "value_target"):
+        assert torch.equal(both[n:][key], mb[key]), key
+    again = mirror.augment(both[n:])[n:]
+    torch.testing.assert_close(again["observation"], mb["observation"], atol=1e-4, rtol=1e-4)
+
+
+def test_the_mirror_loss_is_zero_for_a_symmetric_policy_and_trains_an_actor_towards_one(mirrored_trainer):
+    import copy
+
+    import torch
+
+    trainer, mb = mirrored_trainer
+    mirror = trainer.policy_update.mirror
+    mirror.refresh()
+    actor = copy.deepcopy(trainer.actor)
+    start = mirror.loss(actor, mb)
+    assert start > 0  # a random actor is not its own mirror image
+    params = list(actor.parameters())
+    optim = torch.optim.Adam(params, lr=1e-3)
+    for _ in range(100):
+        optim.zero_grad()
+        mirror.loss(actor, mb).backward()
+        optim.step()
+    assert mirror.loss(actor, mb) < 0.2 * start
+    last = [m for m in actor.modules() if isinstance(m, torch.nn.Linear)][-1]  # a constant mean of 0: symmetric
+    with torch.no_grad():
+        last.weight.zero_(), last.bias.zero_()
+    assert mirror.loss(actor, mb) == 0
+
+
+def test_a_run_with_both_symmetry_switches_trains_on_twice_the_samples(mirrored_trainer):
+    trainer, _ = mirrored_trainer
+    sizes = []
+    loss = trainer.policy_update.actor_loss
+
+    def recording(mb):
+        sizes.append(mb.shape[0])
+        return loss(mb)
+
+    trainer.policy_update.actor_loss = recording
+    m = trainer.train()
+    assert trainer.progress.iteration == 2 and m["loss/symmetry"] > 0 and np.isfinite(m["loss/actor"])
+    assert set(sizes) == {2 * trainer.policy_update.minibatch}

@@ -44,3 +44,18 @@ def test_time_to_walk_tabulates_each_run_and_skips_finished_ones(tmp_path, capsy
     assert time_to_walk.main(argv) == 0  # again: nothing left to train
     assert "1 runs, 0 to train" in capsys.readouterr().out
     assert "| baseline | 0 of 1 | not all walked | - |" in (tmp_path / "runs" / "table.md").read_text()
+
+
+def test_every_lever_of_the_benchmark_composes():
+    """bench/time_to_walk.yaml's configs, each a valid set of overrides on +experiment=ppo."""
+    import yaml
+
+    from humanoid_rl.agents.losses import AlgoConfig
+    from humanoid_rl.config import compose_config, dataclass_from_dict
+
+    configs = yaml.safe_load((PROJECT_ROOT / "bench" / "time_to_walk.yaml").read_text())
+    assert {"baseline", "mirror_augment", "mirror_loss", "worlds_32k", "compiled"} <= set(configs)
+    for name, overrides in configs.items():
+        cfg = compose_config(["+experiment=ppo", *overrides])
+        dataclass_from_dict(AlgoConfig, cfg["algo"], where="algo")
+        assert cfg["sim"]["ground_contact"] == "feet", name  # every lever is measured on the candidate ground

@@ -10,3 +10,6 @@ baseline: false         # (VPG only)
 update: critic_first    # §3.1: critic epochs, recompute advantages, then actor epochs; or joint
 epochs: 5
 minibatches: 4
+symmetry:               # left-right symmetry (agents/symmetry.py)
+  augment: false        # each minibatch with its mirrored twin
+  loss_coeff: 0.0       # the mirror loss's weight

@@ -11,3 +11,6 @@ baseline: false              # true: subtract the critic's value (a variance-red
 update: critic_first
 epochs: 1
 minibatches: 4
+symmetry:               # left-right symmetry (agents/symmetry.py)
+  augment: false        # each minibatch with its mirrored twin
+  loss_coeff: 0.0       # the mirror loss's weight

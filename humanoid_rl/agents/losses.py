@@ -15,7 +15,7 @@ gives the critic's entry alone, for the critic phase of that update (no actor pa
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import torch
 from tensordict import TensorDict, TensorDictBase
@@ -24,6 +24,8 @@ from torchrl.objectives import ClipPPOLoss, LossModule, ReinforceLoss
 from torchrl.objectives.value import GAE
 
 from humanoid_rl.errors import ConfigError
+
+from .symmetry import SymmetryConfig
 
 __all__ = ["ALGOS", "CRITIC_LOSS_KEYS", "AlgoConfig", "compute_advantage", "critic_loss", "make_loss"]
 
@@ -44,6 +46,7 @@ class AlgoConfig:
     update: str = "critic_first"  # critic_first (§3.1) | joint
     epochs: int = 5  # passes over each iteration's batch
     minibatches: int = 4  # per epoch
+    symmetry: SymmetryConfig = field(default_factory=SymmetryConfig)  # mirrored twins, the mirror loss
 
     def __post_init__(self) -> None:
         if self.name not in ALGOS:

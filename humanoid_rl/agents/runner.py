@@ -90,9 +90,8 @@ class Trainer:
         self.critic = make_critic(self.obs_dim, self.net_cfg, value_scale=gamma_scale, device=device)
         broadcast_params([self.actor, self.critic], self.dist)
         self.frames_per_batch = self.num_envs * self.tcfg.steps_per_env
-        self.policy_update = PolicyUpdate(self.algo, self.tcfg, self.actor, self.critic, dist=self.dist,
-            frames_per_batch=self.frames_per_batch, max_iterations=self.max_iterations,
-            autoreset=bool(self.base_env.cfg.autoreset), device=self.device)  # fmt: skip
+        self.policy_update = PolicyUpdate(self.algo, self.tcfg, self.actor, self.critic, self.env, dist=self.dist,
+            frames_per_batch=self.frames_per_batch, max_iterations=self.max_iterations, device=self.device)  # fmt: skip
         self.robot_id = {"name": cfg["robot"].get("name", "?"), "joint_names": list(self.base_env.sim.joint_names)}
         self.progress = Progress(self.num_envs, device=self.device)
         self.resumed_from: str | None = None

@@ -19,11 +19,13 @@ from typing import Any
 import torch
 from tensordict import TensorDictBase
 from torchrl.data import LazyTensorStorage, SamplerWithoutReplacement, TensorDictReplayBuffer
+from torchrl.envs import TransformedEnv, VecNorm
 from torchrl.modules import ProbabilisticActor, ValueOperator
 
 from .config import TrainConfig
 from .distributed import DistInfo, all_reduce_grads, mean_over_ranks
 from .losses import CRITIC_LOSS_KEYS, AlgoConfig, compute_advantage, critic_loss, make_loss
+from .symmetry import minibatch_mirror
 
 __all__ = ["UPDATE_KEYS", "PolicyUpdate"]
 
@@ -36,7 +38,8 @@ UPDATE_KEYS = ("observation", "action", "action_log_prob", "loc", "scale", "stat
 
 class PolicyUpdate:
     """The losses, optimizers and learning-rate schedule of one actor and critic; :meth:`run` updates
-    them on one collected batch [worlds, steps]."""
+    them on one batch [worlds, steps] collected from ``env`` (the training env: its auto-reset, its
+    observation normalization and, under ``algo.symmetry``, its mirror maps)."""
 
     def __init__(
         self,
@@ -44,16 +47,18 @@ class PolicyUpdate:
         train: TrainConfig,
         actor: ProbabilisticActor,
         critic: ValueOperator,
+        env: TransformedEnv,
         *,
         frames_per_batch: int,
         max_iterations: int,
-        autoreset: bool,
         device: torch.device,
         dist: DistInfo,
     ) -> None:
         self.algo, self.tcfg, self.actor, self.critic = algo, train, actor, critic
-        self.autoreset, self.device, self.dist = autoreset, device, dist
-        self.loss_module, self.estimator = make_loss(algo, actor, critic, auto_reset_env=autoreset)
+        self.autoreset, self.device, self.dist = bool(env.base_env.cfg.autoreset), device, dist
+        obs_norm = next((t for t in env.transform if isinstance(t, VecNorm)), None)
+        self.mirror = minibatch_mirror(env.base_env, algo.symmetry, obs_norm=obs_norm, device=device)
+        self.loss_module, self.estimator = make_loss(algo, actor, critic, auto_reset_env=self.autoreset)
         self._init_optimizers(max_iterations)
         # the minibatch step's torch work outside the optimizer: the critic and actor losses and the
         # adaptive rate's KL, eager or compiled (torch.compile; backward through AOTAutograd)
@@ -134,6 +139,8 @@ class PolicyUpdate:
         """Update on ``batch`` (the ``iteration``-th, counted from 0), then step the schedule; returns the
         update's figures (losses, explained variance, KL, entropy, std)."""
         self._repair(batch)
+        if self.mirror is not None:
+            self.mirror.refresh()
         compute_advantage(self.algo, self.estimator, batch)
         value, target = batch["state_value"], batch["value_target"]
         explained = 1 - (target - value).var() / target.var().clamp_min(1e-8)
@@ -190,13 +197,23 @@ class PolicyUpdate:
                 mb = self.buffer.sample()
                 if phase != "critic" and self.adaptive_lr:
                     self._adapt_lr(mb)  # before the loss, which may write the current policy's loc/scale into mb
-                losses = self.critic_loss(mb) if phase == "critic" else self.actor_loss(mb)
+                losses = self._losses(mb, phase)
                 self.step(losses, phase)
                 for k, v in _loggable(losses, phase).items():
                     acc[k] = acc.get(k, 0.0) + v.detach()
                 n_steps += 1
         for k, v in acc.items():
             sums[k] = v / n_steps
+
+    def _losses(self, mb: TensorDictBase, phase: str) -> TensorDictBase:
+        """The loss module's entries on ``mb`` (with its mirrored twin under ``algo.symmetry.augment``),
+        and the mirror loss in the actor's phases under ``algo.symmetry.loss_coeff``."""
+        mirror = self.mirror
+        batch = mirror.augment(mb) if mirror is not None and mirror.cfg.augment else mb
+        losses = self.critic_loss(batch) if phase == "critic" else self.actor_loss(batch)
+        if phase != "critic" and mirror is not None and mirror.cfg.loss_coeff > 0:
+            losses.set("loss_symmetry", mirror.loss(self.actor, mb))
+        return losses
 
     @torch.no_grad()
     def _adapt_lr(self, mb: TensorDictBase) -> None:
@@ -254,8 +271,9 @@ def _loggable(losses: TensorDictBase, phase: str) -> dict[str, torch.Tensor]:
         "loss_critic": "loss/critic",
         "loss_value": "loss/critic",
         "clip_fraction": "policy/clip_fraction",
+        "loss_symmetry": "loss/symmetry",
     }
-    wanted = {"critic": ("loss/critic",), "actor": ("loss/actor", "policy/clip_fraction")}.get(phase)
+    wanted = {"critic": ("loss/critic",), "actor": ("loss/actor", "policy/clip_fraction", "loss/symmetry")}.get(phase)
     out = {}
     for k, name in names.items():
         if k in losses.keys() and (wanted is None or name in wanted):
