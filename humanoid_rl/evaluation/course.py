@@ -118,73 +118,26 @@ def run_course(
     seed: int = 0,
 ) -> dict[str, Any]:
     base = env.base_env
-    n, dt, dev = base.batch_size[0], base.dt, base.device
     env.set_seed(seed)
     td = env.reset()
     start_xy = base.sim.root_pos[:, :2].clone()
-    up = torch.ones(n, dtype=torch.bool, device=dev)
-    survival = torch.full((n,), course.seconds, device=dev)
-    vel_all, head_all, count_all, head_count_all = (torch.zeros((), device=dev) for _ in range(4))
-    heading, t, segments = 0.0, 0.0, []
-    max_head = math.radians(criteria.max_heading_error_deg)
+    run = _Run(base, course.seconds)
+    heading, segments = 0.0, []
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         for k, seg in enumerate(course.segments):
             heading += math.radians(seg.turn_deg)
-            speed = seg.speed_mps(speed_range)
-            command = torch.tensor([speed * math.cos(heading), speed * math.sin(heading)], device=dev)
-            base.set_command(command.expand(n, 2))
-            steps, settle = int(round(seg.seconds / dt)), int(round(course.settle_s / dt))
-            settled_at = torch.full((n,), seg.seconds, device=dev)
-            standing = speed == 0.0  # a stop has no direction: only its velocity error (the speed) counts
-            vel, head, cnt = (torch.zeros(n, device=dev) for _ in range(3))
-            for i in range(steps):
-                td = env.step(actor(td))
-                info = td["next", "info"]
-                fell = info["fallen"] | info["invalid"]
-                survival = torch.where(up & fell, torch.full_like(survival, t + i * dt), survival)
-                up = up & ~fell
-                on_track = (standing | (info["heading_error"].abs() <= max_head)) & (
-                    info["velocity_error"] <= criteria.max_velocity_error
-                )
-                first = up & on_track & (settled_at >= seg.seconds)
-                settled_at = torch.where(first, torch.full_like(settled_at, (i + 1) * dt), settled_at)
-                if i >= settle:
-                    w = up.float()
-                    vel += w * info["velocity_error"]
-                    head += 0.0 if standing else w * info["heading_error"].abs()
-                    cnt += w
-                td = step_mdp(td)
-            t += seg.seconds
-            vel_all, head_all, count_all = vel_all + vel.sum(), head_all + head.sum(), count_all + cnt.sum()
-            head_count_all = head_count_all + (0.0 if standing else cnt.sum())
-            alive = up.float().sum().clamp_min(1.0)
-            segments.append(
-                {
-                    "index": k,
-                    "seconds": seg.seconds,
-                    "speed": speed,
-                    "turn_deg": seg.turn_deg,
-                    "heading_deg": math.degrees(heading),
-                    "command": command.tolist(),
-                    "velocity_error": (vel.sum() / cnt.sum()).item() if cnt.sum() > 0 else None,
-                    "heading_error_deg": math.degrees((head.sum() / cnt.sum()).item())
-                    if cnt.sum() > 0 and not standing
-                    else None,
-                    "settle_s_mean": (settled_at * up).sum().item() / alive.item(),
-                    "unsettled": ((settled_at >= seg.seconds) & up).float().sum().item() / alive.item(),
-                    "fallen_by_end": (~up).float().mean().item(),
-                }
-            )
+            td, record = run.segment(env, actor, td, seg, heading, seg.speed_mps(speed_range), course, criteria)
+            segments.append({"index": k, **record})
     turns = [s["settle_s_mean"] for s in segments if s["turn_deg"] != 0]
     distance = (base.sim.root_pos[:, :2] - start_xy).norm(dim=-1)
     metrics: dict[str, Any] = {
         "course": course.name,
-        "episodes": n,
+        "episodes": base.batch_size[0],
         "seconds": course.seconds,
-        "fall_rate": (survival < course.seconds).float().mean().item(),
-        "mean_survival_s": survival.mean().item(),
-        "velocity_error": (vel_all / count_all).item() if count_all > 0 else None,
-        "heading_error_deg": math.degrees((head_all / head_count_all).item()) if head_count_all > 0 else None,
+        "fall_rate": (run.survival < course.seconds).float().mean().item(),
+        "mean_survival_s": run.survival.mean().item(),
+        "velocity_error": (run.vel / run.count).item() if run.count > 0 else None,
+        "heading_error_deg": math.degrees((run.head / run.head_count).item()) if run.head_count > 0 else None,
         "mean_turn_settle_s": sum(turns) / len(turns) if turns else None,
         "mean_distance_m": distance.mean().item(),
         "settle_s": course.settle_s,
@@ -198,3 +151,61 @@ def run_course(
         and (metrics["heading_error_deg"] is None or metrics["heading_error_deg"] <= criteria.max_heading_error_deg)
     )
     return metrics
+
+
+class _Run:
+    """The course so far, per world: whether it is up, when it fell, and the errors summed over segments."""
+
+    def __init__(self, base, seconds: float) -> None:
+        n, dev = base.batch_size[0], base.device
+        self.base, self.t = base, 0.0
+        self.up = torch.ones(n, dtype=torch.bool, device=dev)
+        self.survival = torch.full((n,), seconds, device=dev)
+        self.vel, self.head, self.count, self.head_count = (torch.zeros((), device=dev) for _ in range(4))
+
+    def segment(self, env, actor, td, seg: CourseSegment, heading: float, speed: float, course, criteria):
+        """Drive one segment's command; returns the next tensordict and the segment's record."""
+        base, dt, dev = self.base, self.base.dt, self.base.device
+        n = base.batch_size[0]
+        command = torch.tensor([speed * math.cos(heading), speed * math.sin(heading)], device=dev)
+        base.set_command(command.expand(n, 2))
+        steps, settle = int(round(seg.seconds / dt)), int(round(course.settle_s / dt))
+        settled_at = torch.full((n,), seg.seconds, device=dev)
+        standing = speed == 0.0  # a stop has no direction: only its velocity error (the speed) counts
+        max_head = math.radians(criteria.max_heading_error_deg)
+        vel, head, cnt = (torch.zeros(n, device=dev) for _ in range(3))
+        for i in range(steps):
+            td = env.step(actor(td))
+            info = td["next", "info"]
+            fell = info["fallen"] | info["invalid"]
+            self.survival = torch.where(self.up & fell, torch.full_like(self.survival, self.t + i * dt), self.survival)
+            self.up = self.up & ~fell
+            on_track = (standing | (info["heading_error"].abs() <= max_head)) & (
+                info["velocity_error"] <= criteria.max_velocity_error
+            )
+            first = self.up & on_track & (settled_at >= seg.seconds)
+            settled_at = torch.where(first, torch.full_like(settled_at, (i + 1) * dt), settled_at)
+            if i >= settle:
+                w = self.up.float()
+                vel += w * info["velocity_error"]
+                head += 0.0 if standing else w * info["heading_error"].abs()
+                cnt += w
+            td = step_mdp(td)
+        self.t += seg.seconds
+        self.vel, self.head, self.count = self.vel + vel.sum(), self.head + head.sum(), self.count + cnt.sum()
+        self.head_count = self.head_count + (0.0 if standing else cnt.sum())
+        alive = self.up.float().sum().clamp_min(1.0)
+        return td, {
+            "seconds": seg.seconds,
+            "speed": speed,
+            "turn_deg": seg.turn_deg,
+            "heading_deg": math.degrees(heading),
+            "command": command.tolist(),
+            "velocity_error": (vel.sum() / cnt.sum()).item() if cnt.sum() > 0 else None,
+            "heading_error_deg": math.degrees((head.sum() / cnt.sum()).item())
+            if cnt.sum() > 0 and not standing
+            else None,
+            "settle_s_mean": (settled_at * self.up).sum().item() / alive.item(),
+            "unsettled": ((settled_at >= seg.seconds) & self.up).float().sum().item() / alive.item(),
+            "fallen_by_end": (~self.up).float().mean().item(),
+        }

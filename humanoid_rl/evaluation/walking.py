@@ -84,82 +84,99 @@ def run_walking_test(
 ) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """Returns ``(metrics, trace)``; ``trace`` holds world ``trace_world``'s time series (for figures)."""
     base = env.base_env
-    sim, n, dt = base.sim, base.batch_size[0], base.dt
-    steps = int(round(seconds / dt))
-    settle = int(round(criteria.settle_s / dt))
+    steps = int(round(seconds / base.dt))
     env.set_seed(seed)
     td = env.reset()
-    start_xy = sim.root_pos[:, :2].clone()
-    up = torch.ones(n, dtype=torch.bool, device=base.device)
-    survival = torch.full((n,), float(steps), device=base.device)
-    z = lambda: torch.zeros(n, device=base.device)  # noqa: E731
-    vel_sum, head_sum, track_n = z(), z(), z()
-    jsq_sum, ee_sum, imit_n, work = z(), z(), z(), z()
-    last_xy = start_xy.clone()
-    # planar base positions of the last K steps (one clip period), oldest first at slot (i + 1) % K
-    cycle = max(1, int(round(float(base.ref.period_of(base.clip_index[:1])[0]) / dt)))  # of the clip the command picked
-    ring = start_xy.unsqueeze(0).repeat(cycle, 1, 1)  # slot 0 holds the start, "step -1"
-    cyc_sum, cyc_n = z(), z()
-    keys = ("joint_pos", "joint_torque", "heading", "command_heading", "base_vel_xy", "command", "root_pos")
-    trace: dict[str, list] = {k: [] for k in keys}
+    sums = _Sums(base, steps, settle=int(round(criteria.settle_s / base.dt)))
+    trace: dict[str, list] = {k: [] for k in TRACE_KEYS}
     with set_exploration_type(ExplorationType.DETERMINISTIC):
         for i in range(steps):
             td = env.step(actor(td))
             info = td["next", "info"]
-            fell = info["fallen"] | info["invalid"]
-            survival = torch.where(up & fell, torch.full_like(survival, float(i)), survival)
-            up = up & ~fell
-            w = up.float()
-            if i >= settle:
-                vel_sum += w * info["velocity_error"]
-                head_sum += w * info["heading_error"].abs()
-                track_n += w
-            jsq_sum += w * (info["joint_pos"] - info["ref_joint_pos"]).square().mean(-1)
-            ee_sum += w * (info["ee_pos"] - info["ref_ee_pos"]).norm(dim=-1).mean(-1)
-            imit_n += w
-            work += w * (info["joint_torque"] * info["joint_vel"]).abs().sum(-1) * dt
-            last_xy = torch.where(up[:, None], info["root_pos"][:, :2], last_xy)
-            xy, slot = info["root_pos"][:, :2], (i + 1) % cycle
-            if i >= settle and i >= cycle - 1:  # the window [i - K, i] is whole; up now means up all along it
-                cyc_sum += w * (base.command - (xy - ring[slot]) / (cycle * dt)).norm(dim=-1)
-                cyc_n += w
-            ring[slot] = xy
-            for k in keys:
+            sums.add(i, info)
+            for k in TRACE_KEYS:
                 trace[k].append(info[k][trace_world].cpu())
             td = step_mdp(td)
-    fallen = survival < steps
-    safe = lambda a, b: (a.sum() / b.sum()).item() if b.sum() > 0 else None  # noqa: E731  (None: never up then)
-    distance = (last_xy - start_xy).norm(dim=-1)
-    moved = distance > 0.1
-    cot = work / (sim.world_mass * GRAVITY * distance.clamp_min(1e-6))
-    metrics: dict[str, Any] = {
-        "episodes": n,
-        "seconds": seconds,
-        "fall_rate": fallen.float().mean().item(),
-        "mean_survival_s": (survival * dt).mean().item(),
-        "velocity_error": safe(vel_sum, track_n),
-        "cycle_velocity_error": safe(cyc_sum, cyc_n),
-        "heading_error_deg": _maybe(math.degrees, safe(head_sum, track_n)),
-        "joint_rmse_rad": _maybe(math.sqrt, safe(jsq_sum, imit_n)),
-        "end_effector_error_m": safe(ee_sum, imit_n),
-        "cost_of_transport": cot[moved].mean().item() if moved.any() else None,
-        "mean_distance_m": distance.mean().item(),
-        "mean_speed_m_s": (distance / (survival * dt).clamp_min(dt)).mean().item(),
-        "command": base.command[0].tolist(),
-        "criteria": asdict(criteria),
-    }
+    metrics = {**sums.metrics(seconds), "command": base.command[0].tolist(), "criteria": asdict(criteria)}
     metrics["walking"] = bool(
         metrics["fall_rate"] <= criteria.max_fall_rate
         and metrics["velocity_error"] is not None
         and metrics["velocity_error"] <= criteria.max_velocity_error
         and metrics["heading_error_deg"] <= criteria.max_heading_error_deg
     )
+    sim = base.sim
     out_trace = {k: torch.stack(v).numpy() for k, v in trace.items()}
-    out_trace["t"] = np.arange(1, steps + 1) * dt
+    out_trace["t"] = np.arange(1, steps + 1) * base.dt
     out_trace["joint_lower"], out_trace["joint_upper"] = sim.joint_lower.cpu().numpy(), sim.joint_upper.cpu().numpy()
-    out_trace["survival_s"] = np.array(float(survival[trace_world].item() * dt))
+    out_trace["survival_s"] = np.array(float(sums.survival[trace_world].item() * base.dt))
     out_trace["joint_names"] = np.array(sim.joint_names)  # a str array: loads without pickle
     return metrics, out_trace
+
+
+TRACE_KEYS = ("joint_pos", "joint_torque", "heading", "command_heading", "base_vel_xy", "command", "root_pos")
+
+
+class _Sums:
+    """Per world, over the test's steps: whether it is still up, when it fell, and the sums of the
+    metrics (module docstring) while it is up."""
+
+    def __init__(self, base, steps: int, *, settle: int) -> None:
+        n, dev = base.batch_size[0], base.device
+        self.base, self.steps, self.settle = base, steps, settle
+        self.start_xy = base.sim.root_pos[:, :2].clone()
+        self.last_xy = self.start_xy.clone()
+        self.up = torch.ones(n, dtype=torch.bool, device=dev)
+        self.survival = torch.full((n,), float(steps), device=dev)
+        z = lambda: torch.zeros(n, device=dev)  # noqa: E731
+        self.vel, self.head, self.track_n = z(), z(), z()
+        self.jsq, self.ee, self.imit_n, self.work = z(), z(), z(), z()
+        self.cyc, self.cyc_n = z(), z()
+        # planar base positions of the last K steps (one clip period), oldest first at slot (i + 1) % K
+        period = float(base.ref.period_of(base.clip_index[:1])[0])  # of the clip the command picked
+        self.cycle = max(1, int(round(period / base.dt)))
+        self.ring = self.start_xy.unsqueeze(0).repeat(self.cycle, 1, 1)  # slot 0 holds the start, "step -1"
+
+    def add(self, i: int, info) -> None:
+        """Step ``i``'s info (the env's ``("next", "info")``)."""
+        dt, fell = self.base.dt, info["fallen"] | info["invalid"]
+        self.survival = torch.where(self.up & fell, torch.full_like(self.survival, float(i)), self.survival)
+        self.up = self.up & ~fell
+        w = self.up.float()
+        if i >= self.settle:
+            self.vel += w * info["velocity_error"]
+            self.head += w * info["heading_error"].abs()
+            self.track_n += w
+        self.jsq += w * (info["joint_pos"] - info["ref_joint_pos"]).square().mean(-1)
+        self.ee += w * (info["ee_pos"] - info["ref_ee_pos"]).norm(dim=-1).mean(-1)
+        self.imit_n += w
+        self.work += w * (info["joint_torque"] * info["joint_vel"]).abs().sum(-1) * dt
+        self.last_xy = torch.where(self.up[:, None], info["root_pos"][:, :2], self.last_xy)
+        xy, slot = info["root_pos"][:, :2], (i + 1) % self.cycle
+        if i >= self.settle and i >= self.cycle - 1:  # the window [i - K, i] is whole; up now means up all along it
+            self.cyc += w * (self.base.command - (xy - self.ring[slot]) / (self.cycle * dt)).norm(dim=-1)
+            self.cyc_n += w
+        self.ring[slot] = xy
+
+    def metrics(self, seconds: float) -> dict[str, Any]:
+        dt, n = self.base.dt, self.base.batch_size[0]
+        safe = lambda a, b: (a.sum() / b.sum()).item() if b.sum() > 0 else None  # noqa: E731  (None: never up then)
+        distance = (self.last_xy - self.start_xy).norm(dim=-1)
+        moved = distance > 0.1
+        cot = self.work / (self.base.sim.world_mass * GRAVITY * distance.clamp_min(1e-6))
+        return {
+            "episodes": n,
+            "seconds": seconds,
+            "fall_rate": (self.survival < self.steps).float().mean().item(),
+            "mean_survival_s": (self.survival * dt).mean().item(),
+            "velocity_error": safe(self.vel, self.track_n),
+            "cycle_velocity_error": safe(self.cyc, self.cyc_n),
+            "heading_error_deg": _maybe(math.degrees, safe(self.head, self.track_n)),
+            "joint_rmse_rad": _maybe(math.sqrt, safe(self.jsq, self.imit_n)),
+            "end_effector_error_m": safe(self.ee, self.imit_n),
+            "cost_of_transport": cot[moved].mean().item() if moved.any() else None,
+            "mean_distance_m": distance.mean().item(),
+            "mean_speed_m_s": (distance / (self.survival * dt).clamp_min(dt)).mean().item(),
+        }
 
 
 def _maybe(f, x):
