@@ -110,87 +110,25 @@ def import_deepmimic(
     Returns the clip and ``{"clamped": number of angles clamped to the joint limits}``, with what
     :func:`~humanoid_rl.motion.retarget.plant_feet` did when ``contact`` is on."""
     path = Path(path)
-    try:
-        data = json.loads(path.read_text())
-    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as e:
-        raise ClipError(f"{path}: not a DeepMimic motion file (JSON with 'Loop' and 'Frames'): {e}") from e
-    if not isinstance(data, dict) or "Frames" not in data:
-        raise ClipError(f"{path}: missing 'Frames'")
-    try:
-        frames = np.asarray(data["Frames"], dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ClipError(f"{path}: 'Frames' must be a list of rows of {FRAME_SIZE} numbers (humanoid3d)") from None
-    if frames.ndim != 2 or frames.shape[1] != FRAME_SIZE or len(frames) < 2:
-        raise ClipError(f"{path}: expected at least 2 frames of {FRAME_SIZE} numbers (humanoid3d), got {frames.shape}")
-    if not np.isfinite(frames).all():
-        raise ClipError(f"{path}: frame {int(np.argwhere(~np.isfinite(frames))[0, 0])} has a non-finite value")
-    loop = {"wrap": "wrap", "none": "none"}.get(str(data.get("Loop", "none")).lower(), "none")
+    frames, loop = _read(path)
     kin = Kinematics(spec.description, spec.joint_names)
-
-    # 4. time: resample from the file's frame durations to ``fps``
-    times = np.concatenate([[0.0], np.cumsum(frames[:-1, 0])])
-    t = np.arange(0.0, times[-1] + 1e-9, 1.0 / fps)
-    if loop == "wrap" and abs(t[-1] - times[-1]) > 1e-9:
-        t = np.linspace(0.0, times[-1], int(round(times[-1] * fps)) + 1)
     m = joint_matrices(frames)
-    idx = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
-    w = ((t - times[idx]) / np.maximum(times[idx + 1] - times[idx], 1e-12))[:, None]
-
-    def resample_rot(r: np.ndarray) -> np.ndarray:
-        q0, q1 = quat_from_matrix(r[idx]), quat_from_matrix(r[idx + 1])
-        q1 = np.where((q0 * q1).sum(-1, keepdims=True) < 0, -q1, q1)
-        q = q0 * (1 - w) + q1 * w
-        return quat_to_matrix(q / np.linalg.norm(q, axis=-1, keepdims=True))
-
-    def resample(v: np.ndarray) -> np.ndarray:
-        return v[idx] * (1 - w.reshape((-1,) + (1,) * (v.ndim - 1))) + v[idx + 1] * w.reshape(
-            (-1,) + (1,) * (v.ndim - 1)
-        )
-
+    rs = _Resampler(frames[:, 0], fps, wrap=loop == "wrap")  # 4. time: the file's frame durations to fps
     if not copies_hip_angles(spec, kin):
-        points = _keypoints(resample_rot, resample, m)
+        points = _keypoints(rs.rot, rs.vec, m)
         header = {"source": f"DeepMimic {path.name}"}
         clip, info = clip_from_keypoints(
             RobotLimbs(spec), points, fps=fps, loop=loop, contact=contact, header=header, source=str(path), scale=scale
         )
         return clip, info
-    # 2. joints
-    q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (len(t), 1))
-    axes = {j.name: j.axis for j in kin.joints if j.name in spec.joint_names}
-
-    def put(role: str, values: np.ndarray) -> None:
-        name = spec.joint(role)  # a robot without the role keeps its default pose there
-        if name is not None:
-            q[:, spec.joint_names.index(name)] = values
-
-    dm_z = C @ np.array([0.0, 0.0, 1.0])
-    for side in ("left", "right"):
-        yaw, roll, pitch = euler_zxy(resample_rot(m[f"{side}_hip"]))
-        put(f"{side}_hip_yaw", yaw)
-        put(f"{side}_hip_roll", roll)
-        put(f"{side}_hip_pitch", pitch)
-        for dm, ours in (("knee", "knee"), ("elbow", "elbow")):
-            role = f"{side}_{ours}"
-            axis = axes.get(spec.joint(role))
-            if axis is not None:
-                put(role, resample(m[f"{side}_{dm}"]) * float(dm_z @ (np.asarray(axis) / np.linalg.norm(axis))))
-        put(f"{side}_ankle_pitch", euler_yxz(resample_rot(m[f"{side}_ankle"]))[0])
-        s_pitch, s_roll, _ = euler_yxz(resample_rot(m[f"{side}_shoulder"]))
-        put(f"{side}_shoulder_pitch", s_pitch)
-        put(f"{side}_shoulder_roll", s_roll)
+    q = _joint_angles(spec, kin, rs, m)  # 2. joints
     lo, hi = np.array(spec.joint_lower), np.array(spec.joint_upper)
     clamped = int(((q < lo) | (q > hi)).sum())
     q = np.clip(q, lo, hi)
-
-    # 3. lengths: the leg-length ratio scales the root path
-    if scale is None:
-        names = kin.chain_joints(spec.feet[0])
-        tf0 = kin.link_transforms(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]), np.zeros((1, spec.num_joints)))
-        hip_child = next(j.child for j in kin.joints if j.name == names[min(2, len(names) - 1)])
-        leg = abs(tf0[0, kin.link_names.index(hip_child), 2, 3] - tf0[0, kin.link_names.index(spec.feet[0]), 2, 3])
-        scale = leg / DEEPMIMIC_LEG_LENGTH
-    root_rot = resample_rot(m["root_quat"])
-    root_pos = resample(m["root_pos"]) * scale
+    if scale is None:  # 3. lengths: the leg-length ratio scales the root path
+        scale = _leg_length(spec, kin) / DEEPMIMIC_LEG_LENGTH
+    root_rot = rs.rot(m["root_quat"])
+    root_pos = rs.vec(m["root_pos"]) * scale
     if loop == "wrap":  # DeepMimic's closing frame repeats the first pose up to noise
         q, root_pos, root_quat = close_loop(q, root_pos, root_rot, lo, hi)
     else:
@@ -215,6 +153,86 @@ def import_deepmimic(
         clip, planted = plant_feet(clip, spec)
         info.update(planted)
     return clip, info
+
+
+def _read(path: Path) -> tuple[np.ndarray, str]:
+    """The file's frames (F, FRAME_SIZE) and its loop mode, checked."""
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, json.JSONDecodeError, UnicodeDecodeError) as e:
+        raise ClipError(f"{path}: not a DeepMimic motion file (JSON with 'Loop' and 'Frames'): {e}") from e
+    if not isinstance(data, dict) or "Frames" not in data:
+        raise ClipError(f"{path}: missing 'Frames'")
+    try:
+        frames = np.asarray(data["Frames"], dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ClipError(f"{path}: 'Frames' must be a list of rows of {FRAME_SIZE} numbers (humanoid3d)") from None
+    if frames.ndim != 2 or frames.shape[1] != FRAME_SIZE or len(frames) < 2:
+        raise ClipError(f"{path}: expected at least 2 frames of {FRAME_SIZE} numbers (humanoid3d), got {frames.shape}")
+    if not np.isfinite(frames).all():
+        raise ClipError(f"{path}: frame {int(np.argwhere(~np.isfinite(frames))[0, 0])} has a non-finite value")
+    return frames, {"wrap": "wrap", "none": "none"}.get(str(data.get("Loop", "none")).lower(), "none")
+
+
+class _Resampler:
+    """From frames of the given durations (the file's first column) to ``fps``: linear for vectors,
+    normalized-linear quaternions for rotations. A wrapped clip keeps its last frame at its end."""
+
+    def __init__(self, durations: np.ndarray, fps: float, *, wrap: bool) -> None:
+        times = np.concatenate([[0.0], np.cumsum(durations[:-1])])
+        t = np.arange(0.0, times[-1] + 1e-9, 1.0 / fps)
+        if wrap and abs(t[-1] - times[-1]) > 1e-9:
+            t = np.linspace(0.0, times[-1], int(round(times[-1] * fps)) + 1)
+        self.frames = len(t)
+        self.idx = np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 2)
+        self.w = ((t - times[self.idx]) / np.maximum(times[self.idx + 1] - times[self.idx], 1e-12))[:, None]
+
+    def rot(self, r: np.ndarray) -> np.ndarray:
+        """(F_file, ..., 3, 3) rotations -> (F, ..., 3, 3)."""
+        q0, q1 = quat_from_matrix(r[self.idx]), quat_from_matrix(r[self.idx + 1])
+        q1 = np.where((q0 * q1).sum(-1, keepdims=True) < 0, -q1, q1)
+        q = q0 * (1 - self.w) + q1 * self.w
+        return quat_to_matrix(q / np.linalg.norm(q, axis=-1, keepdims=True))
+
+    def vec(self, v: np.ndarray) -> np.ndarray:
+        w = self.w.reshape((-1,) + (1,) * (v.ndim - 1))
+        return v[self.idx] * (1 - w) + v[self.idx + 1] * w
+
+
+def _joint_angles(spec: RobotSpec, kin: Kinematics, rs: _Resampler, m: dict[str, np.ndarray]) -> np.ndarray:
+    """The robot's angles copied from DeepMimic's joints, role by role (module docstring, step 2)."""
+    q = np.tile(np.asarray(spec.default_joint_pos, dtype=np.float64), (rs.frames, 1))
+    axes = {j.name: j.axis for j in kin.joints if j.name in spec.joint_names}
+
+    def put(role: str, values: np.ndarray) -> None:
+        name = spec.joint(role)  # a robot without the role keeps its default pose there
+        if name is not None:
+            q[:, spec.joint_names.index(name)] = values
+
+    dm_z = C @ np.array([0.0, 0.0, 1.0])
+    for side in ("left", "right"):
+        yaw, roll, pitch = euler_zxy(rs.rot(m[f"{side}_hip"]))
+        put(f"{side}_hip_yaw", yaw)
+        put(f"{side}_hip_roll", roll)
+        put(f"{side}_hip_pitch", pitch)
+        for dm, ours in (("knee", "knee"), ("elbow", "elbow")):
+            role = f"{side}_{ours}"
+            axis = axes.get(spec.joint(role))
+            if axis is not None:
+                put(role, rs.vec(m[f"{side}_{dm}"]) * float(dm_z @ (np.asarray(axis) / np.linalg.norm(axis))))
+        put(f"{side}_ankle_pitch", euler_yxz(rs.rot(m[f"{side}_ankle"]))[0])
+        s_pitch, s_roll, _ = euler_yxz(rs.rot(m[f"{side}_shoulder"]))
+        put(f"{side}_shoulder_pitch", s_pitch)
+        put(f"{side}_shoulder_roll", s_roll)
+    return q
+
+
+def _leg_length(spec: RobotSpec, kin: Kinematics) -> float:
+    """The robot's hip-to-foot height at the zero pose [m]."""
+    names = kin.chain_joints(spec.feet[0])
+    tf0 = kin.link_transforms(np.zeros((1, 3)), np.array([[0.0, 0.0, 0.0, 1.0]]), np.zeros((1, spec.num_joints)))
+    hip_child = next(j.child for j in kin.joints if j.name == names[min(2, len(names) - 1)])
+    return abs(tf0[0, kin.link_names.index(hip_child), 2, 3] - tf0[0, kin.link_names.index(spec.feet[0]), 2, 3])
 
 
 def _keypoints(resample_rot, resample, m: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
