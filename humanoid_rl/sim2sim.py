@@ -121,14 +121,11 @@ def build_model(
     path = Path(robot_model) if robot_model is not None else _description_path(meta)
     if not path.is_file():
         raise InputError(f"--model {path}: no such file")
+    if terrain not in ("flat", "rough"):
+        raise InputError(f"--terrain must be flat or rough, got {terrain!r}")
     spec = mujoco.MjSpec.from_file(str(path))
     spec.compiler.fusestatic = False  # keep torso and hands as bodies: the observation has their poses
-    phys = meta["physics"]
-    spec.option.timestep = 1.0 / (meta["policy_hz"] * phys["substeps"])
-    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST  # as training's SolverMuJoCo
-    spec.option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
-    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
-    spec.option.iterations, spec.option.ls_iterations = phys["iterations"], phys["ls_iterations"]
+    _set_options(spec, meta)
     for kind, names in (("body", [meta["base_link"], *meta["feet"]]), ("joint", meta["joint_names"])):
         missing = [n for n in names if getattr(spec, kind)(n) is None]
         if missing:
@@ -136,7 +133,27 @@ def build_model(
     base = spec.body(meta["base_link"])
     if not any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in base.joints):  # an MJCF may bring its own
         base.add_freejoint()
-    mu = float(phys["friction"])
+    mu = float(meta["physics"]["friction"])
+    _robot_contacts(spec, mu)
+    if meta.get("sole_spheres"):
+        _sole_spheres(spec, meta, mu)
+    _servos(spec, meta, effort_limits=effort_limits, own=robot_model is not None)
+    _ground(spec, meta, terrain, seed, mu)
+    return spec.compile()
+
+
+def _set_options(spec: mujoco.MjSpec, meta: dict) -> None:
+    """The solver as training's SolverMuJoCo: timestep, implicit-fast integrator, pyramidal cone, Newton."""
+    phys = meta["physics"]
+    spec.option.timestep = 1.0 / (meta["policy_hz"] * phys["substeps"])
+    spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mujoco.mjtCone.mjCONE_PYRAMIDAL
+    spec.option.solver = mujoco.mjtSolver.mjSOL_NEWTON
+    spec.option.iterations, spec.option.ls_iterations = phys["iterations"], phys["ls_iterations"]
+
+
+def _robot_contacts(spec: mujoco.MjSpec, mu: float) -> None:
+    """Every colliding robot geom touches the ground (not the robot itself) with the robot's friction."""
     for body in spec.bodies:
         for geom in body.geoms:
             if geom.contype == 0 and geom.conaffinity == 0:
@@ -144,38 +161,46 @@ def build_model(
             geom.group, geom.priority = ROBOT_GROUP, 1  # a contact takes the robot's friction
             geom.friction = [mu, 0.005, 0.0001]
             geom.contype, geom.conaffinity = 0, 1  # the ground, not the robot itself
-    if meta.get("sole_spheres"):
-        nx, ny, radius, below = meta["sole_spheres"]
-        for foot in meta["feet"]:
-            body = spec.body(foot)
-            boxes = [g for g in body.geoms if g.type == mujoco.mjtGeom.mjGEOM_BOX]
-            if len(boxes) != 1:
-                raise InputError(f"sole_spheres: link '{foot}' has {len(boxes)} box geoms, expected one sole")
-            box = boxes[0]
-            rot = np.zeros(9)
-            mujoco.mju_quat2Mat(rot, np.asarray(box.quat, float))
-            hx, hy, hz = box.size
-            for x in np.linspace(-hx, hx, nx) if nx > 1 else [0.0]:
-                for y in np.linspace(-hy, hy, ny) if ny > 1 else [0.0]:
-                    centre = np.asarray(box.pos) + rot.reshape(3, 3) @ np.array([x, y, radius - hz - below])
-                    body.add_geom(
-                        type=mujoco.mjtGeom.mjGEOM_SPHERE,
-                        size=[radius, 0, 0],
-                        pos=centre,
-                        mass=0.0,
-                        group=ROBOT_GROUP,
-                        priority=1,
-                        friction=[mu, 0.005, 0.0001],
-                        contype=0,
-                        conaffinity=1,
-                    )
+
+
+def _sole_spheres(spec: mujoco.MjSpec, meta: dict, mu: float) -> None:
+    """The sole studs of training (``sole_spheres``: nx, ny, radius, how far below the box) on each foot's box."""
+    nx, ny, radius, below = meta["sole_spheres"]
+    for foot in meta["feet"]:
+        body = spec.body(foot)
+        boxes = [g for g in body.geoms if g.type == mujoco.mjtGeom.mjGEOM_BOX]
+        if len(boxes) != 1:
+            raise InputError(f"sole_spheres: link '{foot}' has {len(boxes)} box geoms, expected one sole")
+        box = boxes[0]
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, np.asarray(box.quat, float))
+        hx, hy, hz = box.size
+        for x in np.linspace(-hx, hx, nx) if nx > 1 else [0.0]:
+            for y in np.linspace(-hy, hy, ny) if ny > 1 else [0.0]:
+                centre = np.asarray(box.pos) + rot.reshape(3, 3) @ np.array([x, y, radius - hz - below])
+                body.add_geom(
+                    type=mujoco.mjtGeom.mjGEOM_SPHERE,
+                    size=[radius, 0, 0],
+                    pos=centre,
+                    mass=0.0,
+                    group=ROBOT_GROUP,
+                    priority=1,
+                    friction=[mu, 0.005, 0.0001],
+                    contype=0,
+                    conaffinity=1,
+                )
+
+
+def _servos(spec: mujoco.MjSpec, meta: dict, *, effort_limits: bool, own: bool) -> None:
+    """The policy's PD position servos on its joints, with training's armature (``own``: another model,
+    which keeps its own armature and whose actuators' torque ranges become the servos' limits)."""
     armature = meta["armature"]  # one value for every joint in exports made before per-joint armature
     armature = [float(armature)] * len(meta["joint_names"]) if np.isscalar(armature) else armature
-    own_limits = _take_actuators(spec, meta["joint_names"]) if robot_model is not None else {}
+    own_limits = _take_actuators(spec, meta["joint_names"]) if own else {}
     for name, kp, kd, effort, arm in zip(
         meta["joint_names"], meta["stiffness"], meta["damping"], meta["joint_effort"], armature, strict=True
     ):
-        if robot_model is None or spec.joint(name).armature == 0:  # another model keeps its own
+        if not own or spec.joint(name).armature == 0:  # another model keeps its own
             spec.joint(name).armature = float(arm)
         act = spec.add_actuator(name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT)
         act.gaintype, act.biastype = mujoco.mjtGain.mjGAIN_FIXED, mujoco.mjtBias.mjBIAS_AFFINE
@@ -184,49 +209,28 @@ def build_model(
         limit = own_limits.get(name, effort if effort_limits else None)
         if limit is not None:
             act.forcelimited, act.forcerange = True, [-limit, limit]
+
+
+def _ground(spec: mujoco.MjSpec, meta: dict, terrain: str, seed: int, mu: float) -> None:
+    """A plane (``flat``), or a heightfield of training's bumps that training never saw, on a catch plane."""
+    ground = {"friction": [mu, 0.005, 0.0001], "group": GROUND_GROUP, "contype": 1, "conaffinity": 0}
     world = spec.worldbody
     if terrain == "flat":
-        world.add_geom(
-            type=mujoco.mjtGeom.mjGEOM_PLANE,
-            size=[0, 0, 1],
-            friction=[mu, 0.005, 0.0001],
-            group=GROUND_GROUP,
-            contype=1,
-            conaffinity=0,
-        )
-    elif terrain == "rough":
-        t = phys.get("terrain") or {}  # the training defaults when the export names none
-        size, h, bump = float(t.get("size", 60.0)), float(t.get("height_range", 0.05)), float(t.get("bump_size", 0.4))
-        n = int(round(size / bump)) + 1
-        heights = np.random.default_rng(1000 + seed).uniform(-h, h, size=(n, n))  # a field training never saw
-        spec.add_hfield(
-            name="rough",
-            size=[size / 2, size / 2, 2 * h, 0.1],
-            nrow=n,
-            ncol=n,
-            userdata=((heights + h) / (2 * h)).ravel().tolist(),
-        )
-        world.add_geom(
-            type=mujoco.mjtGeom.mjGEOM_HFIELD,
-            hfieldname="rough",
-            pos=[0, 0, -h],
-            friction=[mu, 0.005, 0.0001],
-            group=GROUND_GROUP,
-            contype=1,
-            conaffinity=0,
-        )
-        world.add_geom(
-            type=mujoco.mjtGeom.mjGEOM_PLANE,
-            size=[0, 0, 1],
-            pos=[0, 0, -h - 1e-3],
-            group=GROUND_GROUP,
-            friction=[mu, 0.005, 0.0001],
-            contype=1,
-            conaffinity=0,
-        )  # the catch plane beyond its edge
-    else:
-        raise InputError(f"--terrain must be flat or rough, got {terrain!r}")
-    return spec.compile()
+        world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], **ground)
+        return
+    t = meta["physics"].get("terrain") or {}  # the training defaults when the export names none
+    size, h, bump = float(t.get("size", 60.0)), float(t.get("height_range", 0.05)), float(t.get("bump_size", 0.4))
+    n = int(round(size / bump)) + 1
+    heights = np.random.default_rng(1000 + seed).uniform(-h, h, size=(n, n))  # a field training never saw
+    spec.add_hfield(
+        name="rough",
+        size=[size / 2, size / 2, 2 * h, 0.1],
+        nrow=n,
+        ncol=n,
+        userdata=((heights + h) / (2 * h)).ravel().tolist(),
+    )
+    world.add_geom(type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname="rough", pos=[0, 0, -h], **ground)
+    world.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 1], pos=[0, 0, -h - 1e-3], **ground)  # beyond its edge
 
 
 def _take_actuators(spec: mujoco.MjSpec, joints: list[str]) -> dict[str, float]:

@@ -72,6 +72,27 @@ class HumanoidSim:
         self.terrain_cfg = terrain or TerrainConfig()
         self.rand_cfg = randomization or RandomizationConfig()
         self.world_count = world_count
+        self._init_device(device, seed)
+        self.robot, robot_builder = self._build_robot(robot)
+        builder = newton.ModelBuilder()
+        SolverMuJoCo.register_custom_attributes(builder)
+        builder.replicate(robot_builder, world_count)
+        self.ground_shapes = add_terrain(builder, self.terrain_cfg)
+        self.ground_height = GroundHeight(self.terrain_cfg, self.device)
+        self.model = builder.finalize(device=self.wp_device)
+        self._name_bodies()
+        self._setup_materials()
+        self._init_solver()
+        self._make_views()
+        self._randomize_dynamics()
+        self._init_pushes_and_targets()
+        self.graph = None
+        self._sync()
+        if self.cfg.graph_capture:
+            self._capture()
+
+    def _init_device(self, device: str, seed: int) -> None:
+        """Warp's device and stream beside torch's, and the random streams."""
         wp.init()
         self.wp_device = wp.get_device(device)
         self.device = torch.device("cuda", self.wp_device.ordinal) if self.wp_device.is_cuda else torch.device("cpu")
@@ -84,16 +105,9 @@ class HumanoidSim:
         self.generator = torch.Generator(device=self.device).manual_seed(seed)
         self._np_rng = np.random.default_rng(seed)
 
-        self.robot, robot_builder = self._build_robot(robot)
-        builder = newton.ModelBuilder()
-        SolverMuJoCo.register_custom_attributes(builder)
-        builder.replicate(robot_builder, world_count)
-        self.ground_shapes = add_terrain(builder, self.terrain_cfg)
-        self.ground_height = GroundHeight(self.terrain_cfg, self.device)
-        self.model = builder.finalize(device=self.wp_device)
-
-        n = world_count
-        self.bodies_per_world = self.model.body_count // n
+    def _name_bodies(self) -> None:
+        """Each world's body names, and where the feet, end effectors and base are among them."""
+        self.bodies_per_world = self.model.body_count // self.world_count
         self.body_names = tuple(label.split("/")[-1] for label in self.model.body_label[: self.bodies_per_world])
         self.joint_names = self.robot.joint_names
         self.num_joints = self.robot.num_joints
@@ -101,7 +115,8 @@ class HumanoidSim:
         self.end_effector_ids = tuple(self.body_names.index(e) for e in self.robot.end_effectors)
         self.base_id = self.body_names.index(self.robot.base_link)
 
-        self._setup_materials()
+    def _init_solver(self) -> None:
+        """MuJoCo's solver, the two states and the control, and the contacts its sensor sums."""
         self.solver = SolverMuJoCo(
             self.model,
             iterations=self.cfg.iterations,
@@ -115,7 +130,6 @@ class HumanoidSim:
         self.state_1 = self.model.state()
         self.control = self.model.control()
         newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
-
         # MuJoCo finds the contacts; this buffer only receives them with their forces, which the
         # sensor sums per (robot body, ground shape).
         self.contacts = newton.Contacts(self.solver.get_max_contact_count(), 0, device=self.wp_device)
@@ -130,8 +144,10 @@ class HumanoidSim:
         kinds |= {SolverMuJoCo.ObservableKind.QFRC_ACTUATOR, SolverMuJoCo.ObservableKind.OVERFLOW}
         self.observables = self.solver.observables(kinds=kinds, contacts=self.contacts)
 
-        self._make_views()
-        self._randomize_dynamics()
+    def _init_pushes_and_targets(self) -> None:
+        """The push timers (each world's first push at a random phase), the reset mask, and the PD
+        targets at the default pose."""
+        n = self.world_count
         self._time_since_push = torch.zeros(n, device=self.device)
         self._push_phase = torch.rand(n, generator=self.generator, device=self.device) * self.rand_cfg.push.interval_s
         self._world_mask = torch.zeros(n + 1, dtype=torch.bool, device=self.device)  # + global world -1
@@ -140,11 +156,6 @@ class HumanoidSim:
         if self.rand_cfg.latency.enabled:
             self._held_targets.copy_(self.joint_targets)
             self._applied_targets.copy_(self.joint_targets)
-
-        self.graph = None
-        self._sync()
-        if self.cfg.graph_capture:
-            self._capture()
 
     @contextlib.contextmanager
     def _warp_after_torch(self):
