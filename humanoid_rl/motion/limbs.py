@@ -193,12 +193,11 @@ def retarget_limbs(
     positions in our axes and metres. Also returns what was measured: the scale, the foot pitch
     calibration and each chain's mean direction error [deg]. ``scale`` multiplies the source's positions
     (default: the robot's leg length over the source's)."""
-    spec, kin = limbs.spec, limbs.kin
     f = len(source["left_hip"])
     shoulders = [source.get(f"{s}_shoulder") for s in SIDES]
-    trunk_top = (shoulders[0] + shoulders[1]) / 2 if all(s is not None for s in shoulders) else None
-    if trunk_top is None:
+    if any(s is None for s in shoulders):
         raise RobotError("the source has no shoulders: the trunk's direction is unknown")
+    trunk_top = (shoulders[0] + shoulders[1]) / 2
     hip_mid_src = (source["left_hip"] + source["right_hip"]) / 2
     if limbs.waist_carries_legs:  # the base is the chest: its frame, and the waist turns the hips below it
         rot = pelvis_frames(shoulders[0], shoulders[1], 2 * trunk_top - hip_mid_src)
@@ -216,10 +215,25 @@ def retarget_limbs(
     )
     scale = limbs.leg_length / float(src_leg) if scale is None else scale
     root_quat = quat_from_matrix(rot)
-
     q = np.tile(limbs.default, (f, 1))
-    lo, hi = np.asarray(spec.joint_lower, dtype=np.float64), np.asarray(spec.joint_upper, dtype=np.float64)
     info: dict[str, float] = {"scale": scale}
+    for chain, bone in _bones(limbs, source, rot, info).items():
+        if limbs.dofs[chain]:
+            info[f"{chain}_direction_error_deg"] = _solve_chain(limbs, chain, *bone, q, root_quat, iters, stay)
+    # the base where the robot's hip midpoint lies on the source's (scaled): the hips as the base and the
+    # solved waist hold them, the legs' own joints at zero
+    waist_only = np.zeros_like(q)
+    waist_only[:, limbs.dofs["waist"]] = q[:, limbs.dofs["waist"]]
+    tf = limbs.kin.link_transforms(np.zeros((f, 3)), root_quat, waist_only)
+    hips = (tf[:, limbs.points["left_hip"].link, :3, 3] + tf[:, limbs.points["right_hip"].link, :3, 3]) / 2
+    root_pos = hip_mid_src * scale - hips
+    return q, root_pos, rot, info
+
+
+def _bones(limbs: RobotLimbs, source: dict[str, np.ndarray], rot: np.ndarray, info: dict) -> dict[str, list]:
+    """Per chain (the waist first, then each leg and arm): its (from, to, weight) point pairs, the unit
+    directions they should point along (per frame), the foot's forward direction (legs) and the side.
+    The legs' foot pitch calibration goes into ``info``."""
     bones: dict[str, list] = {}
     for side in SIDES:
         leg = [(f"{side}_hip", f"{side}_knee", 1.0), (f"{side}_knee", f"{side}_ankle", 1.0)]
@@ -244,57 +258,42 @@ def retarget_limbs(
         hip_line = _unit(source["left_hip"] - source["right_hip"])
         bones = {"waist": [[("right_hip", "left_hip", 1.0)], [hip_line], None, None], **bones}
     elif limbs.dofs["waist"] and all(f"{s}_shoulder" in limbs.points for s in SIDES):
-        bones = {
-            "waist": [[("right_shoulder", "left_shoulder", 1.0)], [_unit(shoulders[0] - shoulders[1])], None, None],
-            **bones,
-        }
+        shoulder_line = _unit(source["left_shoulder"] - source["right_shoulder"])
+        bones = {"waist": [[("right_shoulder", "left_shoulder", 1.0)], [shoulder_line], None, None], **bones}
+    return bones
 
-    zero = np.zeros((1, 3))
-    for chain, (pairs, targets, foot, side) in bones.items():
-        dofs = limbs.dofs[chain]
-        if not dofs:
-            continue
-        m = len(dofs) + 1
-        roots = np.tile(zero, (m * f, 1)), np.tile(root_quat, (m, 1))
-        tgt = [np.tile(t, (m, 1)) for t in targets]
-        foot_tgt = None if foot is None else np.tile(foot, (m, 1))
-        default = limbs.default[dofs]
 
-        def residual(qq, pairs=pairs, tgt=tgt, foot_tgt=foot_tgt, side=side, dofs=dofs, default=default, roots=roots):
-            tf = kin.link_transforms(*roots, qq)
-            parts = []
-            for (a, b, w), t in zip(pairs, tgt):
-                d = tf[:, limbs.points[b].link, :3, 3] - tf[:, limbs.points[a].link, :3, 3]
-                parts.append(w * (_unit(d) - t))
-            if foot_tgt is not None:
-                r_foot = tf[:, limbs.points[f"{side}_foot"].link, :3, :3]
-                parts.append(0.5 * (r_foot @ limbs.foot_forward[side] - foot_tgt))
-            parts.append(stay * (qq[:, dofs] - default))
-            return np.concatenate(parts, 1)
+def _solve_chain(limbs, chain, pairs, targets, foot, side, q, root_quat, iters: int, stay: float) -> float:
+    """Gauss-Newton on ``chain``'s joints of ``q`` (in place) so that its pairs point along ``targets``
+    (and its foot along ``foot``), staying near the default pose by ``stay``; returns the mean
+    direction error [deg]."""
+    spec, kin, f = limbs.spec, limbs.kin, len(q)
+    lo, hi = np.asarray(spec.joint_lower, dtype=np.float64), np.asarray(spec.joint_upper, dtype=np.float64)
+    dofs = limbs.dofs[chain]
+    m = len(dofs) + 1
+    roots = np.tile(np.zeros((1, 3)), (m * f, 1)), np.tile(root_quat, (m, 1))
+    tgt = [np.tile(t, (m, 1)) for t in targets]
+    foot_tgt = None if foot is None else np.tile(foot, (m, 1))
+    default = limbs.default[dofs]
 
-        gauss_newton(
-            residual,
-            q,
-            dofs,
-            iters=iters,
-            eps=1e-6,
-            damping=1e-3,
-            tol=1e-6,
-            lower=lo[dofs],
-            upper=hi[dofs],
-            max_step=0.3,
-        )
-        r = residual(np.tile(q, (m, 1)))[:f, : 3 * len(pairs)].reshape(f, len(pairs), 3)
-        chord = np.linalg.norm(r, axis=-1).clip(0, 2)
-        info[f"{chain}_direction_error_deg"] = float(np.degrees(2 * np.arcsin(chord / 2)).mean())
-    # the base where the robot's hip midpoint lies on the source's (scaled): the hips as the base and the
-    # solved waist hold them, the legs' own joints at zero
-    waist_only = np.zeros_like(q)
-    waist_only[:, limbs.dofs["waist"]] = q[:, limbs.dofs["waist"]]
-    tf = kin.link_transforms(np.zeros((f, 3)), root_quat, waist_only)
-    hips = (tf[:, limbs.points["left_hip"].link, :3, 3] + tf[:, limbs.points["right_hip"].link, :3, 3]) / 2
-    root_pos = hip_mid_src * scale - hips
-    return q, root_pos, rot, info
+    def residual(qq):
+        tf = kin.link_transforms(*roots, qq)
+        parts = []
+        for (a, b, w), t in zip(pairs, tgt):
+            d = tf[:, limbs.points[b].link, :3, 3] - tf[:, limbs.points[a].link, :3, 3]
+            parts.append(w * (_unit(d) - t))
+        if foot_tgt is not None:
+            r_foot = tf[:, limbs.points[f"{side}_foot"].link, :3, :3]
+            parts.append(0.5 * (r_foot @ limbs.foot_forward[side] - foot_tgt))
+        parts.append(stay * (qq[:, dofs] - default))
+        return np.concatenate(parts, 1)
+
+    gauss_newton(
+        residual, q, dofs, iters=iters, eps=1e-6, damping=1e-3, tol=1e-6, lower=lo[dofs], upper=hi[dofs], max_step=0.3
+    )
+    r = residual(np.tile(q, (m, 1)))[:f, : 3 * len(pairs)].reshape(f, len(pairs), 3)
+    chord = np.linalg.norm(r, axis=-1).clip(0, 2)
+    return float(np.degrees(2 * np.arcsin(chord / 2)).mean())
 
 
 def _face_forward(root_pos: np.ndarray, root_rot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
