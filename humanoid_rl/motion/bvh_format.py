@@ -91,74 +91,23 @@ class Bvh:
 
 def parse_bvh(text: str, source: str = "<memory>") -> Bvh:
     """Read BVH text; errors name the file and line."""
-    tokens: list[tuple[int, str]] = [(n, t) for n, line in enumerate(text.splitlines(), 1) for t in line.split()]
-    pos = 0
-
-    def take(expect: str | None = None) -> tuple[int, str]:
-        nonlocal pos
-        if pos >= len(tokens):
-            raise ClipError(f"{source}: the file ends early" + (f" (expected '{expect}')" if expect else ""))
-        line, tok = tokens[pos]
-        pos += 1
-        if expect is not None and tok.upper() != expect.upper():
-            raise ClipError(f"{source}:{line}: expected '{expect}', found '{tok}'")
-        return line, tok
-
-    def number() -> float:
-        line, tok = take()
-        try:
-            return float(tok)
-        except ValueError:
-            raise ClipError(f"{source}:{line}: expected a number, found '{tok}'") from None
-
+    tokens = _Tokens(text, source)
     joints: list[BvhJoint] = []
-    take("HIERARCHY")
-
-    def joint(parent: int) -> None:
-        line, name = take()
-        take("{")
-        take("OFFSET")
-        offset = np.array([number(), number(), number()])
-        take("CHANNELS")
-        line, n = take()
-        if not n.isdigit():
-            raise ClipError(f"{source}:{line}: expected the number of channels, found '{n}'")
-        channels = tuple(take()[1] for _ in range(int(n)))
-        for ch in channels:
-            if len(ch) < 2 or ch[0].lower() not in AXES or ch[1:].lower() not in ("position", "rotation"):
-                raise ClipError(f"{source}:{line}: joint '{name}': unknown channel '{ch}' (Xposition ... Zrotation)")
-        joints.append(BvhJoint(name, parent, offset, channels))
-        me = len(joints) - 1
-        while True:
-            line, tok = take()
-            key = tok.upper()
-            if key == "}":
-                return
-            if key == "JOINT":
-                joint(me)
-            elif key == "END":
-                take("Site")
-                take("{")
-                take("OFFSET")
-                joints[me].end = np.array([number(), number(), number()])
-                take("}")
-            else:
-                raise ClipError(f"{source}:{line}: expected JOINT, End Site or '}}' in joint '{name}', found '{tok}'")
-
-    take("ROOT")
-    joint(-1)
-    take("MOTION")
-    take("Frames:")
-    line, n = take()
+    tokens.take("HIERARCHY")
+    tokens.take("ROOT")
+    _joint(tokens, joints, -1)
+    tokens.take("MOTION")
+    tokens.take("Frames:")
+    line, n = tokens.take()
     if not n.isdigit() or int(n) < 2:
         raise ClipError(f"{source}:{line}: 'Frames:' must be followed by a whole number of at least 2, found '{n}'")
-    take("Frame")
-    take("Time:")
-    frame_time = number()
+    tokens.take("Frame")
+    tokens.take("Time:")
+    frame_time = tokens.number()
     if not 1e-4 <= frame_time <= 10.0:  # 10 kHz to 0.1 Hz; also refuses nan and inf
         raise ClipError(f"{source}: 'Frame Time:' must be 0.0001-10 s per frame, found {frame_time}")
     width = sum(len(j.channels) for j in joints)
-    values = tokens[pos:]
+    values = tokens.rest()
     if len(values) != int(n) * width:
         raise ClipError(f"{source}: {n} frames of {width} channels need {int(n) * width} numbers, found {len(values)}")
     try:
@@ -169,6 +118,74 @@ def parse_bvh(text: str, source: str = "<memory>") -> Bvh:
     if not np.isfinite(motion).all():
         raise ClipError(f"{source}: frame {int(np.argwhere(~np.isfinite(motion))[0, 0])} has a non-finite value")
     return Bvh(joints, frame_time, motion, source)
+
+
+class _Tokens:
+    """The file's whitespace-separated tokens with their line numbers, read in order."""
+
+    def __init__(self, text: str, source: str) -> None:
+        self.tokens = [(n, t) for n, line in enumerate(text.splitlines(), 1) for t in line.split()]
+        self.source, self.pos = source, 0
+
+    def take(self, expect: str | None = None) -> tuple[int, str]:
+        """The next (line, token); ``expect``: the keyword it must be (any case)."""
+        if self.pos >= len(self.tokens):
+            raise ClipError(f"{self.source}: the file ends early" + (f" (expected '{expect}')" if expect else ""))
+        line, tok = self.tokens[self.pos]
+        self.pos += 1
+        if expect is not None and tok.upper() != expect.upper():
+            raise ClipError(f"{self.source}:{line}: expected '{expect}', found '{tok}'")
+        return line, tok
+
+    def number(self) -> float:
+        line, tok = self.take()
+        try:
+            return float(tok)
+        except ValueError:
+            raise ClipError(f"{self.source}:{line}: expected a number, found '{tok}'") from None
+
+    def vector(self) -> np.ndarray:
+        return np.array([self.number(), self.number(), self.number()])
+
+    def rest(self) -> list[tuple[int, str]]:
+        return self.tokens[self.pos :]
+
+
+def _joint(tokens: _Tokens, joints: list[BvhJoint], parent: int) -> None:
+    """A ``ROOT`` or ``JOINT`` block (its keyword already read) and the joints inside it, into ``joints``."""
+    source = tokens.source
+    line, name = tokens.take()
+    tokens.take("{")
+    tokens.take("OFFSET")
+    offset = tokens.vector()
+    tokens.take("CHANNELS")
+    line, n = tokens.take()
+    if not n.isdigit():
+        raise ClipError(f"{source}:{line}: expected the number of channels, found '{n}'")
+    channels = tuple(tokens.take()[1] for _ in range(int(n)))
+    bad = [ch for ch in channels if len(ch) < 2 or ch[0].lower() not in AXES or ch[1:].lower() not in _KINDS]
+    if bad:
+        raise ClipError(f"{source}:{line}: joint '{name}': unknown channel '{bad[0]}' (Xposition ... Zrotation)")
+    joints.append(BvhJoint(name, parent, offset, channels))
+    me = len(joints) - 1
+    while True:
+        line, tok = tokens.take()
+        key = tok.upper()
+        if key == "}":
+            return
+        if key == "JOINT":
+            _joint(tokens, joints, me)
+        elif key == "END":
+            tokens.take("Site")
+            tokens.take("{")
+            tokens.take("OFFSET")
+            joints[me].end = tokens.vector()
+            tokens.take("}")
+        else:
+            raise ClipError(f"{source}:{line}: expected JOINT, End Site or '}}' in joint '{name}', found '{tok}'")
+
+
+_KINDS = ("position", "rotation")
 
 
 def _is_float(t: str) -> bool:
