@@ -154,3 +154,30 @@ def test_play_renders_the_requested_frames(tiny_run, tmp_path):
     assert img.shape == (120, 160, 3) and img.std() > 5  # a picture, not a blank frame
     video = imageio.mimread(out)
     assert len(video) == 5 and video[0].shape == (120, 160, 3)
+
+
+def test_a_walking_test_that_has_failed_can_end_early_with_the_same_verdict(tiny_run):
+    """stop_when_failed (the walking test during training): the untrained policy's robots fall, so the
+    test ends at the first whole second with more falls than 5% of the worlds, not after 4 s, and
+    says not walking as the whole test does; the shipped policy, which passes, runs to the end with
+    the same metrics as without it."""
+    from humanoid_rl import PROJECT_ROOT
+    from humanoid_rl.evaluation import load_policy, run_walking_test, walking_test_env_changes
+
+    changes, criteria = walking_test_env_changes({**EVAL, "seconds": 4.0})
+    for checkpoint, walks in ((tiny_run, False), (PROJECT_ROOT / "pretrained" / "ppo_walk.pt", True)):
+        runs = []
+        for stop in (False, True):  # each in an env of its own: a second test in one env meets other pushes
+            loaded = load_policy(checkpoint, num_envs=4, device="cpu", env_changes=changes)
+            runs.append(
+                run_walking_test(loaded.env, loaded.actor, seconds=4.0, criteria=criteria, stop_when_failed=stop)
+            )
+        (whole, _), (early, trace) = runs
+        assert whole["walking"] is early["walking"] is walks and whole["stopped_at_s"] is None
+        if walks:
+            assert early == whole
+        else:
+            assert early["stopped_at_s"] is not None and early["stopped_at_s"] < 4.0, early["stopped_at_s"]
+            assert early["stopped_at_s"] == pytest.approx(round(early["stopped_at_s"]))  # looked at every second
+            assert early["fall_rate"] > criteria.max_fall_rate
+            assert trace["t"][-1] == pytest.approx(early["stopped_at_s"])

@@ -134,6 +134,7 @@ class Progress:
             "walk/cycle_velocity_error": nan(r.get("cycle_velocity_error")),
             "walk/heading_error_deg": nan(r["heading_error_deg"]),
             "walk/test_s": seconds,
+            "walk/stopped_at_s": nan(r.get("stopped_at_s")),  # the test ended once it had failed (NaN: it ran out)
         }
         if r["walking"] and self.first_walking is None:
             self.first_walking = {

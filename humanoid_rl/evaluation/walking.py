@@ -81,10 +81,17 @@ def run_walking_test(
     criteria: WalkingCriteria = WalkingCriteria(),
     seed: int = 0,
     trace_world: int = 0,
+    stop_when_failed: bool = False,
 ) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
-    """Returns ``(metrics, trace)``; ``trace`` holds world ``trace_world``'s time series (for figures)."""
+    """Returns ``(metrics, trace)``; ``trace`` holds world ``trace_world``'s time series (for figures).
+
+    ``stop_when_failed``: end the test once more worlds have fallen than ``criteria.max_fall_rate``
+    allows (looked at every second), since falls only add up: the verdict is the same, and a policy
+    that falls costs a fraction of the test. The metrics are then those of the seconds run
+    (``stopped_at_s``; None when the test ran to its end)."""
     base = env.base_env
     steps = int(round(seconds / base.dt))
+    check = max(1, int(round(1.0 / base.dt)))
     env.set_seed(seed)
     td = env.reset()
     sums = _Sums(base, steps, settle=int(round(criteria.settle_s / base.dt)))
@@ -97,6 +104,8 @@ def run_walking_test(
             for k in TRACE_KEYS:
                 trace[k].append(info[k][trace_world].cpu())
             td = step_mdp(td)
+            if stop_when_failed and (i + 1) % check == 0 and sums.failed(criteria.max_fall_rate):
+                break
     metrics = {**sums.metrics(seconds), "command": base.command[0].tolist(), "criteria": asdict(criteria)}
     metrics["walking"] = bool(
         metrics["fall_rate"] <= criteria.max_fall_rate
@@ -106,7 +115,7 @@ def run_walking_test(
     )
     sim = base.sim
     out_trace = {k: torch.stack(v).numpy() for k, v in trace.items()}
-    out_trace["t"] = np.arange(1, steps + 1) * base.dt
+    out_trace["t"] = np.arange(1, sums.steps_run + 1) * base.dt
     out_trace["joint_lower"], out_trace["joint_upper"] = sim.joint_lower.cpu().numpy(), sim.joint_upper.cpu().numpy()
     out_trace["survival_s"] = np.array(float(sums.survival[trace_world].item() * base.dt))
     out_trace["joint_names"] = np.array(sim.joint_names)  # a str array: loads without pickle
@@ -123,6 +132,7 @@ class _Sums:
     def __init__(self, base, steps: int, *, settle: int) -> None:
         n, dev = base.batch_size[0], base.device
         self.base, self.steps, self.settle = base, steps, settle
+        self.steps_run = 0
         self.start_xy = base.sim.root_pos[:, :2].clone()
         self.last_xy = self.start_xy.clone()
         self.up = torch.ones(n, dtype=torch.bool, device=dev)
@@ -139,6 +149,7 @@ class _Sums:
     def add(self, i: int, info) -> None:
         """Step ``i``'s info (the env's ``("next", "info")``)."""
         dt, fell = self.base.dt, info["fallen"] | info["invalid"]
+        self.steps_run = i + 1
         self.survival = torch.where(self.up & fell, torch.full_like(self.survival, float(i)), self.survival)
         self.up = self.up & ~fell
         w = self.up.float()
@@ -157,8 +168,14 @@ class _Sums:
             self.cyc_n += w
         self.ring[slot] = xy
 
+    def failed(self, max_fall_rate: float) -> bool:
+        """Whether more worlds have fallen than ``max_fall_rate`` allows (a host sync)."""
+        return int((~self.up).sum()) > max_fall_rate * self.base.batch_size[0]
+
     def metrics(self, seconds: float) -> dict[str, Any]:
+        """The test's metrics over the steps run (those of the module docstring)."""
         dt, n = self.base.dt, self.base.batch_size[0]
+        survival = torch.minimum(self.survival, torch.tensor(float(self.steps_run), device=self.survival.device))
         safe = lambda a, b: (a.sum() / b.sum()).item() if b.sum() > 0 else None  # noqa: E731  (None: never up then)
         distance = (self.last_xy - self.start_xy).norm(dim=-1)
         moved = distance > 0.1
@@ -166,8 +183,8 @@ class _Sums:
         return {
             "episodes": n,
             "seconds": seconds,
-            "fall_rate": (self.survival < self.steps).float().mean().item(),
-            "mean_survival_s": (self.survival * dt).mean().item(),
+            "fall_rate": (~self.up).float().mean().item(),
+            "mean_survival_s": (survival * dt).mean().item(),
             "velocity_error": safe(self.vel, self.track_n),
             "cycle_velocity_error": safe(self.cyc, self.cyc_n),
             "heading_error_deg": _maybe(math.degrees, safe(self.head, self.track_n)),
@@ -175,7 +192,8 @@ class _Sums:
             "end_effector_error_m": safe(self.ee, self.imit_n),
             "cost_of_transport": cot[moved].mean().item() if moved.any() else None,
             "mean_distance_m": distance.mean().item(),
-            "mean_speed_m_s": (distance / (self.survival * dt).clamp_min(dt)).mean().item(),
+            "mean_speed_m_s": (distance / (survival * dt).clamp_min(dt)).mean().item(),
+            "stopped_at_s": None if self.steps_run == self.steps else self.steps_run * dt,
         }
 
 
