@@ -163,3 +163,56 @@ def test_a_run_with_both_symmetry_switches_trains_on_twice_the_samples(mirrored_
     m = trainer.train()
     assert trainer.progress.iteration == 2 and m["loss/symmetry"] > 0 and np.isfinite(m["loss/actor"])
     assert set(sizes) == {2 * trainer.policy_update.minibatch}
+
+
+@pytest.mark.parametrize("robot", ["humanoid16", "g1", "t1"])
+def test_the_mirror_image_of_a_state_is_observed_as_the_mirrored_observation(robot):
+    """The observation mirror against the simulator: world 1 is put in the mirror image of world 0's
+    state after some random steps (root at (x, -y, z), quaternion (-x, y, -z, w), velocities reflected,
+    the joints by the action mirror, the command (vx, -vy)), and what the env observes of it is the
+    mirror of world 0's observation, block by block; half a cycle on in the clip, the reference's
+    blocks and the phase are too (the generated walks of humanoid16 and the G1 are symmetric; the T1's,
+    from motion capture, is not, so only its other blocks are compared). The G1's and the T1's bodies
+    are not exactly symmetric: their centres of mass move to 6 mm/s apart."""
+    import torch
+
+    from humanoid_rl.config import compose_config
+    from humanoid_rl.envs import env_from_config
+    from humanoid_rl.envs.symmetry import action_mirror, observation_mirror
+
+    env = env_from_config(
+        compose_config([f"robot={robot}", "terrain=flat", "randomization=none"]), num_envs=2, device="cpu"
+    )
+    base, sim = env.base_env, env.base_env.sim
+    td = env.reset()
+    g = torch.Generator().manual_seed(0)
+    for _ in range(10):
+        td["action"] = torch.randn(2, sim.num_joints, generator=g) * 0.3
+        td = env.step(td)["next"]
+    obs_map, act_map = observation_mirror(base), action_mirror(base)
+    index, sign = torch.tensor(act_map.index), torch.tensor(act_map.sign, dtype=torch.float32)
+    m = torch.tensor([1.0, -1.0, 1.0])
+    q0, qd0 = sim._q[0].clone(), sim._qd[0].clone()
+    both = lambda v: torch.stack([v, v])  # noqa: E731  (world 0's row is not reset)
+    sim.reset(
+        torch.tensor([False, True]),
+        joint_pos=both(sim.joint_pos[0][index] * sign),
+        joint_vel=both(sim.joint_vel[0][index] * sign),
+        root_pos=both(q0[:3] * m),
+        root_quat=both(q0[3:7] * torch.tensor([-1.0, 1.0, -1.0, 1.0])),
+        root_lin_vel=both(qd0[:3] * m),
+        root_ang_vel=both(-qd0[3:6] * m),
+        random_xy=False,
+    )
+    base.command[1] = base.command[0] * torch.tensor([1.0, -1.0])
+    base.ref_t0[1], base.t[1] = base.ref_t0[0] + float(base.ref.period_of(base.clip_index[:1])[0]) / 2, base.t[0]
+    obs = base._observe(info=False)["observation"].numpy().astype(np.float64)
+    mirrored = obs_map(obs[0])
+    layout = base.observation_layout
+    state = ["body_pos", "body_rot6d", "body_lin_vel", "body_ang_vel", "joint_pos", "joint_vel", "command"]
+    reference = ["ref_joint_pos", "ref_root_lin_vel", "phase"] if robot != "t1" else ["phase"]
+    assert np.abs(obs[1][layout["body_pos"]] - obs[0][layout["body_pos"]]).max() > 0.1  # the twin is another pose
+    for name in state + reference:
+        err = np.abs(obs[1][layout[name]] - mirrored[layout[name]]).max()
+        assert err < (1e-2 if robot != "humanoid16" else 1e-5), (name, err)
+    env.close()
