@@ -150,6 +150,23 @@ def test_the_mirror_loss_is_zero_for_a_symmetric_policy_and_trains_an_actor_towa
     assert mirror.loss(actor, mb) == 0
 
 
+def test_a_robot_whose_action_scales_differ_left_and_right_is_refused(mirrored_trainer):
+    from humanoid_rl.agents.symmetry import SymmetryConfig, minibatch_mirror
+    from humanoid_rl.errors import ConfigError
+
+    trainer, _ = mirrored_trainer
+    base = trainer.base_env
+    saved = base.action_scale.clone()
+    try:
+        base.action_scale[1] *= 2  # the left hip roll moves twice as far as the right one
+        with pytest.raises(
+            ConfigError, match=r"algo.symmetry: the robot's action scales are not the same left and right"
+        ):
+            minibatch_mirror(base, SymmetryConfig(augment=True), obs_norm=None, device="cpu")
+    finally:
+        base.action_scale.copy_(saved)
+
+
 def test_a_run_with_both_symmetry_switches_trains_on_twice_the_samples(mirrored_trainer):
     trainer, _ = mirrored_trainer
     sizes = []
@@ -191,6 +208,7 @@ def test_the_mirror_image_of_a_state_is_observed_as_the_mirrored_observation(rob
         td = env.step(td)["next"]
     obs_map, act_map = observation_mirror(base), action_mirror(base)
     index, sign = torch.tensor(act_map.index), torch.tensor(act_map.sign, dtype=torch.float32)
+    assert torch.equal(base.action_scale[index], base.action_scale)  # a twin's action moves its joint as far
     m = torch.tensor([1.0, -1.0, 1.0])
     q0, qd0 = sim._q[0].clone(), sim._qd[0].clone()
     both = lambda v: torch.stack([v, v])  # noqa: E731  (world 0's row is not reset)

@@ -102,4 +102,12 @@ def minibatch_mirror(env, cfg: SymmetryConfig, *, obs_norm: VecNorm | None, devi
     or None when ``algo.symmetry`` is off."""
     if not cfg.enabled:
         return None
-    return MinibatchMirror(observation_mirror(env), action_mirror(env), cfg=cfg, obs_norm=obs_norm, device=device)
+    action = action_mirror(env)
+    scale = env.action_scale.cpu()
+    if not torch.equal(scale[list(action.index)], scale):  # a twin's action must move its joint as far
+        raise ConfigError(
+            f"algo.symmetry: the robot's action scales are not the same left and right ({scale.tolist()} "
+            f"against their twins' {scale[list(action.index)].tolist()}): a mirrored action would not be the "
+            "mirror image"
+        )
+    return MinibatchMirror(observation_mirror(env), action, cfg=cfg, obs_norm=obs_norm, device=device)
