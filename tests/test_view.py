@@ -64,10 +64,15 @@ def viewer(request):
 
 
 def _wait(condition, seconds: float) -> bool:
+    from selenium.common.exceptions import TimeoutException
+
     end = time.monotonic() + seconds
     while time.monotonic() < end:
-        if condition():
-            return True
+        try:
+            if condition():
+                return True
+        except TimeoutException:  # on a loaded machine the page's renderer can be busy past ChromeDriver's 10 s
+            pass
         time.sleep(0.2)
     return condition()
 
