@@ -613,3 +613,18 @@ def test_two_gloo_ranks_end_with_identical_parameters(tmp_path, compiled_kernels
     init1 = torch.load(tmp_path / "init_rank1.pt", weights_only=True)
     assert all(torch.equal(init0[k], init1[k]) for k in a)  # both started from rank 0's weights
     assert any(not torch.equal(init0[k], a[k]) for k in a)  # and trained
+
+
+def test_a_walking_test_that_ended_early_says_so_in_the_log(caplog):
+    import torch
+
+    from humanoid_rl.agents.logs import log_walking_test
+    from humanoid_rl.agents.progress import Progress
+
+    p = Progress(2, device=torch.device("cpu"))
+    r = {"walking": False, "fall_rate": 0.25, "velocity_error": 0.4, "heading_error_deg": 20.0, "stopped_at_s": 2.0}
+    out = p.walking_test(r, seconds=0.5)
+    assert out["walk/stopped_at_s"] == 2.0 and p.first_walking is None
+    with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
+        log_walking_test(out, iteration=25, first=None)
+    assert "walking test at iteration 25: not walking (too many falls by 2 s of the test: ended there)" in caplog.text

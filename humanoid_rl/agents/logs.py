@@ -111,11 +111,15 @@ def log_iteration(m: dict[str, float], *, iteration: int, max_iterations: int, b
 
 def log_walking_test(out: dict[str, float], *, iteration: int, first: dict[str, float] | None) -> None:
     """The text log's line of an in-training walking test (``out``: its ``walk/*`` metrics)."""
+    stopped = out.get("walk/stopped_at_s", math.nan)
+    verdict = "WALKING" if out["walk/passed"] else "not walking"
+    if math.isfinite(stopped):
+        verdict += f" (too many falls by {stopped:.0f} s of the test: ended there)"
     log.info(
         "walking test at iteration %d: %s | fall rate %.3f, velocity error %.3f m/s (stride-averaged %.3f), "
         "heading error %.1f deg (%.1f s)%s",
         iteration,
-        "WALKING" if out["walk/passed"] else "not walking",
+        verdict,
         out["walk/fall_rate"],
         out["walk/velocity_error"],
         out["walk/cycle_velocity_error"],
