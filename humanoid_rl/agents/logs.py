@@ -1,7 +1,7 @@
 """What a run writes besides checkpoints: TorchRL's loggers (TensorBoard, CSV, wandb), the text log's
 lines, and a continued run's logs made to read as if it had never stopped.
 
-Only rank 0 logs; :func:`open_run_logs` is called there.
+Only rank 0 logs: the runner makes its :class:`RunLogs` there alone.
 """
 
 from __future__ import annotations
