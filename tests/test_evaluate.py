@@ -181,3 +181,20 @@ def test_a_walking_test_that_has_failed_can_end_early_with_the_same_verdict(tiny
             assert early["stopped_at_s"] == pytest.approx(round(early["stopped_at_s"]))  # looked at every second
             assert early["fall_rate"] > criteria.max_fall_rate
             assert trace["t"][-1] == pytest.approx(early["stopped_at_s"])
+
+
+def test_a_walking_test_ends_early_when_its_velocity_error_can_no_longer_pass():
+    """The shipped policy under a velocity limit it cannot meet (0.01 m/s): the error summed so far is
+    over the limit even if the rest were perfect, so the test ends before its 6 s, not walking, with
+    no robot down (it was the velocity bound, not the falls)."""
+    import dataclasses
+
+    from humanoid_rl import PROJECT_ROOT
+    from humanoid_rl.evaluation import load_policy, run_walking_test, walking_test_env_changes
+
+    changes, criteria = walking_test_env_changes({**EVAL, "seconds": 6.0})
+    criteria = dataclasses.replace(criteria, max_velocity_error=0.01, settle_s=1.0)
+    loaded = load_policy(PROJECT_ROOT / "pretrained" / "ppo_walk.pt", num_envs=2, device="cpu", env_changes=changes)
+    m, _ = run_walking_test(loaded.env, loaded.actor, seconds=6.0, criteria=criteria, stop_when_failed=True)
+    assert m["walking"] is False and m["fall_rate"] == 0.0 and m["stopped_at_s"] is not None
+    assert m["stopped_at_s"] < 6.0 and m["velocity_error"] > 0.01, m

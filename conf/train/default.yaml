@@ -18,7 +18,7 @@ critic_warmup: 0         # iterations at a run's start in which only the critic 
 evaluate: false          # after training, the walking test (eval.*) on best.pt into <run>/eval/
 walk_test_every: 0       # during training, the walking test (eval.*) of the current actor every N iterations; 0: never
                          #   (logged under walk/; a pass saves checkpoints/walking.pt; the first one is the time to walk)
-walk_test_stop_on_fail: true   # a walking test during training ends once more robots fell than it allows (the same verdict)
+walk_test_stop_on_fail: true   # a walking test during training ends once it can no longer pass (the same verdict)
 stop_after_walking: null  # stop N iterations after the walking test first passed (0: at that pass); null: don't
 compile_policy: false    # the collector runs the actor through torch.compile (TorchRL's compile_policy)
 cudagraph_policy: false  # the collector replays the actor as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)

@@ -45,7 +45,7 @@ class TrainConfig:
     critic_warmup: int = 0  # iterations at a run's start in which only the critic learns (init_policy's fresh critic)
     evaluate: bool = False  # the entry point runs the walking test on best.pt afterwards
     walk_test_every: int = 0  # iterations between walking tests (eval.*) of the current actor during training; 0: none
-    walk_test_stop_on_fail: bool = True  # a walking test ends once more robots fell than it allows (same verdict)
+    walk_test_stop_on_fail: bool = True  # a walking test ends once it can no longer pass (the same verdict)
     stop_after_walking: int | None = None  # stop this many iterations after the walking test first passed; None: don't
     compile_policy: bool = False  # the collector runs the actor through torch.compile (TorchRL's compile_policy)
     cudagraph_policy: bool = False  # ... or replays it as a CUDA graph (TorchRL's cudagraph_policy; CUDA only)

@@ -4,9 +4,10 @@ Every N iterations the trainer's current actor (its deterministic mean) takes th
 of ``eval.*`` in an env of its own, built once from the training config with the test's changes,
 under the observation normalization training has reached (frozen for the test). So a run says
 when it first walks, in iterations, frames and minutes of training, without stopping to test
-its checkpoints one by one. A test ends as soon as more worlds have fallen than the criteria allow
-(``train.walk_test_stop_on_fail``, on by default: the verdict is the same, and the tests before a
-run walks, whose robots mostly fall, cost a fraction of their 20 s).
+its checkpoints one by one. A test ends as soon as it can no longer pass: more worlds have fallen
+than the criteria allow, or the velocity or heading error is over its limit even if the rest of the
+test were perfect (``train.walk_test_stop_on_fail``, on by default: the verdict is the same, and the
+tests before a run walks, whose robots mostly fall, cost a fraction of their 20 s).
 """
 
 from __future__ import annotations

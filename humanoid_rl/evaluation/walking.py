@@ -85,10 +85,11 @@ def run_walking_test(
 ) -> tuple[dict[str, Any], dict[str, np.ndarray]]:
     """Returns ``(metrics, trace)``; ``trace`` holds world ``trace_world``'s time series (for figures).
 
-    ``stop_when_failed``: end the test once more worlds have fallen than ``criteria.max_fall_rate``
-    allows (looked at every second), since falls only add up: the verdict is the same, and a policy
-    that falls costs a fraction of the test. The metrics are then those of the seconds run
-    (``stopped_at_s``; None when the test ran to its end)."""
+    ``stop_when_failed``: end the test once it can no longer pass (looked at every second): more
+    worlds have fallen than ``criteria.max_fall_rate`` allows (falls only add up), or the velocity or
+    heading error is over its limit even if the rest of the test were perfect. The verdict is the
+    same, and a policy that falls or wanders costs a fraction of the test. The metrics are then those
+    of the seconds run (``stopped_at_s``; None when the test ran to its end)."""
     base = env.base_env
     steps = int(round(seconds / base.dt))
     check = max(1, int(round(1.0 / base.dt)))
@@ -104,7 +105,7 @@ def run_walking_test(
             for k in TRACE_KEYS:
                 trace[k].append(info[k][trace_world].cpu())
             td = step_mdp(td)
-            if stop_when_failed and (i + 1) % check == 0 and sums.failed(criteria.max_fall_rate):
+            if stop_when_failed and (i + 1) % check == 0 and sums.failed(criteria):
                 break
     metrics = {**sums.metrics(seconds), "command": base.command[0].tolist(), "criteria": asdict(criteria)}
     metrics["walking"] = bool(
@@ -168,9 +169,21 @@ class _Sums:
             self.cyc_n += w
         self.ring[slot] = xy
 
-    def failed(self, max_fall_rate: float) -> bool:
-        """Whether more worlds have fallen than ``max_fall_rate`` allows (a host sync)."""
-        return int((~self.up).sum()) > max_fall_rate * self.base.batch_size[0]
+    def failed(self, criteria: WalkingCriteria) -> bool:
+        """Whether the test can no longer pass, whatever the steps left bring (one host sync): more worlds
+        have fallen than ``max_fall_rate`` allows, or the velocity or heading error summed so far is
+        over its limit even if every world still up tracked perfectly to the end (the errors are >= 0,
+        so the final mean is at least the sum so far over the most samples it can still have)."""
+        n = self.base.batch_size[0]
+        left = self.steps - max(self.steps_run, self.settle)  # tracked steps still to come
+        most = self.track_n.sum() + self.up.float().sum() * left
+        bounds = torch.stack([(~self.up).sum().float(), self.vel.sum() / most, self.head.sum() / most])
+        falls, vel, head = bounds.tolist()
+        return (
+            falls > criteria.max_fall_rate * n
+            or vel > criteria.max_velocity_error
+            or math.degrees(head) > criteria.max_heading_error_deg
+        )
 
     def metrics(self, seconds: float) -> dict[str, Any]:
         """The test's metrics over the steps run (those of the module docstring)."""
