@@ -627,4 +627,7 @@ def test_a_walking_test_that_ended_early_says_so_in_the_log(caplog):
     assert out["walk/stopped_at_s"] == 2.0 and p.first_walking is None
     with caplog.at_level(logging.INFO, logger="humanoid_rl.train"):
         log_walking_test(out, iteration=25, first=None)
-    assert "walking test at iteration 25: not walking (too many falls by 2 s of the test: ended there)" in caplog.text
+    assert (
+        "walking test at iteration 25: not walking (it could no longer pass by 2 s of the test: ended there)"
+        in caplog.text
+    )

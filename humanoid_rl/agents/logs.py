@@ -114,7 +114,7 @@ def log_walking_test(out: dict[str, float], *, iteration: int, first: dict[str, 
     stopped = out.get("walk/stopped_at_s", math.nan)
     verdict = "WALKING" if out["walk/passed"] else "not walking"
     if math.isfinite(stopped):
-        verdict += f" (too many falls by {stopped:.0f} s of the test: ended there)"
+        verdict += f" (it could no longer pass by {stopped:.0f} s of the test: ended there)"
     log.info(
         "walking test at iteration %d: %s | fall rate %.3f, velocity error %.3f m/s (stride-averaged %.3f), "
         "heading error %.1f deg (%.1f s)%s",
