@@ -67,14 +67,16 @@ def _wait(condition, seconds: float) -> bool:
     from selenium.common.exceptions import TimeoutException
 
     end = time.monotonic() + seconds
-    while time.monotonic() < end:
+    while True:
         try:
             if condition():
                 return True
         except TimeoutException:  # on a loaded machine the page's renderer can be busy past ChromeDriver's 10 s
-            pass
+            if time.monotonic() >= end:
+                raise  # busy for the whole wait: that is a failure
+        if time.monotonic() >= end:
+            return False
         time.sleep(0.2)
-    return condition()
 
 
 @pytest.mark.duration(25)
