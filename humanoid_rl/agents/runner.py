@@ -31,7 +31,7 @@ from tqdm import tqdm
 
 from humanoid_rl.config import dataclass_from_dict, resolve_device
 from humanoid_rl.envs import resolve_num_envs
-from humanoid_rl.envs.training import build_train_env
+from humanoid_rl.envs.training import build_train_env, obs_norm_of
 from humanoid_rl.errors import ConfigError
 from humanoid_rl.faults import kill_point
 
@@ -184,7 +184,7 @@ class Trainer:
         return {"env": self.base_env.generator, "sim": self.base_env.sim.generator}
 
     def obs_norm(self) -> VecNorm | None:
-        return next((t for t in self.env.transform if isinstance(t, VecNorm)), None)
+        return obs_norm_of(self.env)
 
     # ------------------------------------------------------------------ the loop
     def train(self) -> dict[str, float]:

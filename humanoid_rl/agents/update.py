@@ -19,8 +19,10 @@ from typing import Any
 import torch
 from tensordict import TensorDictBase
 from torchrl.data import LazyTensorStorage, SamplerWithoutReplacement, TensorDictReplayBuffer
-from torchrl.envs import TransformedEnv, VecNorm
+from torchrl.envs import TransformedEnv
 from torchrl.modules import ProbabilisticActor, ValueOperator
+
+from humanoid_rl.envs.training import obs_norm_of
 
 from .config import TrainConfig
 from .distributed import DistInfo, all_reduce_grads, mean_over_ranks
@@ -56,8 +58,7 @@ class PolicyUpdate:
     ) -> None:
         self.algo, self.tcfg, self.actor, self.critic = algo, train, actor, critic
         self.autoreset, self.device, self.dist = bool(env.base_env.cfg.autoreset), device, dist
-        obs_norm = next((t for t in env.transform if isinstance(t, VecNorm)), None)
-        self.mirror = minibatch_mirror(env.base_env, algo.symmetry, obs_norm=obs_norm, device=device)
+        self.mirror = minibatch_mirror(env.base_env, algo.symmetry, obs_norm=obs_norm_of(env), device=device)
         self.loss_module, self.estimator = make_loss(algo, actor, critic, auto_reset_env=self.autoreset)
         self._init_optimizers(max_iterations)
         # the minibatch step's torch work outside the optimizer: the critic and actor losses and the

@@ -17,7 +17,7 @@ from humanoid_rl.config import register_dataclass
 
 from . import env_from_config
 
-__all__ = ["TRAIN_INFO_KEYS", "ObsNormConfig", "build_train_env"]
+__all__ = ["TRAIN_INFO_KEYS", "ObsNormConfig", "build_train_env", "obs_norm_of"]
 
 # the info entries training keeps once the reward has used them (the trainer's episode metrics read them)
 TRAIN_INFO_KEYS = ("velocity_error", "heading_error")
@@ -56,3 +56,8 @@ def build_train_env(
             warnings.simplefilter("ignore", FutureWarning)
             env.append_transform(VecNorm(in_keys=["observation"], decay=obs_norm.decay, new_api=False))
     return env
+
+
+def obs_norm_of(env: TransformedEnv) -> VecNorm | None:
+    """The observation normalization :func:`build_train_env` added to ``env``, or None (disabled)."""
+    return next((t for t in env.transform if isinstance(t, VecNorm)), None)

@@ -24,7 +24,8 @@ from typing import Any
 
 import torch
 from torch import nn
-from torchrl.envs import VecNorm
+
+from humanoid_rl.envs.training import obs_norm_of
 
 __all__ = ["ExportedPolicy", "export_policy"]
 
@@ -75,7 +76,7 @@ def export_policy(checkpoint: str | Path, out_dir: str | Path) -> dict[str, Path
     env, actor = policy.env, policy.actor
     base, sim = env.base_env, env.base_env.sim
     obs_dim = env.observation_spec["observation"].shape[-1]
-    norm = next((t for t in env.transform if isinstance(t, VecNorm)), None)
+    norm = obs_norm_of(env)
     if norm is not None:
         on = norm.to_observation_norm()  # TorchRL's own loc/scale of the running statistics
         loc, scale = on.loc.reshape(-1), on.scale.reshape(-1)

@@ -13,14 +13,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from torchrl.envs import TransformedEnv, VecNorm
+from torchrl.envs import TransformedEnv
 from torchrl.modules import ProbabilisticActor
 
 from humanoid_rl.agents import load_checkpoint, make_actor
 from humanoid_rl.agents.checkpoint import CheckpointError
 from humanoid_rl.agents.networks import NetworkConfig
 from humanoid_rl.config import dataclass_from_dict, resolve_device
-from humanoid_rl.envs.training import ObsNormConfig, build_train_env
+from humanoid_rl.envs.training import ObsNormConfig, build_train_env, obs_norm_of
 
 __all__ = ["LoadedPolicy", "build_env", "load_policy", "set_obs_norm"]
 
@@ -95,12 +95,12 @@ def build_env(
 
 def set_obs_norm(env: TransformedEnv, state: dict[str, Any]) -> None:
     """Give the env's observation normalizer these (training) statistics, frozen."""
-    for t in env.transform:
-        if isinstance(t, VecNorm):
-            if not t.frozen:
-                env.reset()  # VecNorm allocates its statistics on first use; then they are overwritten
-            t.load_state_dict(state)
-            t.freeze()
+    t = obs_norm_of(env)
+    if t is not None:
+        if not t.frozen:
+            env.reset()  # VecNorm allocates its statistics on first use; then they are overwritten
+        t.load_state_dict(state)
+        t.freeze()
 
 
 def _merge(base: dict, changes: dict) -> dict:
