@@ -16,7 +16,6 @@ import argparse
 import itertools
 import json
 import math
-import os
 from collections import defaultdict
 from pathlib import Path
 from typing import Any
@@ -25,6 +24,8 @@ import numpy as np
 import yaml
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
+
+from humanoid_rl.files import write_text_atomic
 
 __all__ = [
     "WriteResults",
@@ -257,11 +258,8 @@ def write_results(sweep_dir: str | Path) -> Path:
             "",
         ]
         parts += [f"- `{_overrides(m)}`" for m in missing]
-    out = sweep_dir / "results.md"
-    tmp = out.with_name(f"results.md.{os.getpid()}.tmp")  # sweeps run side by side may finish together:
-    tmp.write_text("\n".join(parts) + "\n")  # each replaces the table whole, none sees a torn one
-    os.replace(tmp, out)
-    return out
+    # sweeps run side by side may finish together: each replaces the table whole, none sees a torn one
+    return write_text_atomic(sweep_dir / "results.md", "\n".join(parts) + "\n")
 
 
 def _plot_line_search(rows: list[dict], path: Path) -> None:

@@ -16,8 +16,8 @@ from __future__ import annotations
 import csv
 import dataclasses
 import glob
+import io
 import multiprocessing
-import os
 from collections import Counter
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, fields
@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from humanoid_rl.errors import InputError
+from humanoid_rl.files import write_text_atomic
 from humanoid_rl.robot import RobotSpec, load_robot_spec
 
 from .clip import ClipError, save_clip
@@ -138,12 +139,11 @@ def write_table(rows: list[ImportRow], out_dir: Path, robot: str) -> tuple[Path,
     """``import.csv`` and ``import.md`` of ``rows`` in ``out_dir`` (each written whole, then renamed)."""
     names = [f.name for f in fields(ImportRow)]
     csv_path, md_path = out_dir / "import.csv", out_dir / "import.md"
-    tmp = csv_path.with_name(f".import.csv.{os.getpid()}.tmp")
-    with open(tmp, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=names)
-        w.writeheader()
-        w.writerows(asdict(r) for r in rows)
-    os.replace(tmp, csv_path)
+    buf = io.StringIO(newline="")
+    w = csv.DictWriter(buf, fieldnames=names)
+    w.writeheader()
+    w.writerows(asdict(r) for r in rows)
+    write_text_atomic(csv_path, buf.getvalue())
     counts = summary(rows)
     lines = [
         f"# BVH import onto {robot}: {len(rows)} files",
@@ -158,9 +158,7 @@ def write_table(rows: list[ImportRow], out_dir: Path, robot: str) -> tuple[Path,
     if counts["reasons"]:
         lines += ["", "Refused or failed, by reason:", ""]
         lines += [f"- {n} x {reason}" for reason, n in counts["reasons"].most_common()]
-    tmp = md_path.with_name(f".import.md.{os.getpid()}.tmp")
-    tmp.write_text("\n".join(lines) + "\n")
-    os.replace(tmp, md_path)
+    write_text_atomic(md_path, "\n".join(lines) + "\n")
     return csv_path, md_path
 
 

@@ -9,7 +9,6 @@ last row closes the cycle: the same joint angles as the first row, the root one 
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -17,6 +16,7 @@ import numpy as np
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.errors import InputError
+from humanoid_rl.files import write_text_atomic
 from humanoid_rl.robot import read_description
 
 __all__ = ["Clip", "ClipError", "load_clip", "robot_path", "save_clip"]
@@ -83,13 +83,7 @@ def save_clip(clip: Clip, path: str | Path, *, comments: list[str] | tuple[str, 
     wxyz = clip.root_quat[:, [3, 0, 1, 2]]
     data = np.concatenate([clip.root_pos, wxyz, clip.joint_pos], axis=1)
     body = "\n".join(" ".join(f"{v:.6f}" for v in row) for row in data)
-    path = Path(path)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text("\n".join(lines) + "\n" + body + "\n")
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
+    write_text_atomic(path, "\n".join(lines) + "\n" + body + "\n")
 
 
 def load_clip(
