@@ -1,0 +1,11 @@
+- algo=vpg
+- reward=alive
+- seed=2
+- +experiment=ablation
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=7
+- train.progress=False
+- sim.ground_contact=feet
+- terrain.resolution=0.4
