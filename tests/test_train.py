@@ -29,9 +29,10 @@ EXPERIMENTS = {
     "vpg_alive": ("vpg", "alive"),
 }
 
-# a few worlds, short iterations, small networks (conf/size/tiny.yaml), on the default rough ground with
-# two epochs: seconds per iteration on two cores
-TINY = ["device=cpu", "+size=tiny", "terrain=rough", "algo.epochs=2"]
+# a few worlds, short iterations, small networks (conf/size/tiny.yaml), on rough ground with two epochs:
+# seconds per iteration on two cores. The heightfield is sampled at its bump grid (the same bumps; a
+# sixteenth of the default's samples), which builds in half the time: these tests check the pipeline.
+TINY = ["device=cpu", "+size=tiny", "terrain=rough", "terrain.resolution=0.4", "algo.epochs=2"]
 
 
 class RunsCode:
@@ -411,6 +412,8 @@ def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_p
         train_main,
         "+experiment=ppo",
         "device=cpu",
+        "sim.ground_contact=feet",  # the cheaper rough ground (docs/performance.md): half the cost a step
+        "terrain.resolution=0.4",
         "env.num_envs=4",
         "train.steps_per_env=8",
         "train.progress=false",
