@@ -150,17 +150,30 @@ def _table(rows: list[dict], args) -> str:
     for r in rows:
         cells = [r.get(c, "") for c in cols]
         lines.append("| " + " | ".join(f"{c:.3g}" if isinstance(c, float) else str(c) for c in cells) + " |")
-    lines += ["", "| config | seeds walked | median minutes to walk | median iterations |", "| --- | --- | --- | --- |"]
-    for name in dict.fromkeys(r["config"] for r in rows):
-        mine = [r for r in rows if r["config"] == name]
+    lines += [
+        "",
+        "| config | on the card | seeds walked | median minutes to walk | median iterations |",
+        "| --- | --- | --- | --- | --- |",
+    ]
+    for (name, card), mine in _groups(rows).items():
         walked = [r for r in mine if r.get("status") == "walked"]
         if len(walked) == len(mine):
             minutes = f"{statistics.median(r['minutes'] for r in walked):.2f}"
             iters = f"{statistics.median(r['iterations'] for r in walked):g}"
         else:  # a seed that has not walked: the median is not known yet
             minutes, iters = "not all walked", "-"
-        lines.append(f"| {name} | {len(walked)} of {len(mine)} | {minutes} | {iters} |")
+        lines.append(f"| {name} | {card} | {len(walked)} of {len(mine)} | {minutes} | {iters} |")
     return "\n".join(lines) + "\n"
+
+
+def _groups(rows: list[dict]) -> dict[tuple[str, str], list[dict]]:
+    """The rows by config and by whether each run had the card alone: a median is over runs of one
+    kind only, since minutes on a shared card are not minutes alone (the headline is alone)."""
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for r in rows:
+        card = "alone" if r["shared_by"] <= 1 else "shared"
+        groups.setdefault((r["config"], card), []).append(r)
+    return groups
 
 
 def main(argv=None) -> int:
@@ -175,6 +188,13 @@ def main(argv=None) -> int:
     jobs = [(name, seed, runs / f"{name}_s{seed}") for name in configs for seed in args.seeds]
     todo = [j for j in jobs if not _done(_state(j[2]), args.cap_iterations)]
     print(f"{len(jobs)} runs, {len(todo)} to train, {args.parallel} at a time", flush=True)
+    for name, seed, run in jobs:
+        if args.parallel == 1 and (name, seed, run) not in todo and _shared_by(run) > 1:
+            print(
+                f"  {name} seed {seed} finished sharing the device with {_shared_by(run) - 1} other run(s): "
+                f"it stays a shared run; for one alone, name another --runs folder",
+                flush=True,
+            )
     while todo:
         batch, todo = todo[: args.parallel], todo[args.parallel :]
         procs = []

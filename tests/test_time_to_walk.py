@@ -43,7 +43,32 @@ def test_time_to_walk_tabulates_each_run_and_skips_finished_ones(tmp_path, capsy
     capsys.readouterr()
     assert time_to_walk.main(argv) == 0  # again: nothing left to train
     assert "1 runs, 0 to train" in capsys.readouterr().out
-    assert "| baseline | 0 of 1 | not all walked | - |" in (tmp_path / "runs" / "table.md").read_text()
+    assert "| baseline | alone | 0 of 1 | not all walked | - |" in (tmp_path / "runs" / "table.md").read_text()
+
+
+def test_the_median_is_over_runs_alone_or_runs_shared_never_both():
+    """Minutes on a shared card are not minutes alone: a config's seeds are summed up apart by how
+    they ran, so a seed finished side by side cannot enter the headline made alone."""
+    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
+    import argparse
+
+    import time_to_walk
+
+    def walked(seed, shared_by, minutes, iterations):
+        return {
+            "config": "baseline",
+            "seed": seed,
+            "shared_by": shared_by,
+            "status": "walked",
+            "minutes": minutes,
+            "iterations": iterations,
+        }
+
+    rows = [walked(0, 4, 6.92, 150), walked(1, 1, 2.22, 200), walked(2, 1, 1.94, 175), walked(0, 1, 2.5, 225)]
+    args = argparse.Namespace(device="cuda", parallel=1, cap_iterations=400, walk_test_every=25)
+    table = time_to_walk._table(rows, args)
+    assert "| baseline | alone | 3 of 3 | 2.22 | 200 |" in table
+    assert "| baseline | shared | 1 of 1 | 6.92 | 150 |" in table
 
 
 def test_every_lever_of_the_benchmark_composes():

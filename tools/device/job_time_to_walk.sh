@@ -3,7 +3,8 @@
 # bench/time_to_walk.py on the card: the named configs of bench/time_to_walk.yaml from scratch, K side
 # by side, each until its walking test first passes or CAP iterations, at most MINUTES of training a
 # run in this call (the same call again on a warm machine continues the unfinished runs). Returns the
-# table ($OUT/time_to_walk.md and .json), the card, and each run's train.log.
+# table ($OUT/time_to_walk.md and .json), the card, and each run's train.log. The runs of each K have
+# their own folder (/root/runs/ttw_kK), so a run made alone is never one finished side by side.
 set -u
 K=$1; MIN=$2; CAP=$3; shift 3; CONFIGS=(); while [ $# -gt 0 ] && [ "$1" != "--" ]; do CONFIGS+=("$1"); shift; done
 [ $# -gt 0 ] && shift; SEEDS=("$@"); [ ${#SEEDS[@]} -gt 0 ] || SEEDS=(0)
@@ -11,9 +12,9 @@ export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBU
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee $OUT/card.txt
 git rev-parse HEAD 2>/dev/null | tee $OUT/commit.txt
 python3 bench/time_to_walk.py --configs bench/time_to_walk.yaml --only "${CONFIGS[@]}" --seeds "${SEEDS[@]}" \
-  --device cuda --parallel "$K" --cap-iterations "$CAP" --call-minutes "$MIN" --runs /root/runs/ttw \
+  --device cuda --parallel "$K" --cap-iterations "$CAP" --call-minutes "$MIN" --runs /root/runs/ttw_k$K \
   --out $OUT/time_to_walk.md
-for r in /root/runs/ttw/*/; do
+for r in /root/runs/ttw_k$K/*/; do
   n=$(basename "$r"); cp "$r/train.log" "$OUT/ttw_${n}_train.log" 2>/dev/null
   grep -v -i deprecat "$r/stdout.log" 2>/dev/null | grep -E "Error|Traceback" | tail -n 3
 done
