@@ -12,7 +12,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import yourdfpy
 
 from humanoid_rl.errors import RobotError
 from humanoid_rl.rotations import quat_to_matrix
@@ -233,6 +232,8 @@ class Kinematics:
 
 
 def _read_urdf(path: Path) -> tuple[tuple[str, ...], list[KinJoint], dict[str, list]]:
+    import yourdfpy  # here, not at the top: it brings trimesh and scipy (0.6 s), which a robot of yaml never needs
+
     robot = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False).robot
     joints = []
     for j in robot.joints:
