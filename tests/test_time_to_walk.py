@@ -47,7 +47,7 @@ def test_time_to_walk_tabulates_each_run_and_skips_finished_ones(tmp_path, capsy
 
 
 def test_the_median_is_over_runs_alone_or_runs_shared_never_both():
-    """Minutes on a shared card are not minutes alone: a config's seeds are summed up apart by how
+    """Minutes on a shared card are not minutes alone: a config's seeds are summarised apart by how
     they ran, so a seed finished side by side cannot enter the headline made alone."""
     sys.path.insert(0, str(PROJECT_ROOT / "bench"))
     import argparse
@@ -64,7 +64,7 @@ def test_the_median_is_over_runs_alone_or_runs_shared_never_both():
             "iterations": iterations,
         }
 
-    rows = [walked(0, 4, 6.92, 150), walked(1, 1, 2.22, 200), walked(2, 1, 1.94, 175), walked(0, 1, 2.5, 225)]
+    rows = [walked(0, 4, 6.92, 150), walked(1, 1, 2.22, 200), walked(2, 1, 1.94, 175), walked(3, 1, 2.5, 225)]
     args = argparse.Namespace(device="cuda", parallel=1, cap_iterations=400, walk_test_every=25)
     table = time_to_walk._table(rows, args)
     assert "| baseline | alone | 3 of 3 | 2.22 | 200 |" in table
