@@ -1,0 +1,52 @@
+#!/bin/bash
+# usage: bash tools/device/job_cells.sh MINUTES K CELL...   (after unpack.sh and prep.sh)
+# The cells of the Table 2 ablation and of the w_I line search at GPU size, K side by side on the card
+# and the rest queued behind them (xargs -P K): a cell starts as soon as one ends, with the minutes
+# left of this call's MINUTES. CELL is
+#   abl:ALGO:REWARD:SEED   (e.g. abl:ppo:paper:2)  into runs/sweeps/abl_gpu/<algo>_<reward>_s<seed>
+#   w:W_I:SEED             (e.g. w:0.3:0)          into runs/sweeps/line_gpu/w<w_I>_s<seed>
+# Each trains with train.resume=auto to train.max_iterations=300 (a cell that has them is skipped),
+# then runs its walking test; the same call again on a warm machine, or with the sweep directories
+# and their last.pt files carried to a new one, goes on. Back in $OUT: abl_gpu.tar and line_gpu.tar
+# (the sweep directories without checkpoints and TensorBoard files; each call's output of a cell is its
+# stdout_HHMMSS.log) and
+# <cell>_last.pt for each unfinished cell (at most 6), to put back as
+# runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. DEVICE (default cuda), EXTRA (more overrides), ITERS
+# (300) and MARGIN (1.5, the minutes kept for the walking test and the packing) are for a CPU try.
+set -u
+if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
+  IFS=: read -r KIND A B C <<< "$2"
+  LEFT=$(python3 -c "import time; print(round(($DEADLINE - time.time()) / 60 - $MARGIN, 2))")
+  if [ "$KIND" = abl ]; then
+    S=runs/sweeps/abl_gpu; NAME=${A}_${B}_s$C
+    ARGS="+experiment=ablation algo=$A reward=$B seed=$C"
+  else
+    S=runs/sweeps/line_gpu; NAME=w${A}_s$B
+    ARGS="+experiment=ppo_line_search reward.w_imitation=$A seed=$B hydra.sweep.subdir=w\${reward.w_imitation}_s\${seed} hydra.launcher.n_jobs=1"
+  fi
+  if grep -q "iter $ITERS/$ITERS" $S/$NAME/train.log 2>/dev/null; then echo "$NAME: has its $ITERS iterations"; exit 0; fi
+  if python3 -c "import sys; sys.exit(float('$LEFT') >= 1)"; then echo "$NAME: not started ($LEFT minutes left)"; exit 0; fi
+  echo "$NAME: starting with $LEFT minutes"; mkdir -p $S/$NAME; L=$S/$NAME/stdout_$(date +%H%M%S).log
+  # shellcheck disable=SC2086
+  python3 -m humanoid_rl.train $ARGS device=${DEVICE:-cuda} hydra.sweep.dir=$S train.resume=auto \
+    train.max_iterations=$ITERS train.max_minutes=$LEFT train.progress=false ${EXTRA:-} > $L 2>&1
+  echo "$NAME: $(grep -E "stopping at|walking test of|Error" $L | tail -n 2 | tr '\n' ' ')"
+  exit 0
+fi
+MIN=$1; K=$2; shift 2
+export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
+export DEADLINE=$(python3 -c "import time; print(time.time() + 60 * $MIN)") MARGIN=${MARGIN:-1.5} ITERS=${ITERS:-300}
+export DEVICE EXTRA
+printf '%s\n' "$@" | xargs -P "$K" -I{} bash "$0" --one {}
+n=0
+for d in runs/sweeps/abl_gpu/*/ runs/sweeps/line_gpu/*/; do
+  [ -f "$d/checkpoints/last.pt" ] || continue
+  grep -q "iter $ITERS/$ITERS" "$d/train.log" 2>/dev/null && continue
+  [ $n -lt 6 ] && cp "$d/checkpoints/last.pt" "$OUT/$(basename "$d")_last.pt" && n=$((n + 1))
+done
+for s in abl_gpu line_gpu; do
+  [ -d runs/sweeps/$s ] || continue
+  python3 -m humanoid_rl.results runs/sweeps/$s > /dev/null 2>&1
+  tar -cf $OUT/$s.tar --exclude='*.pt' --exclude='tensorboard' runs/sweeps/$s
+  grep -E "^\|" runs/sweeps/$s/results.md | head -n 14
+done
