@@ -5,7 +5,7 @@
 - device=cuda
 - train.resume=auto
 - train.max_iterations=300
-- train.max_minutes=7
+- train.max_minutes=7.3
 - train.progress=False
 - sim.ground_contact=feet
 - terrain.resolution=0.4
