@@ -198,6 +198,7 @@ class Viewer:
         self.walk, self.server = walk, viser.ViserServer(host=host, port=port, verbose=False)
         self.url = f"http://{'localhost' if host in ('127.0.0.1', '0.0.0.0') else host}:{self.server.get_port()}"
         self.realtime = 1.0
+        self.dropped_frames = 0  # frames viser refused (see _redraw)
         self._stop = threading.Event()
         self._build_scene()
         self._build_gui()
@@ -316,6 +317,19 @@ class Viewer:
             f"{terms}  \nsimulation {pace} ({self.realtime:.2f}x)"
         )
 
+    def _redraw(self) -> None:
+        """:meth:`update`, and the walk goes on when viser refuses a frame: its message buffer sets an
+        asyncio event from this thread as well as from its event loop's, and the two can meet
+        ("deque mutated during iteration"). The next frame sends every pose again."""
+        try:
+            self.update()
+        except RuntimeError as err:
+            if "mutated during iteration" not in str(err):
+                raise
+            self.dropped_frames += 1
+            if self.dropped_frames == 1:
+                log.warning("viser refused a frame (%s); the walk goes on and the next frame redraws it", err)
+
     def run(self, *, seconds: float | None = None) -> None:
         """Step the robot at the policy rate and redraw at a third of it, until :meth:`stop` (or ``seconds``)."""
         dt = self.walk.base.dt
@@ -325,7 +339,7 @@ class Viewer:
         while not self._stop.is_set() and (seconds is None or time.perf_counter() - start < seconds):
             self.walk.step()
             if self.walk.steps % 3 == 0:  # 20 frames per second
-                self.update()
+                self._redraw()
             now = time.perf_counter()
             if now - last >= 1.0:
                 self.realtime = (self.walk.steps - done_at_last) * dt / (now - last)

@@ -111,3 +111,31 @@ def test_the_viewer_keeps_the_command_to_what_the_policy_was_trained_on():
     assert [paper.trained_speed(v) for v in (0.0, 0.7, 1.0, 1.3)] == [0.8, 0.8, 1.0, 1.2]
     paper.set_command(speed=0.0)
     assert paper.speed == 0.8 and float(paper.base.command[0].norm()) == pytest.approx(0.8)
+
+
+def test_the_viewer_walks_on_when_viser_refuses_a_frame():
+    """viser's message buffer sets an asyncio event from the caller's thread as well as from its
+    event loop's, and the two can meet: "RuntimeError: deque mutated during iteration" from a camera
+    update once stopped the viewer's walk for good. A refused frame is skipped and counted now; any
+    other error still ends the loop."""
+    from humanoid_rl.cli import SHIPPED_POLICIES
+    from humanoid_rl.view import LiveWalk, Viewer
+
+    viewer = Viewer(LiveWalk(SHIPPED_POLICIES["humanoid16"]), port=0)
+    real_update, calls = viewer.update, []
+
+    def update_refused_once():
+        calls.append(viewer.walk.steps)
+        if len(calls) == 1:
+            raise RuntimeError("deque mutated during iteration")  # what viser raised, from asyncio.Event.set
+        real_update()
+
+    viewer.update = update_refused_once
+    try:
+        viewer.run(seconds=0.6)
+        assert viewer.dropped_frames == 1 and len(calls) >= 3 and viewer.walk.steps >= 9, (calls, viewer.walk.steps)
+        viewer.update = lambda: (_ for _ in ()).throw(RuntimeError("another error"))
+        with pytest.raises(RuntimeError, match="another error"):
+            viewer.run(seconds=0.3)
+    finally:
+        viewer.close()
