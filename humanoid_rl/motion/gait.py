@@ -90,7 +90,8 @@ def _place_foot(kin, root_pos, root_quat, q, dofs, foot_idx, sole_offset, target
 
     def residual(qq):  # (m F, J): the angles and their finite-difference neighbours
         m = qq.shape[0] // f
-        tf = kin.link_transforms(np.tile(root_pos, (m, 1)), np.tile(root_quat, (m, 1)), qq)[:, foot_idx]
+        roots = np.tile(root_pos, (m, 1)), np.tile(root_quat, (m, 1))
+        tf = kin.link_transforms(*roots, qq, links=(foot_idx,))[:, foot_idx]
         rot = tf[:, :3, :3]
         sole = rot @ sole_offset + tf[:, :3, 3]
         # orientation error: the sole frame's x and y axes should be world x and y

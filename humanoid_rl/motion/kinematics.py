@@ -160,6 +160,7 @@ class Kinematics:
         for j in self.joints:
             by_parent.setdefault(j.parent, []).append(j)
         self._steps: list[_Step] = []  # parents before children
+        self._chains: dict[tuple[int, ...], list[_Step]] = {}  # links -> the steps down to them (_steps_to)
         stack = [self.root]
         while stack:
             link = stack.pop()
@@ -170,21 +171,43 @@ class Kinematics:
                 self._steps.append(_Step(index[j.parent], index[j.child], j, dof))
                 stack.append(j.child)
 
-    def link_transforms(self, root_pos: np.ndarray, root_quat: np.ndarray, joint_pos: np.ndarray) -> np.ndarray:
-        """(F, 3), (F, 4) x y z w, (F, J) -> (F, L, 4, 4) world transforms of every link."""
+    def link_transforms(
+        self,
+        root_pos: np.ndarray,
+        root_quat: np.ndarray,
+        joint_pos: np.ndarray,
+        links: tuple[int, ...] | None = None,
+    ) -> np.ndarray:
+        """(F, 3), (F, 4) x y z w, (F, J) -> (F, L, 4, 4) world transforms of every link.
+
+        ``links`` (link indices): only these links and the chains from the root down to them are
+        computed, the same way; the other links' transforms stay zero (an IK solve that looks at one
+        foot walks one leg, not the whole tree)."""
         f = joint_pos.shape[0]
         out = np.zeros((f, len(self.link_names), 4, 4))
         out[:, :, 3, 3] = 1.0
         root = self.link_names.index(self.root)
         out[:, root, :3, :3] = quat_to_matrix(root_quat)
         out[:, root, :3, 3] = root_pos
-        for step in self._steps:
+        for step in self._steps if links is None else self._steps_to(tuple(links)):
             j = step.joint
             local = np.broadcast_to(j.origin, (f, 4, 4)).copy()
             if step.dof >= 0:
                 local[:, :3, :3] = j.origin[:3, :3] @ axis_angle_matrix(j.axis, joint_pos[:, step.dof])
             out[:, step.child] = out[:, step.parent] @ local @ j.post
         return out
+
+    def _steps_to(self, links: tuple[int, ...]) -> list[_Step]:
+        """The steps of :meth:`link_transforms` that ``links`` hang from, parents before children."""
+        if links not in self._chains:
+            parent = {step.child: step for step in self._steps}
+            needed: set[int] = set()
+            for link in links:
+                while link in parent and link not in needed:
+                    needed.add(link)
+                    link = parent[link].parent
+            self._chains[links] = [step for step in self._steps if step.child in needed]
+        return self._chains[links]
 
     def link_positions(self, root_pos, root_quat, joint_pos, links: list[str] | tuple[str, ...]) -> np.ndarray:
         """(F, len(links), 3) world positions of the named link frames."""

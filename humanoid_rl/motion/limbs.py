@@ -276,8 +276,13 @@ def _solve_chain(limbs, chain, pairs, targets, foot, side, q, root_quat, iters: 
     foot_tgt = None if foot is None else np.tile(foot, (m, 1))
     default = limbs.default[dofs]
 
+    links = {limbs.points[name].link for pair in pairs for name in pair[:2]}
+    if foot_tgt is not None:
+        links.add(limbs.points[f"{side}_foot"].link)
+    links = tuple(sorted(links))
+
     def residual(qq):
-        tf = kin.link_transforms(*roots, qq)
+        tf = kin.link_transforms(*roots, qq, links=links)
         parts = []
         for (a, b, w), t in zip(pairs, tgt):
             d = tf[:, limbs.points[b].link, :3, 3] - tf[:, limbs.points[a].link, :3, 3]

@@ -219,7 +219,7 @@ def _track_foot(kin, root_pos, root_quat, q, q_stay, dofs, lo, hi, foot_idx, tar
     w, stay = np.tile(weight, m)[:, None], np.tile(q_stay, (m, 1))
 
     def residual(qq):  # (m F, J) -> (m F, R): the angles and their finite-difference neighbours in one batch
-        tf = kin.link_transforms(*roots, qq)[:, foot_idx]
+        tf = kin.link_transforms(*roots, qq, links=(foot_idx,))[:, foot_idx]
         rot = tf[:, :3, :3]
         # the sole's pitch matters most for a flat stance; its roll and heading follow the lock loosely
         pitch = np.einsum("fi,fi->f", rot[:, :, 0], tgt_rot[:, :, 2])[:, None]
