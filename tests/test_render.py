@@ -3,8 +3,11 @@ shapes, the G1's meshes (its MJCF's visual geoms, which the solver's own model l
 T1's collision shapes (its MJCF's group 3, which MuJoCo hides by default). One frame of each, with
 the robot and with its geoms made transparent: the pixels that differ are the robot's.
 
-Each robot renders in a fresh process: an EGL context made after other simulations in the same
-process can fail to load its GL library (seen with Mesa's surfaceless EGL on a CPU machine)."""
+The three render in one fresh process, one robot after the other (a renderer of its own for each):
+an EGL context made after other simulations in a process that had none can fail to load its GL
+library (seen with Mesa's surfaceless EGL on a CPU machine), so the frames are not made in the test
+worker. A second robot's renderer in the same fresh process is what a user's second ``play`` in one
+Python session does."""
 
 from __future__ import annotations
 
@@ -15,7 +18,7 @@ import sys
 import pytest
 from sims import offscreen_gl_problem
 
-FRAME = r"""
+FRAMES = r"""
 import json, sys
 import numpy as np
 sys.path.insert(0, "tests")
@@ -23,28 +26,40 @@ from sims import make_sim
 from humanoid_rl.evaluation.render import WalkRenderer
 from humanoid_rl.robot import load_robot_spec
 
-sim = make_sim(load_robot_spec(sys.argv[1]), world_count=1, terrain="rough")
-renderer = WalkRenderer(sim, width=160, height=120)
-m = renderer.model
-shown = renderer.frame().astype(int)
-m.geom_rgba[m.geom_bodyid != 0, 3] = 0.0
-hidden = renderer.frame().astype(int)
-renderer.close()
-robot = np.abs(shown - hidden).sum(-1) > 30
-r, g, b = shown[robot].T
-print(json.dumps({"meshes": int(m.nmesh), "robot": float(robot.mean()), "orange": float(np.mean(r > b))}))
+for name in sys.argv[1:]:
+    sim = make_sim(load_robot_spec(name), world_count=1, terrain="rough")
+    renderer = WalkRenderer(sim, width=160, height=120)
+    m = renderer.model
+    shown = renderer.frame().astype(int)
+    m.geom_rgba[m.geom_bodyid != 0, 3] = 0.0
+    hidden = renderer.frame().astype(int)
+    renderer.close()
+    robot = np.abs(shown - hidden).sum(-1) > 30
+    r, g, b = shown[robot].T
+    row = {"name": name, "meshes": int(m.nmesh), "robot": float(robot.mean()), "orange": float(np.mean(r > b))}
+    print(json.dumps(row))
 """
 
+MESHES = {"humanoid16": False, "g1": True, "t1": False}  # does the robot's picture come from meshes
 
-@pytest.mark.parametrize("robot, meshes", [("humanoid16", False), ("g1", True), ("t1", False)])
-def test_a_video_frame_shows_the_robot(robot, meshes):
+
+@pytest.fixture(scope="module")
+def frames() -> dict[str, dict]:
     problem = offscreen_gl_problem()
     if problem:
         pytest.skip(problem)
-    run = subprocess.run([sys.executable, "-c", FRAME, robot], capture_output=True, text=True, timeout=300)
+    run = subprocess.run([sys.executable, "-c", FRAMES, *MESHES], capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr[-2000:]
-    frame = json.loads(run.stdout.strip().splitlines()[-1])
-    assert (frame["meshes"] > 0) == meshes
+    rows = [json.loads(line) for line in run.stdout.splitlines() if line.startswith('{"name"')]
+    return {row["name"]: row for row in rows}
+
+
+@pytest.mark.xdist_group("render")  # one process renders all three
+@pytest.mark.duration(30)
+@pytest.mark.parametrize("robot", list(MESHES))
+def test_a_video_frame_shows_the_robot(robot, frames):
+    frame = frames[robot]
+    assert (frame["meshes"] > 0) == MESHES[robot]
     # the camera follows the base from 3 m: a standing robot covers a few percent of the frame
     assert frame["robot"] > 0.01, f"{robot}: {frame['robot']:.4f} of the frame is robot"
     assert frame["orange"] > 0.9  # and it is the robot's orange, not the grey ground
