@@ -63,6 +63,18 @@ def viewer(request):
     thread.join(timeout=10)
 
 
+def _screenshot(browser, tries: int = 3) -> bytes:
+    """The page as PNG; on a loaded machine the renderer can miss ChromeDriver's 10 s once or twice."""
+    from selenium.common.exceptions import TimeoutException
+
+    for _ in range(tries - 1):
+        try:
+            return browser.get_screenshot_as_png()
+        except TimeoutException:
+            pass
+    return browser.get_screenshot_as_png()
+
+
 def _wait(condition, seconds: float) -> bool:
     from selenium.common.exceptions import TimeoutException
 
@@ -95,7 +107,7 @@ def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser
 
     assert _wait(button_ready, 60), "the page never showed its controls"
     time.sleep(3)  # let the scene arrive and draw
-    shot = np.asarray(Image.open(io.BytesIO(browser.get_screenshot_as_png())).convert("RGB")).astype(int)
+    shot = np.asarray(Image.open(io.BytesIO(_screenshot(browser))).convert("RGB")).astype(int)
     # not blank: the 3D view (left of the control panel) shows the orange robot and the grey ground
     scene = shot[:, : shot.shape[1] // 2]
     robot = (scene[..., 0] > 170) & (scene[..., 1] > 100) & (scene[..., 1] < 175) & (scene[..., 2] < 110)
