@@ -6,7 +6,9 @@ use the rest without it."""
 
 from __future__ import annotations
 
+import copy
 import dataclasses
+import functools
 from collections.abc import Mapping, Sequence
 from typing import Any, TypeVar
 
@@ -82,7 +84,16 @@ def compose_config(
     overrides: Sequence[str] = (), *, config_name: str = "config", return_hydra_config: bool = False
 ) -> dict:
     """The resolved config as plain containers, as ``python -m humanoid_rl.train`` would see it
-    (with ``return_hydra_config``, Hydra's own section too, unresolved)."""
+    (with ``return_hydra_config``, Hydra's own section too, unresolved). A process composes the same
+    overrides once while the config files stay as they are (a composition costs Hydra about 0.4 s);
+    each call gets a copy of its own."""
+    stamp = tuple((str(p), p.stat().st_mtime_ns, p.stat().st_size) for p in sorted(CONFIG_DIR.rglob("*.yaml")))
+    return copy.deepcopy(_composed(tuple(overrides), config_name, return_hydra_config, stamp))
+
+
+@functools.lru_cache(maxsize=64)
+def _composed(overrides: tuple[str, ...], config_name: str, return_hydra_config: bool, stamp: tuple) -> dict:
+    """:func:`compose_config`'s work; ``stamp`` (the config files, their times and sizes) keys it to the files."""
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 

@@ -72,3 +72,21 @@ def test_every_checkpoint_command_takes_the_training_configs_overrides_as_change
     for name in ("evaluate", "play", "view", "export"):
         with pytest.raises(ValueError, match=r"unknown key 'terrian'.*training config's sections"):
             compose_command_line(["terrian=flat"], config_name=name)
+
+
+def test_a_composition_is_made_once_and_made_anew_when_a_config_file_changes(tmp_path, monkeypatch):
+    import shutil
+
+    import humanoid_rl.config as config
+
+    conf = tmp_path / "conf"
+    shutil.copytree(config.CONFIG_DIR, conf)
+    monkeypatch.setattr(config, "CONFIG_DIR", conf)
+    first = compose_plain(["train.lr=0.002"])
+    first["train"]["lr"] = -1.0  # a caller's changes stay its own
+    again = compose_plain(["train.lr=0.002"])
+    assert again["train"]["lr"] == 0.002 and again == {**first, "train": {**first["train"], "lr": 0.002}}
+    assert config._composed.cache_info().hits >= 1
+    yaml = conf / "train" / "default.yaml"
+    yaml.write_text(yaml.read_text().replace("steps_per_env: 24", "steps_per_env: 12"))
+    assert compose_plain(["train.lr=0.002"])["train"]["steps_per_env"] == 12
