@@ -1,8 +1,8 @@
 #!/bin/bash
 # usage: bash tools/device/job_course.sh NAME [CHECKPOINT...]   (after unpack.sh and prep.sh)
 # The walking test (64 episodes, the paper's command) and the steering tests (conf/course/default
-# and stop_and_go, 32 episodes each) of run /root/runs/NAME's last.pt, best.pt and walking.pt (or
-# the checkpoints given), all at once on the card. Prints one line per test; $OUT/NAME_course.json.
+# and stop_and_go, COURSE_EPISODES (32) each) of run /root/runs/NAME's last.pt, best.pt and walking.pt
+# (or the checkpoints given), all at once on the card. Prints one line per test; $OUT/NAME_course.json.
 set -u
 NAME=$1; shift
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
@@ -12,7 +12,7 @@ for ck in $CKS; do
   [ -f $ck ] || continue; b=$(basename $ck .pt)
   python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=64 eval.seed=1 eval.output=$S/${b}_walk > $S/${b}_walk.log 2>&1 &
   for course in default stop_and_go; do
-    python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=32 eval.seed=1 eval.course=$course \
+    python3 -m humanoid_rl.evaluate checkpoint=$ck device=cuda eval.episodes=${COURSE_EPISODES:-32} eval.seed=1 eval.course=$course \
       eval.output=$S/${b}_$course > $S/${b}_$course.log 2>&1 &
   done
 done
