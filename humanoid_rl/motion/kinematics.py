@@ -181,8 +181,8 @@ class Kinematics:
         """(F, 3), (F, 4) x y z w, (F, J) -> (F, L, 4, 4) world transforms of every link.
 
         ``links`` (link indices): only these links and the chains from the root down to them are
-        computed, the same way; the other links' transforms stay zero (an IK solve that looks at one
-        foot walks one leg, not the whole tree)."""
+        computed, the same way; the other links' transforms are left unset, zero but for their corner 1
+        (an IK solve that looks at one foot walks one leg, not the whole tree)."""
         f = joint_pos.shape[0]
         out = np.zeros((f, len(self.link_names), 4, 4))
         out[:, :, 3, 3] = 1.0
