@@ -25,7 +25,8 @@ TINY = [
     "algo.epochs=1",
     "train.max_iterations=2",
     "eval.episodes=2",
-    "eval.seconds=3.5",
+    "eval.seconds=1.0",  # the walking test's table plumbing, not its verdict: 0.5 s of tracking errors
+    "eval.criteria.settle_s=0.5",
 ]
 
 
