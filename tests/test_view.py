@@ -63,16 +63,18 @@ def viewer(request):
     thread.join(timeout=10)
 
 
-def _screenshot(browser, tries: int = 3) -> bytes:
-    """The page as PNG; on a loaded machine the renderer can miss ChromeDriver's 10 s once or twice."""
+def _screenshot(browser, seconds: float = 30.0) -> bytes:
+    """The page as PNG. As in :func:`_wait`, a ChromeDriver timeout (the loaded machine's renderer
+    busy past its 10 s) is tried again until ``seconds`` have passed, and raised after that."""
     from selenium.common.exceptions import TimeoutException
 
-    for _ in range(tries - 1):
+    end = time.monotonic() + seconds
+    while True:
         try:
             return browser.get_screenshot_as_png()
         except TimeoutException:
-            pass
-    return browser.get_screenshot_as_png()
+            if time.monotonic() >= end:
+                raise  # busy for the whole wait: that is a failure
 
 
 def _wait(condition, seconds: float) -> bool:
