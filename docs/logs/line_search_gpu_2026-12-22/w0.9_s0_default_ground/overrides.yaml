@@ -1,0 +1,8 @@
+- reward.w_imitation=0.9
+- +experiment=ppo_line_search
+- seed=0
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=3.7
+- train.progress=False
