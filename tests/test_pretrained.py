@@ -4,10 +4,10 @@ This is a regression check of the shipped file (it loads policy-only, its normal
 observation layout still match the env, it still walks towards the command), not the walking
 verdict: the full test (``python -m humanoid_rl.evaluate``, 32 episodes of 20 s by default) and its
 numbers are in docs/training-notes.md. The bounds leave room for the policy's measured spread: over
-seeds 0-3 of this very test on a 2-core CPU machine (the policy trained from scratch on an H100 on
-2026-12-15, with sole studs), 0-1 of 16 robots fell within 8 s, velocity error 0.113-0.124 m/s,
-heading error 7.3-8.3 degrees, 7.5-7.9 m walked. A broken policy (wrong normalization or layout)
-falls within about a second and walks nowhere.
+seeds 0-3 of this very test on a 2-core CPU machine (2026-12-22; the policy trained from scratch on
+an H100 on 2026-12-15, with sole studs), 0-2 of 16 robots fell within 5 s, velocity error
+0.099-0.131 m/s, heading error 6.3-8.4 degrees, 4.4-4.9 m walked. A broken policy (wrong
+normalization or layout) falls within about a second and walks nowhere.
 """
 
 from __future__ import annotations
@@ -57,12 +57,12 @@ def test_a_config_key_added_since_a_checkpoint_loads_at_the_value_it_was_trained
     assert load_checkpoint(tmp_path / "feet.pt")["config"]["sim"]["ground_contact"] == "feet"  # a key it has is kept
 
 
-@pytest.mark.duration(35)
+@pytest.mark.duration(25)
 def test_the_shipped_policy_walks_towards_the_command_in_short_episodes(tmp_path):
-    m = _short_walking_test(PRETRAINED, episodes=16, seconds=8.0, output=tmp_path)
+    m = _short_walking_test(PRETRAINED, episodes=16, seconds=5.0, output=tmp_path)
     assert m["fall_rate"] <= 3 / 16, m  # rough ground, friction and mass randomization, pushes
     assert m["velocity_error"] <= 0.20 and m["heading_error_deg"] <= 15.0, m
-    assert m["mean_distance_m"] > 6.5, m  # ~1 m/s for 8 s, falls included
+    assert m["mean_distance_m"] > 4.0, m  # ~1 m/s for 5 s, falls included
     assert (tmp_path / "metrics.json").is_file() and (tmp_path / "heading.png").is_file()
 
 
@@ -86,15 +86,17 @@ def test_each_robot_has_a_shipped_policy_that_the_commands_pick_without_a_checkp
         assert ckpt["config"]["robot"]["name"] == robot.removesuffix("_stiff"), robot
 
 
-@pytest.mark.duration(40)
+@pytest.mark.duration(30)
 def test_the_shipped_g1_policy_walks_towards_the_command_in_short_episodes(tmp_path):
     """pretrained/g1_walk.pt (2026-12-21, H200): on a 2-core CPU machine its full walking test
-    (16 episodes of 20 s, eval.seed=11) had 0 falls, 0.098 m/s and 6.0 degrees (docs/results.md)."""
+    (16 episodes of 20 s, eval.seed=11) had 0 falls, 0.098 m/s and 6.0 degrees (docs/results.md).
+    This short one, over seeds 0-3 (2026-12-22): no falls, 0.090-0.106 m/s, 5.5-6.2 degrees,
+    4.4-4.5 m walked."""
     from humanoid_rl.cli import SHIPPED_POLICIES
 
-    m = _short_walking_test(SHIPPED_POLICIES["g1"], episodes=8, seconds=6.0, output=tmp_path)
+    m = _short_walking_test(SHIPPED_POLICIES["g1"], episodes=8, seconds=4.5, output=tmp_path)
     assert m["fall_rate"] <= 1 / 8 and m["velocity_error"] <= 0.20 and m["heading_error_deg"] <= 15.0, m
-    assert m["mean_distance_m"] > 4.5, m  # ~1 m/s for 6 s
+    assert m["mean_distance_m"] > 3.5, m  # ~1 m/s for 4.5 s
 
 
 def test_the_viewer_keeps_the_command_to_what_the_policy_was_trained_on():

@@ -187,7 +187,9 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
         compute_advantage(trainer.algo, trainer.policy_update.estimator, batch)
         for p in trainer.policy_update.actor_params:
             p.add_(0.01 * torch.randn_like(p))
-    mb = batch.reshape(-1).select(*UPDATE_KEYS)[:16]
+    update = trainer.policy_update  # a minibatch as the update draws it: training then reuses the compiled graphs
+    update.buffer.extend(batch.reshape(-1).select(*UPDATE_KEYS))
+    mb = update.buffer.sample()
     pairs = {
         "actor": (
             trainer.policy_update.actor_loss,
