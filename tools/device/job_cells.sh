@@ -11,8 +11,11 @@
 # (the sweep directories without checkpoints and TensorBoard files; each call's output of a cell is its
 # stdout_HHMMSS.log) and
 # <cell>_last.pt for each unfinished cell (at most 6), to put back as
-# runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. DEVICE (default cuda), EXTRA (more overrides), ITERS
-# (300) and MARGIN (1.5, the minutes kept for the walking test and the packing) are for a CPU try.
+# runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is more overrides for every cell; unset, it is
+# the cheaper rough ground that docs/results.md's GPU tables were made on
+# ("sim.ground_contact=feet terrain.resolution=0.4"); EXTRA= (empty) trains on the paper's default
+# ground, which takes more GPU memory a run. DEVICE (default cuda), ITERS (300) and MARGIN (1.5, the
+# minutes kept for the walking test and the packing) are for a CPU try.
 set -u
 if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
   IFS=: read -r KIND A B C <<< "$2"
@@ -26,7 +29,7 @@ if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
   fi
   if grep -q "iter $ITERS/$ITERS" $S/$NAME/train.log 2>/dev/null; then echo "$NAME: has its $ITERS iterations"; exit 0; fi
   if python3 -c "import sys; sys.exit(float('$LEFT') >= 1)"; then echo "$NAME: not started ($LEFT minutes left)"; exit 0; fi
-  echo "$NAME: starting with $LEFT minutes"; mkdir -p $S/$NAME; L=$S/$NAME/stdout_$(date +%H%M%S).log
+  echo "$NAME: starting with $LEFT minutes, extra overrides: ${EXTRA:-none}"; mkdir -p $S/$NAME; L=$S/$NAME/stdout_$(date +%H%M%S).log
   # shellcheck disable=SC2086
   python3 -m humanoid_rl.train $ARGS device=${DEVICE:-cuda} hydra.sweep.dir=$S train.resume=auto \
     train.max_iterations=$ITERS train.max_minutes=$LEFT train.progress=false ${EXTRA:-} > $L 2>&1
@@ -36,6 +39,7 @@ fi
 MIN=$1; K=$2; shift 2
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 export DEADLINE=$(python3 -c "import time; print(time.time() + 60 * $MIN)") MARGIN=${MARGIN:-1.5} ITERS=${ITERS:-300}
+EXTRA=${EXTRA-sim.ground_contact=feet terrain.resolution=0.4}
 export DEVICE EXTRA
 printf '%s\n' "$@" | xargs -P "$K" -I{} bash "$0" --one {}
 n=0
