@@ -166,12 +166,11 @@ def test_a_walking_test_that_has_failed_can_end_early_with_the_same_verdict(tiny
 
     changes, criteria = walking_test_env_changes({**EVAL, "seconds": 4.0})
     for checkpoint, walks in ((tiny_run, False), (PROJECT_ROOT / "pretrained" / "ppo_walk.pt", True)):
-        runs = []
-        for stop in (False, True):  # each in an env of its own: a second test in one env meets other pushes
-            loaded = load_policy(checkpoint, num_envs=4, device="cpu", env_changes=changes)
-            runs.append(
-                run_walking_test(loaded.env, loaded.actor, seconds=4.0, criteria=criteria, stop_when_failed=stop)
-            )
+        loaded = load_policy(checkpoint, num_envs=4, device="cpu", env_changes=changes)
+        runs = [  # one env, as during training: each test seeds it, and so meets the same pushes
+            run_walking_test(loaded.env, loaded.actor, seconds=4.0, criteria=criteria, stop_when_failed=stop)
+            for stop in (False, True)
+        ]
         (whole, _), (early, trace) = runs
         assert whole["walking"] is early["walking"] is walks and whole["stopped_at_s"] is None
         if walks:

@@ -443,6 +443,15 @@ def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_p
     assert all(0.0 <= f <= 0.5 for f in fall)
     assert load_checkpoint(tmp_path / "checkpoints" / "walking.pt")["iteration"] == 2
     assert load_checkpoint(tmp_path)["progress"]["first_walking"]["iteration"] == 1
+    # the second test, in the env the first one used, is the test `evaluate` runs on that checkpoint
+    from humanoid_rl.evaluate import evaluate
+
+    cfg = yaml.safe_load((tmp_path / "config.yaml").read_text())
+    walking = str(tmp_path / "checkpoints" / "walking.pt")
+    again = evaluate(walking, device="cpu", eval_cfg=cfg["eval"], output=tmp_path / "ev")
+    for key in ("fall_rate", "velocity_error", "heading_error_deg"):
+        logged = (tmp_path / "csv" / "scalars" / "walk" / f"{key}.csv").read_text().split()[1].split(",")[1]
+        assert float(logged) == pytest.approx(again[key], rel=1e-5), (key, logged, again[key])
 
 
 def test_corrupt_foreign_and_mismatched_checkpoints_give_clear_errors(ppo_run, tmp_path):

@@ -532,9 +532,13 @@ class HumanoidWalkEnv(EnvBase):
             )
 
     def _set_seed(self, seed: int | None) -> None:
+        """The random streams start again from ``seed`` and the push timers from where the build left
+        them: a walking test seeded alike in a used env (the one during training) is the same test
+        as in a fresh one."""
         seed = 0 if seed is None else int(seed)
         self.generator.manual_seed(seed)
         self.sim.generator.manual_seed(seed + 1)
+        self.sim.restart_push_schedule()
 
 
 @dataclass

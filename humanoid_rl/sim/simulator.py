@@ -150,6 +150,7 @@ class HumanoidSim:
         n = self.world_count
         self._time_since_push = torch.zeros(n, device=self.device)
         self._push_phase = torch.rand(n, generator=self.generator, device=self.device) * self.rand_cfg.push.interval_s
+        self._first_push_phase = self._push_phase.clone()  # what restart_push_schedule goes back to
         self._world_mask = torch.zeros(n + 1, dtype=torch.bool, device=self.device)  # + global world -1
         self._world_mask_wp = wp.from_torch(self._world_mask, dtype=wp.bool)
         self.joint_targets.copy_(self.default_joint_pos.expand(n, -1))
@@ -587,6 +588,12 @@ class HumanoidSim:
             flag.logical_and_(keep)
         self.body_contact.logical_and_(keep[:, None])
         self.foot_contact.logical_and_(keep[:, None])
+
+    def restart_push_schedule(self) -> None:
+        """Put the push timers back as the build left them (each world's first push at its random
+        phase), so that a test run again in this sim meets the pushes of a freshly built one."""
+        self._time_since_push.zero_()
+        self._push_phase.copy_(self._first_push_phase)
 
     def push(self, mask: torch.Tensor, delta_v: torch.Tensor) -> None:
         """Add ``delta_v`` (N, 3) [m/s] to the base velocity of the worlds where ``mask`` is true."""
