@@ -99,7 +99,7 @@ def test_same_seed_same_rollout(env4):
     assert not torch.equal(a, c)
 
 
-def test_a_seeded_env_replays_its_pushes():
+def test_a_seeded_env_replays_its_pushes(env4):
     """set_seed puts the push timers back as the build left them, so a test run again in one env
     (the walking test during training) meets the pushes a fresh env would: pushes every 0.3 s here,
     each world's first at its own phase, all within the 0.6 s rollout."""
@@ -107,8 +107,7 @@ def test_a_seeded_env_replays_its_pushes():
     env = make_env(num_envs=4, device="cpu", overrides=[*pushes_only, "randomization.push.interval_s=0.3"])
     a, b = _rollout(env, 5), _rollout(env, 5)
     assert torch.equal(a, b)
-    calm = make_env(num_envs=4, device="cpu", overrides=FLAT)
-    assert not torch.equal(a, _rollout(calm, 5))  # the pushes were there to replay
+    assert not torch.equal(a, _rollout(env4, 5))  # without pushes it differs: they were there to replay
 
 
 def test_command_in_the_local_frame_rotates_with_the_robot(env4):

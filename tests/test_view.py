@@ -64,27 +64,22 @@ def viewer(request):
 
 
 def _screenshot(browser, seconds: float = 30.0) -> bytes:
-    """The page as PNG. As in :func:`_wait`, a ChromeDriver timeout (the loaded machine's renderer
-    busy past its 10 s) is tried again until ``seconds`` have passed, and raised after that."""
+    """The page as PNG, through :func:`_wait`: a ChromeDriver timeout is tried again until ``seconds``
+    have passed, and raised after that."""
+    shot = _wait(browser.get_screenshot_as_png, seconds)
+    assert shot, "the browser gave no screenshot"
+    return shot
+
+
+def _wait(condition, seconds: float):
+    """``condition()``'s first truthy value within ``seconds``, else False."""
     from selenium.common.exceptions import TimeoutException
 
     end = time.monotonic() + seconds
     while True:
         try:
-            return browser.get_screenshot_as_png()
-        except TimeoutException:
-            if time.monotonic() >= end:
-                raise  # busy for the whole wait: that is a failure
-
-
-def _wait(condition, seconds: float) -> bool:
-    from selenium.common.exceptions import TimeoutException
-
-    end = time.monotonic() + seconds
-    while True:
-        try:
-            if condition():
-                return True
+            if value := condition():
+                return value
         except TimeoutException:  # on a loaded machine the page's renderer can be busy past ChromeDriver's 10 s
             if time.monotonic() >= end:
                 raise  # busy for the whole wait: that is a failure
