@@ -263,18 +263,37 @@ def write_results(sweep_dir: str | Path) -> Path:
 
 
 def _plot_line_search(rows: list[dict], path: Path) -> None:
+    """Best return, walking-test fall rate and velocity error against w_I: each seed a dot, the line
+    through the seeds' mean (the return alone does not rank the weights: each w_I pays its own reward)."""
     from matplotlib.figure import Figure
 
-    pts = sorted(
-        (float(r["w_imitation"]), r["return_best"])
-        for r in rows
-        if r["reward"] == "paper" and r["return_best"] is not None
+    panels = (  # title, the row's value, the walking test's bound on it (a dashed line)
+        ("best mean episode return", lambda r: r["return_best"], None),
+        ("walking test: fall rate", lambda r: r["metrics"] and r["metrics"].get("fall_rate"), "max_fall_rate"),
+        (
+            "walking test: velocity error [m/s]",
+            lambda r: r["metrics"] and r["metrics"].get("velocity_error"),
+            "max_velocity_error",
+        ),
     )
-    fig = Figure(figsize=(6, 3.5))
-    ax = fig.subplots()
-    ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-")
-    ax.set(xlabel="w_I (w_C = 1 - w_I)", ylabel="best mean episode return", title="Line search over w_I")
-    ax.grid(alpha=0.3)
+    paper = [r for r in rows if r["reward"] == "paper" and r["w_imitation"] is not None]
+    fig = Figure(figsize=(10, 3.2))
+    bounds = next((r["metrics"].get("criteria", {}) for r in paper if r["metrics"]), {})
+    for ax, (label, value, bound) in zip(fig.subplots(1, len(panels)), panels):
+        by_w: dict[float, list[float]] = defaultdict(list)
+        for r in paper:
+            v = value(r)
+            if v is not None and math.isfinite(float(v)):
+                by_w[float(r["w_imitation"])].append(float(v))
+        ws = sorted(by_w)
+        ax.plot([w for w in ws for _ in by_w[w]], [v for w in ws for v in by_w[w]], "o", alpha=0.4, color="C0")
+        ax.plot(ws, [float(np.mean(by_w[w])) for w in ws], "-", color="C0")
+        if bound in bounds:
+            ax.axhline(bounds[bound], ls="--", color="C3", lw=1, label="walking test's bound")
+            ax.legend(fontsize=8)
+        ax.set(xlabel="w_I (w_C = 1 - w_I)", title=label)
+        ax.grid(alpha=0.3)
+    fig.suptitle("Line search over w_I (dots: seeds; line: their mean)", fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
 

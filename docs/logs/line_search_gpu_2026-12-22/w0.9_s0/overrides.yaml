@@ -4,7 +4,7 @@
 - device=cuda
 - train.resume=auto
 - train.max_iterations=300
-- train.max_minutes=1.73
+- train.max_minutes=8.4
 - train.progress=False
 - sim.ground_contact=feet
 - terrain.resolution=0.4

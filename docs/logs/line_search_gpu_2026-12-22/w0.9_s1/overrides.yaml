@@ -1,0 +1,10 @@
+- reward.w_imitation=0.9
+- +experiment=ppo_line_search
+- seed=1
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=8.4
+- train.progress=False
+- sim.ground_contact=feet
+- terrain.resolution=0.4
