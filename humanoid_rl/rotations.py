@@ -7,8 +7,9 @@ computer without the project installed.)
 
 from __future__ import annotations
 
+import sys
+
 import numpy as np
-import torch
 
 __all__ = ["quat_to_matrix"]
 
@@ -16,7 +17,8 @@ __all__ = ["quat_to_matrix"]
 def quat_to_matrix(q):
     """(..., 4) unit quaternions x, y, z, w -> (..., 3, 3) rotation matrices: a torch tensor for a
     tensor (same dtype and device), else a float64 numpy array."""
-    if isinstance(q, torch.Tensor):
+    torch = sys.modules.get("torch")  # a tensor means torch is loaded; numpy callers never load it
+    if torch is not None and isinstance(q, torch.Tensor):
         stack = torch.stack
     else:
         q, stack = np.asarray(q, dtype=np.float64), np.stack
