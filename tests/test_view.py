@@ -63,7 +63,7 @@ def viewer(request):
     thread.join(timeout=10)
 
 
-def _screenshot(browser, seconds: float = 30.0) -> bytes:
+def _screenshot(browser, seconds: float = 90.0) -> bytes:
     """The page as PNG, through :func:`_wait`: a ChromeDriver timeout is tried again until ``seconds``
     have passed, and raised after that."""
     shot = _wait(browser.get_screenshot_as_png, seconds)
