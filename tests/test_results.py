@@ -42,7 +42,7 @@ def ablation(tmp_path_factory):
     return sweep, first_part
 
 
-@pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
+@pytest.mark.xdist_group("ablation")  # one ablation sweep for the four
 @pytest.mark.duration(45)
 def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     sweep, _ = ablation
@@ -73,7 +73,7 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     assert [line for line in missing.splitlines() if line.startswith("- ")] == expected
 
 
-@pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
+@pytest.mark.xdist_group("ablation")  # one ablation sweep for the four
 @pytest.mark.duration(45)
 def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(ablation):
     sweep, first_part = ablation  # the first part's table holds its own cells only; the second's holds both parts
@@ -107,7 +107,7 @@ def test_a_line_search_run_in_part_lists_the_planned_values_not_yet_run():
     assert not_yet_run([row(0.3), row(0.5, "ablation")]) == []  # two experiments in one directory: no single plan
 
 
-@pytest.mark.xdist_group("ablation")  # one ablation sweep for the three
+@pytest.mark.xdist_group("ablation")  # one ablation sweep for the four
 @pytest.mark.duration(45)
 def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
     import jupytext
@@ -129,3 +129,22 @@ def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
         for o in c.get("outputs", [])
     )
     assert os.environ["HRL_SWEEP_DIR"] in text
+
+
+@pytest.mark.xdist_group("ablation")  # one ablation sweep for the four
+def test_the_table_and_the_training_curves_are_made_without_torch(ablation):
+    """``python -m humanoid_rl.results`` and the notebook's curves read files only: they start without
+    torch and the simulator, as the notebook's kernel does."""
+    import subprocess
+    import sys
+
+    sweep, _ = ablation
+    run = next(sweep.glob("*/csv")).parent
+    code = (
+        "import sys; from humanoid_rl.results import write_results; "
+        "from humanoid_rl.evaluation.figures import read_scalars; "
+        f"write_results({str(sweep)!r}); assert read_scalars({str(run)!r}); "
+        "print(sorted(m for m in ('torch', 'warp', 'newton', 'torchrl', 'mujoco') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=PROJECT_ROOT)
+    assert out.stdout.strip() == "[]", out.stdout
