@@ -262,32 +262,39 @@ def write_results(sweep_dir: str | Path) -> Path:
     return write_text_atomic(sweep_dir / "results.md", "\n".join(parts) + "\n")
 
 
+# the line search plot's panels: title, the row's value, the walking test's bound on it (a dashed line)
+LINE_SEARCH_PANELS = (
+    ("best mean episode return", lambda r: r["return_best"], None),
+    ("walking test: fall rate", lambda r: (r["metrics"] or {}).get("fall_rate"), "max_fall_rate"),
+    ("walking test: velocity error [m/s]", lambda r: (r["metrics"] or {}).get("velocity_error"), "max_velocity_error"),
+)
+
+
+def line_search_points(rows: list[dict]) -> dict[str, dict[float, list[float]]]:
+    """For each panel of the plot, w_I -> the finite values of the runs on the paper's reward (one per seed)."""
+    points: dict[str, dict[float, list[float]]] = {}
+    for label, value, _ in LINE_SEARCH_PANELS:
+        by_w: dict[float, list[float]] = defaultdict(list)
+        for r in rows:
+            v = value(r) if r["reward"] == "paper" and r["w_imitation"] is not None else None
+            if v is not None and math.isfinite(float(v)):
+                by_w[float(r["w_imitation"])].append(float(v))
+        points[label] = dict(sorted(by_w.items()))
+    return points
+
+
 def _plot_line_search(rows: list[dict], path: Path) -> None:
     """Best return, walking-test fall rate and velocity error against w_I: each seed a dot, the line
     through the seeds' mean (the return alone does not rank the weights: each w_I pays its own reward)."""
     from matplotlib.figure import Figure
 
-    panels = (  # title, the row's value, the walking test's bound on it (a dashed line)
-        ("best mean episode return", lambda r: r["return_best"], None),
-        ("walking test: fall rate", lambda r: r["metrics"] and r["metrics"].get("fall_rate"), "max_fall_rate"),
-        (
-            "walking test: velocity error [m/s]",
-            lambda r: r["metrics"] and r["metrics"].get("velocity_error"),
-            "max_velocity_error",
-        ),
-    )
-    paper = [r for r in rows if r["reward"] == "paper" and r["w_imitation"] is not None]
+    points = line_search_points(rows)
+    bounds = next((r["metrics"].get("criteria", {}) for r in rows if r["metrics"]), {})
     fig = Figure(figsize=(10, 3.2))
-    bounds = next((r["metrics"].get("criteria", {}) for r in paper if r["metrics"]), {})
-    for ax, (label, value, bound) in zip(fig.subplots(1, len(panels)), panels):
-        by_w: dict[float, list[float]] = defaultdict(list)
-        for r in paper:
-            v = value(r)
-            if v is not None and math.isfinite(float(v)):
-                by_w[float(r["w_imitation"])].append(float(v))
-        ws = sorted(by_w)
-        ax.plot([w for w in ws for _ in by_w[w]], [v for w in ws for v in by_w[w]], "o", alpha=0.4, color="C0")
-        ax.plot(ws, [float(np.mean(by_w[w])) for w in ws], "-", color="C0")
+    for ax, (label, _, bound) in zip(fig.subplots(1, len(LINE_SEARCH_PANELS)), LINE_SEARCH_PANELS):
+        by_w = points[label]
+        ax.plot([w for w, vs in by_w.items() for _ in vs], [v for vs in by_w.values() for v in vs], "o", alpha=0.4)
+        ax.plot(list(by_w), [float(np.mean(vs)) for vs in by_w.values()], "-", color="C0")
         if bound in bounds:
             ax.axhline(bounds[bound], ls="--", color="C3", lw=1, label="walking test's bound")
             ax.legend(fontsize=8)

@@ -11,7 +11,7 @@ from conftest import run_entry_point
 from nbclient import NotebookClient
 
 from humanoid_rl import PROJECT_ROOT
-from humanoid_rl.results import _stat, collect_runs, not_yet_run, planned_runs
+from humanoid_rl.results import _plot_line_search, _stat, collect_runs, line_search_points, not_yet_run, planned_runs
 from humanoid_rl.train import main as train_main
 
 TINY = [
@@ -92,6 +92,26 @@ def test_runs_come_in_job_order_and_partial_statistics_say_so(tmp_path):
     assert [r["run"] for r in collect_runs(tmp_path)] == ["0", "1", "2", "10", "11"]  # not 0, 1, 10, 11, 2
     assert _stat([1.0, None, 3.0]) == "2 ± 1 (2 of 3)"  # a mean over the runs that have a value, and how many
     assert _stat([2.0, 2.0]) == "2 ± 0" and _stat([None, float("nan")]) == "n/a"
+
+
+def test_the_line_search_plot_has_a_point_per_seed_and_skips_what_was_not_measured(tmp_path):
+    def row(w, seed, ret, falls, verr, reward="paper"):
+        metrics = None if falls is None else {"fall_rate": falls, "velocity_error": verr, "criteria": {}}
+        return {"reward": reward, "w_imitation": w, "seed": seed, "return_best": ret, "metrics": metrics}
+
+    rows = [
+        row(0.7, 0, 696.0, 0.0, 0.136),
+        row(0.3, 0, 664.0, 0.03125, 0.073),
+        row(0.3, 1, 677.0, 0.09375, float("nan")),  # every episode fell before the errors were measured
+        row(0.5, 0, 672.0, None, None),  # no walking test yet
+        row(0.9, 0, 1170.0, 0.0, 1.2, reward="alive"),  # r' has no w_I trade-off to plot
+    ]
+    points = line_search_points(rows)
+    assert points["best mean episode return"] == {0.3: [664.0, 677.0], 0.5: [672.0], 0.7: [696.0]}
+    assert points["walking test: fall rate"] == {0.3: [0.03125, 0.09375], 0.7: [0.0]}
+    assert points["walking test: velocity error [m/s]"] == {0.3: [0.073], 0.7: [0.136]}
+    _plot_line_search(rows, tmp_path / "w.png")
+    assert (tmp_path / "w.png").stat().st_size > 5_000
 
 
 def test_a_line_search_run_in_part_lists_the_planned_values_not_yet_run():
