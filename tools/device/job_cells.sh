@@ -9,9 +9,10 @@
 # then runs its walking test; the same call again on a warm machine, or with the sweep directories
 # and their last.pt files carried to a new one, goes on. Back in $OUT: abl_gpu.tar and line_gpu.tar
 # (the sweep directories without checkpoints and TensorBoard files; each call's output of a cell is its
-# stdout_HHMMSS.log) and
-# <cell>_last.pt for each unfinished cell (at most 6), to put back as
-# runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is more overrides for every cell; unset, it is
+# stdout_HHMMSS.log), policies.tar (each cell's tested best.pt as a policy-only checkpoint,
+# runs/sweeps/<sweep>/<cell>/best_policy.pt, about 1.5 MB each, for `python -m humanoid_rl.evaluate
+# checkpoint=... device=cpu` here) and <cell>_last.pt for each unfinished cell (at most 5), to put back
+# as runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is more overrides for every cell; unset, it is
 # the cheaper rough ground that docs/results.md's GPU tables were made on
 # ("sim.ground_contact=feet terrain.resolution=0.4"); EXTRA= (empty) trains on the paper's default
 # ground, which takes more GPU memory a run. DEVICE (default cuda), ITERS (300) and MARGIN (1.5, the
@@ -46,8 +47,18 @@ n=0
 for d in runs/sweeps/abl_gpu/*/ runs/sweeps/line_gpu/*/; do
   [ -f "$d/checkpoints/last.pt" ] || continue
   grep -q "iter $ITERS/$ITERS" "$d/train.log" 2>/dev/null && continue
-  [ $n -lt 6 ] && cp "$d/checkpoints/last.pt" "$OUT/$(basename "$d")_last.pt" && n=$((n + 1))
+  [ $n -lt 5 ] && cp "$d/checkpoints/last.pt" "$OUT/$(basename "$d")_last.pt" && n=$((n + 1))
 done
+# each cell's tested policy, policy-only (the walking test after each chunk ran on its best.pt)
+python3 - <<'PY'
+from pathlib import Path
+from humanoid_rl.agents.checkpoint import save_policy_checkpoint
+for sweep in ("abl_gpu", "line_gpu"):
+    for best in sorted(Path("runs/sweeps", sweep).glob("*/checkpoints/best.pt")):
+        if (best.parents[1] / "eval" / "metrics.json").is_file():
+            save_policy_checkpoint(best, best.parents[1] / "best_policy.pt")
+PY
+find runs/sweeps -name best_policy.pt | tar -cf $OUT/policies.tar -T -
 for s in abl_gpu line_gpu; do
   [ -d runs/sweeps/$s ] || continue
   python3 -m humanoid_rl.results runs/sweeps/$s > /dev/null 2>&1
