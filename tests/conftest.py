@@ -127,3 +127,19 @@ def run_entry_point(main, *args: str) -> None:
         root.handlers[:] = handlers
         root.setLevel(level)
         GlobalHydra.instance().clear()
+
+
+def heavy_imports_of(code: str) -> list[str]:
+    """Run ``code`` in a fresh interpreter at the project root and return which of torch, Warp,
+    Newton, TorchRL and MuJoCo it left loaded (the seconds each new process of that path pays)."""
+    import json
+    import subprocess
+
+    from humanoid_rl import PROJECT_ROOT
+
+    heavy = ("torch", "warp", "newton", "torchrl", "mujoco")
+    probe = f"\nimport json, sys; print(json.dumps([m for m in {heavy!r} if m in sys.modules]))"
+    out = subprocess.run(
+        [sys.executable, "-c", code + probe], capture_output=True, text=True, check=True, cwd=PROJECT_ROOT
+    )
+    return json.loads(out.stdout.strip().splitlines()[-1])

@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import heavy_imports_of
 
-from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.clips import main
 from humanoid_rl.motion import (
     MAX_JOINT_SPEED,
@@ -167,16 +167,10 @@ def test_public_walks_import_without_a_broken_clip(tmp_path, folder, robot):
 def test_the_importers_workers_run_without_torch(tmp_path, spec):
     """Each of a batch import's workers is a fresh interpreter: the BVH importer and the clip checks run
     on numpy, and loading torch (or the simulator) would add seconds to every worker's start."""
-    import subprocess
-    import sys
-
     path = _walk_file(spec, tmp_path / "walk.bvh")
     code = (
-        "import sys; from pathlib import Path; import humanoid_rl.clips; "
-        "from humanoid_rl.motion.batch import import_one; "
-        f"row = import_one(Path({str(path)!r}), 'humanoid16', Path({str(tmp_path)!r}), 'walk.txt'); "
-        "print(row.verdict, sorted(m for m in ('torch', 'warp', 'newton', 'torchrl') if m in sys.modules))"
+        "from pathlib import Path; import humanoid_rl.clips; from humanoid_rl.motion.batch import import_one; "
+        f"import_one(Path({str(path)!r}), 'humanoid16', Path({str(tmp_path)!r}), 'walk.txt')"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=PROJECT_ROOT)
-    assert out.stdout.split()[-1] == "[]", out.stdout
-    assert (tmp_path / "walk.txt").is_file(), out.stdout
+    assert heavy_imports_of(code) == []
+    assert (tmp_path / "walk.txt").is_file()  # the import ran to its end

@@ -7,7 +7,7 @@ import os
 
 import nbformat
 import pytest
-from conftest import run_entry_point
+from conftest import heavy_imports_of, run_entry_point
 from nbclient import NotebookClient
 
 from humanoid_rl import PROJECT_ROOT
@@ -155,16 +155,10 @@ def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
 def test_the_table_and_the_training_curves_are_made_without_torch(ablation):
     """``python -m humanoid_rl.results`` and the notebook's curves read files only: they start without
     torch and the simulator, as the notebook's kernel does."""
-    import subprocess
-    import sys
-
     sweep, _ = ablation
     run = next(sweep.glob("*/csv")).parent
     code = (
-        "import sys; from humanoid_rl.results import write_results; "
-        "from humanoid_rl.evaluation.figures import read_scalars; "
-        f"write_results({str(sweep)!r}); assert read_scalars({str(run)!r}); "
-        "print(sorted(m for m in ('torch', 'warp', 'newton', 'torchrl', 'mujoco') if m in sys.modules))"
+        "from humanoid_rl.results import write_results; from humanoid_rl.evaluation.figures import read_scalars; "
+        f"write_results({str(sweep)!r}); assert read_scalars({str(run)!r})"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=PROJECT_ROOT)
-    assert out.stdout.strip() == "[]", out.stdout
+    assert heavy_imports_of(code) == []
