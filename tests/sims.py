@@ -29,12 +29,20 @@ NO_RANDOMIZATION = RandomizationConfig(
 )
 
 
-def make_sim(spec: RobotSpec, world_count: int = 4, *, terrain: str = "flat", randomization=NO_RANDOMIZATION, **kw):
+def make_sim(
+    spec: RobotSpec,
+    world_count: int = 4,
+    *,
+    terrain: str | TerrainConfig = "flat",
+    randomization=NO_RANDOMIZATION,
+    **kw,
+):
+    """A simulator on the test device; ``terrain`` a kind ("flat", "rough": its defaults) or a whole config."""
     return HumanoidSim(
         spec,
         world_count=world_count,
         device=DEVICE,
-        terrain=TerrainConfig(kind=terrain),
+        terrain=TerrainConfig(kind=terrain) if isinstance(terrain, str) else terrain,
         randomization=randomization,
         **kw,
     )
