@@ -156,7 +156,6 @@ def test_play_renders_the_requested_frames(tiny_run, tmp_path):
     assert len(video) == 5 and video[0].shape == (120, 160, 3)
 
 
-@pytest.mark.duration(30)
 def test_a_walking_test_that_has_failed_can_end_early_with_the_same_verdict(tiny_run):
     """stop_when_failed (the walking test during training): the untrained policy's robots fall, so the
     test ends at the first whole second with more falls than 5% of the worlds, not after 4 s, and

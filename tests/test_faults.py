@@ -86,7 +86,7 @@ def _faults():
     return faults
 
 
-@pytest.mark.duration(35)
+@pytest.mark.duration(60)
 def test_a_run_killed_inside_a_checkpoint_write_resumes_and_its_logs_have_one_row_per_iteration(tmp_path):
     """One fault of bench/faults.py's 20 (``python bench/faults.py --kills 20`` is the long version):
     SIGKILL inside a checkpoint write, in a subprocess; then the same run continued here to its end."""

@@ -69,7 +69,7 @@ def test_the_g1s_generated_clip_is_plausible(g1):
     assert report["arm_leg_correlation"] < -0.5  # the arms swing against the legs, found by role
 
 
-@pytest.mark.duration(25)
+@pytest.mark.duration(60)
 def test_the_g1_env_passes_its_spec_check_trains_exports_and_runs_in_mujoco(tmp_path):
     """``robot=g1`` alone selects the G1's clip and its deployed gains; a two-iteration run under
     ``randomization=sim2real`` exports, per-joint action scales included, and drives plain MuJoCo."""
@@ -218,7 +218,7 @@ def _survival(robot: str, actions=None, *, worlds: int = 8, steps: int = 90):
     return fell_at, torch.stack(torques), sim.robot
 
 
-@pytest.mark.duration(25)
+@pytest.mark.duration(60)
 def test_the_deployed_gains_action_range_can_do_what_the_stiff_servos_do():
     """On the deployed gains the clip's pose alone (a zero action) falls sooner than on the stiff
     servos; the stiff servos' own torques, scripted open loop as actions of the deployed robot

@@ -57,7 +57,7 @@ def test_a_config_key_added_since_a_checkpoint_loads_at_the_value_it_was_trained
     assert load_checkpoint(tmp_path / "feet.pt")["config"]["sim"]["ground_contact"] == "feet"  # a key it has is kept
 
 
-@pytest.mark.duration(45)
+@pytest.mark.duration(25)
 def test_the_shipped_policy_walks_towards_the_command_in_short_episodes(tmp_path):
     m = _short_walking_test(PRETRAINED, episodes=16, seconds=5.0, output=tmp_path)
     assert m["fall_rate"] <= 3 / 16, m  # rough ground, friction and mass randomization, pushes

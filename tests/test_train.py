@@ -403,7 +403,7 @@ def test_a_run_continued_from_its_last_checkpoint_alone_is_tested_on_it(ppo_run,
     assert metrics["checkpoint"].endswith("last.pt") and metrics["iteration"] == it
 
 
-@pytest.mark.duration(50)
+@pytest.mark.duration(25)
 def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_path):
     """train.walk_test_every through the entry point: the current actor takes the walking test
     (eval.*) every N iterations. Started from the shipped policy with the actor held during the

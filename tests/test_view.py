@@ -88,7 +88,7 @@ def _wait(condition, seconds: float):
         time.sleep(0.2)
 
 
-@pytest.mark.duration(45)
+@pytest.mark.duration(25)
 def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser):
     from PIL import Image
     from selenium.webdriver.common.by import By
