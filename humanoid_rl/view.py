@@ -207,6 +207,10 @@ class Viewer:
     def _build_scene(self) -> None:
         scene, sim = self.server.scene, self.walk.sim
         scene.set_up_direction("+z")
+        # lit by viser's two directional lights and a hemisphere light: no shadow maps and no
+        # image-based lighting, the costs a software-rendering browser cannot keep up with
+        scene.configure_default_lights(enabled=True, cast_shadow=False)
+        scene.configure_environment_map(None)
         scene.add_light_hemisphere("/light", intensity=1.2)
         g = sim.ground_height
         if g.flat:
@@ -235,7 +239,14 @@ class Viewer:
                 scene.add_icosphere(name, color=ROBOT_RGB, **p, **NO_SHADOWS)
             else:
                 scene.add_cylinder(name, color=ROBOT_RGB, **p, **NO_SHADOWS)
-        self.arrows = None
+        self.arrows = scene.add_arrows(  # the command's and the actual velocity's, moved by update()
+            "/arrows",
+            points=np.zeros((2, 2, 3), np.float32),
+            colors=np.array([COMMAND_RGB, VELOCITY_RGB], np.uint8),
+            shaft_radius=0.015,
+            head_radius=0.04,
+            head_length=0.08,
+        )
 
     def _build_gui(self) -> None:
         gui, w = self.server.gui, self.walk
@@ -293,14 +304,7 @@ class Viewer:
                 frame.position, frame.wxyz = tuple(p), (q[3], q[0], q[1], q[2])
             start = root + np.array([0.0, 0.0, 0.45])
             pts = np.array([[start, start + np.r_[cmd, 0.0]], [start, start + np.r_[vel, 0.0]]], np.float32)
-            self.arrows = self.server.scene.add_arrows(
-                "/arrows",
-                points=pts,
-                colors=np.array([COMMAND_RGB, VELOCITY_RGB], np.uint8),
-                shaft_radius=0.015,
-                head_radius=0.04,
-                head_length=0.08,
-            )
+            self.arrows.points = pts
         if self.follow.value:  # from behind and to the right of the commanded direction: the arrows side-on
             side = w.direction - math.radians(120)
             eye = root + np.array([2.8 * math.cos(side), 2.8 * math.sin(side), 0.9])
