@@ -4,7 +4,6 @@ and the G1's shipped policies."""
 
 from __future__ import annotations
 
-import io
 import math
 import shutil
 import socket
@@ -63,12 +62,14 @@ def viewer(request):
     thread.join(timeout=10)
 
 
-def _screenshot(browser, seconds: float = 90.0) -> bytes:
-    """The page as PNG, through :func:`_wait`: a ChromeDriver timeout is tried again until ``seconds``
-    have passed, and raised after that."""
-    shot = _wait(browser.get_screenshot_as_png, seconds)
-    assert shot, "the browser gave no screenshot"
-    return shot
+def _rendered_scene(viewer, seconds: float = 180.0) -> np.ndarray:
+    """The 3D view as the page draws it, asked of the page through the viewer's own server (viser's
+    ``get_render``: the page renders one frame and sends it back). ChromeDriver's screenshot gives
+    up after 10 s of a busy renderer, as a software-rendering browser's is on a loaded machine; this
+    waits up to ``seconds``."""
+    clients = list(viewer.server.get_clients().values())
+    assert clients, "the page never connected to the viewer"
+    return np.asarray(clients[0].get_render(height=320, width=480, timeout=seconds)).astype(int)
 
 
 def _wait(condition, seconds: float):
@@ -90,7 +91,6 @@ def _wait(condition, seconds: float):
 
 @pytest.mark.duration(25)
 def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser):
-    from PIL import Image
     from selenium.webdriver.common.by import By
 
     browser.get(viewer.url)
@@ -104,11 +104,11 @@ def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser
 
     assert _wait(button_ready, 60), "the page never showed its controls"
     time.sleep(3)  # let the scene arrive and draw
-    shot = np.asarray(Image.open(io.BytesIO(_screenshot(browser))).convert("RGB")).astype(int)
-    # not blank: the 3D view (left of the control panel) shows the orange robot and the grey ground
-    scene = shot[:, : shot.shape[1] // 2]
-    robot = (scene[..., 0] > 170) & (scene[..., 1] > 100) & (scene[..., 1] < 175) & (scene[..., 2] < 110)
-    assert robot.sum() > 200, f"no robot in the screenshot ({robot.sum()} orange pixels)"
+    # not blank: the 3D view shows the orange robot and the grey ground
+    scene = _rendered_scene(viewer)
+    r, g, b = scene[..., 0], scene[..., 1], scene[..., 2]
+    robot = (r > 120) & (r - b > 70) & (r > g) & (g > b)  # the robot's orange, lit or shaded; the ground is bluish
+    assert robot.sum() > 200, f"no robot in the rendered view ({robot.sum()} orange pixels of 480 x 320)"
     assert scene.std() > 10
     walk = viewer.walk
 
