@@ -22,6 +22,11 @@ ROBOT_YAML = PROJECT_ROOT / "conf" / "robot" / "humanoid16.yaml"
 # a training run of a few seconds on the CPU: 4 worlds, small networks, flat ground (conf/size/tiny.yaml)
 TINY_TRAINING = ["device=cpu", "+size=tiny"]
 
+# A checkpoint's rough ground sampled at its bump grid (terrain.resolution=0.4: the same bumps, a
+# sixteenth of the samples, MuJoCo's triangles between): on a CPU half the cost of building and
+# stepping the 0.1 m default, for the tests of shipped policies where the fine ground is not the subject.
+COARSE_GROUND = {"terrain": {"resolution": 0.4}}
+
 NO_RANDOMIZATION = RandomizationConfig(
     friction=FrictionRandomization(enabled=False),
     mass=MassRandomization(enabled=False),

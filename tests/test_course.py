@@ -6,6 +6,7 @@ import json
 import math
 
 import pytest
+from sims import COARSE_GROUND
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.evaluate import evaluate
@@ -25,7 +26,7 @@ EVAL = {
 
 @pytest.mark.duration(15)
 def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
-    m = evaluate(str(SHIPPED), device="cpu", eval_cfg=dict(EVAL), output=tmp_path)
+    m = evaluate(str(SHIPPED), device="cpu", eval_cfg=dict(EVAL), output=tmp_path, changes=COARSE_GROUND)
     assert json.loads((tmp_path / "metrics.json").read_text()) == json.loads(json.dumps(m))
     for key in (
         "walking",
@@ -43,7 +44,9 @@ def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
     assert turn["command"] == pytest.approx([math.cos(math.pi / 4), math.sin(math.pi / 4)])
     # the robot turns to the new command: after the settle time its heading error is small. The shipped
     # policy falls in 4 of 96 course episodes (docs/results.md), each in a turn; which of this
-    # test's 4 episodes falls, if any, depends on the CPU's rounding, so one fall is allowed
+    # test's 4 episodes falls, if any, depends on the CPU's rounding, so one fall is allowed. On the
+    # ground at its bump grid (2026-12-23) seed 0 had one fall, as on the 0.1 m ground, and seeds 1-3
+    # none; the turn's heading error 5.8-9.0 degrees, settled in 0.66-0.80 s.
     assert m["fall_rate"] <= 0.25
     assert turn["heading_error_deg"] < 15.0 and turn["unsettled"] == 0.0
     assert 0.0 < turn["settle_s_mean"] < 3.0  # it takes a moment to turn 45 degrees
@@ -53,9 +56,8 @@ def test_the_shipped_policy_turns_with_a_short_course(tmp_path):
 def test_a_stop_counts_its_speed_and_no_heading(tmp_path):
     course = tmp_path / "stop.yaml"
     course.write_text("settle_s: 1.0\nsegments:\n  - {seconds: 2, speed: 1.0}\n  - {seconds: 2, speed: 0}\n")
-    m = evaluate(
-        str(SHIPPED), device="cpu", eval_cfg={**EVAL, "episodes": 2, "course": str(course)}, output=tmp_path / "out"
-    )
+    eval_cfg = {**EVAL, "episodes": 2, "course": str(course)}
+    m = evaluate(str(SHIPPED), device="cpu", eval_cfg=eval_cfg, output=tmp_path / "out", changes=COARSE_GROUND)
     walk, stop = m["segments"]
     assert stop["command"] == [0.0, 0.0] and stop["heading_error_deg"] is None
     assert (

@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 import pytest
+from sims import COARSE_GROUND, offscreen_gl_problem
 from sims import TINY_TRAINING as TINY
-from sims import offscreen_gl_problem
 
 from humanoid_rl.agents import Trainer
 from humanoid_rl.config import compose_config
@@ -166,7 +166,8 @@ def test_a_walking_test_that_has_failed_can_end_early_with_the_same_verdict(tiny
 
     changes, criteria = walking_test_env_changes({**EVAL, "seconds": 4.0})
     for checkpoint, walks in ((tiny_run, False), (PROJECT_ROOT / "pretrained" / "ppo_walk.pt", True)):
-        loaded = load_policy(checkpoint, num_envs=4, device="cpu", env_changes=changes)
+        ground = COARSE_GROUND if walks else None  # the shipped policy's ground at its bump grid
+        loaded = load_policy(checkpoint, num_envs=4, device="cpu", env_changes=changes, config_changes=ground)
         runs = [  # one env, as during training: each test seeds it, and so meets the same pushes
             run_walking_test(loaded.env, loaded.actor, seconds=4.0, criteria=criteria, stop_when_failed=stop)
             for stop in (False, True)
@@ -193,7 +194,8 @@ def test_a_walking_test_ends_early_when_its_velocity_error_can_no_longer_pass():
 
     changes, criteria = walking_test_env_changes({**EVAL, "seconds": 6.0})
     criteria = dataclasses.replace(criteria, max_velocity_error=0.01, settle_s=1.0)
-    loaded = load_policy(PROJECT_ROOT / "pretrained" / "ppo_walk.pt", num_envs=2, device="cpu", env_changes=changes)
+    shipped = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
+    loaded = load_policy(shipped, num_envs=2, device="cpu", env_changes=changes, config_changes=COARSE_GROUND)
     m, _ = run_walking_test(loaded.env, loaded.actor, seconds=6.0, criteria=criteria, stop_when_failed=True)
     assert m["walking"] is False and m["fall_rate"] == 0.0 and m["stopped_at_s"] is not None
     assert m["stopped_at_s"] < 6.0 and m["velocity_error"] > 0.01, m

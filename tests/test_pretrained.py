@@ -3,17 +3,21 @@
 This is a regression check of the shipped file (it loads policy-only, its normalization and
 observation layout still match the env, it still walks towards the command), not the walking
 verdict: the full test (``python -m humanoid_rl.evaluate``, 32 episodes of 20 s by default) and its
-numbers are in docs/training-notes.md. The bounds leave room for the policy's measured spread: over
-seeds 0-3 of this very test on a 2-core CPU machine (2026-12-22; the policy trained from scratch on
-an H100 on 2026-12-15, with sole studs), 0-2 of 16 robots fell within 5 s, velocity error
-0.099-0.131 m/s, heading error 6.3-8.4 degrees, 4.4-4.9 m walked. A broken policy (wrong
-normalization or layout) falls within about a second and walks nowhere.
+numbers are in docs/training-notes.md. The short tests run on the policy's rough ground sampled at
+its bump grid (the same bumps as the 0.1 m ground it trained on), at half the CPU cost. The bounds
+leave room for the policy's measured spread: over seeds 0-3 of this very test on a 2-core CPU
+machine (the policy trained from scratch on an H100 on 2026-12-15, with sole studs), 0-2 of 16
+robots fell within 5 s, velocity error 0.112-0.122 m/s, heading error 6.9-8.4 degrees, 4.4-4.8 m
+walked (2026-12-23; on the 0.1 m ground on 2026-12-22: 0-2 falls, 0.099-0.131 m/s, 6.3-8.4 degrees,
+4.4-4.9 m). A broken policy (wrong normalization or layout) falls within about a second and walks
+nowhere.
 """
 
 from __future__ import annotations
 
 import pytest
 import torch
+from sims import COARSE_GROUND
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import load_checkpoint
@@ -24,7 +28,8 @@ PRETRAINED = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
 
 
 def _short_walking_test(checkpoint, *, episodes: int, seconds: float, output) -> dict:
-    """The walking test's command and criteria (conf/eval/default.yaml) in fewer, shorter episodes."""
+    """The walking test's command and criteria (conf/eval/default.yaml) in fewer, shorter episodes, on
+    the checkpoint's ground sampled at its bump grid (``sims.COARSE_GROUND``)."""
     eval_cfg = {
         "episodes": episodes,
         "seconds": seconds,
@@ -34,7 +39,7 @@ def _short_walking_test(checkpoint, *, episodes: int, seconds: float, output) ->
         "output": None,
         "criteria": {"max_fall_rate": 0.05, "max_velocity_error": 0.15, "max_heading_error_deg": 15.0, "settle_s": 3.0},
     }
-    return evaluate(str(checkpoint), device="cpu", eval_cfg=eval_cfg, output=output)
+    return evaluate(str(checkpoint), device="cpu", eval_cfg=eval_cfg, output=output, changes=COARSE_GROUND)
 
 
 def test_the_shipped_policy_is_small_and_policy_only():
@@ -90,8 +95,9 @@ def test_each_robot_has_a_shipped_policy_that_the_commands_pick_without_a_checkp
 def test_the_shipped_g1_policy_walks_towards_the_command_in_short_episodes(tmp_path):
     """pretrained/g1_walk.pt (2026-12-21, H200): on a 2-core CPU machine its full walking test
     (16 episodes of 20 s, eval.seed=11) had 0 falls, 0.098 m/s and 6.0 degrees (docs/results.md).
-    This short one, over seeds 0-3 (2026-12-22): no falls, 0.090-0.106 m/s, 5.5-6.2 degrees,
-    4.4-4.5 m walked."""
+    This short one, over seeds 0-3 (2026-12-23, the ground at its bump grid): 0-1 falls of 8 (one,
+    with seed 2), 0.097-0.123 m/s, 6.2-7.6 degrees, 4.3-4.5 m walked (on the 0.1 m ground it trained
+    on, 2026-12-22: no falls, 0.090-0.106 m/s, 5.5-6.2 degrees, 4.4-4.5 m)."""
     from humanoid_rl.cli import SHIPPED_POLICIES
 
     m = _short_walking_test(SHIPPED_POLICIES["g1"], episodes=8, seconds=4.5, output=tmp_path)
