@@ -15,6 +15,7 @@ from humanoid_rl.motion.reference import heading_yaw, yaw_quat
 from humanoid_rl.rewards import RewardConfig
 
 FLAT = ["terrain=flat", "randomization=none"]
+COARSE = ["terrain.resolution=0.4"]  # the rough ground at its bump grid: half the CPU cost (sims.COARSE_GROUND)
 
 
 @pytest.fixture(scope="module")
@@ -32,7 +33,8 @@ def test_check_env_specs(n, env4):
 
 @pytest.mark.parametrize("autoreset", [True, False])
 def test_random_rollout_stays_finite_and_resets_fallen_worlds(autoreset):
-    env = make_env(num_envs=4, device="cpu", overrides=[f"env.autoreset={str(autoreset).lower()}"])  # rough, randomized
+    autoreset_override = f"env.autoreset={str(autoreset).lower()}"
+    env = make_env(num_envs=4, device="cpu", overrides=[*COARSE, autoreset_override])  # rough, randomized
     env.set_seed(0)
     td = env.rollout(200, break_when_any_done=False)
     obs, done = td["next", "observation"], td["next", "done"].squeeze(-1)
@@ -49,9 +51,9 @@ def test_random_rollout_stays_finite_and_resets_fallen_worlds(autoreset):
 def test_a_heightfield_too_small_for_an_episodes_walk_is_warned_about(caplog):
     # 5 m spawn + 1.2 m/s x 20 s = 29 m from the centre: the default 60 m field holds it, 40 m does not
     with caplog.at_level(logging.WARNING, logger="humanoid_rl.envs.walk_env"):
-        make_env(num_envs=1, device="cpu")
+        make_env(num_envs=1, device="cpu", overrides=COARSE)
         assert not [r for r in caplog.records if "terrain.size" in r.message]
-        make_env(num_envs=1, device="cpu", overrides=["terrain.size=40"])
+        make_env(num_envs=1, device="cpu", overrides=[*COARSE, "terrain.size=40"])
     (msg,) = [r.message for r in caplog.records if "terrain.size" in r.message]
     assert "terrain.size=40 m" in msg and "29.0 m from the centre" in msg and "terrain.size >= 58" in msg
 
@@ -250,7 +252,7 @@ def test_the_papers_zero_start():
 
 
 def test_autoreset_resets_done_worlds_inside_the_step_without_torchrl_resets():
-    env = make_env(num_envs=4, device="cpu", overrides=["env.autoreset=true", "env.episode_s=0.5"])
+    env = make_env(num_envs=4, device="cpu", overrides=[*COARSE, "env.autoreset=true", "env.episode_s=0.5"])
     check_env_specs(env, seed=0)
     base = env.base_env
     calls = []
@@ -271,7 +273,7 @@ def test_autoreset_resets_done_worlds_inside_the_step_without_torchrl_resets():
 
 
 def test_staggered_episodes_time_out_at_spread_times_then_run_full_length():
-    env = make_env(num_envs=8, device="cpu", overrides=["env.episode_s=0.5"])
+    env = make_env(num_envs=8, device="cpu", overrides=[*COARSE, "env.episode_s=0.5"])
     base = env.base_env
     env.set_seed(0)
     td = env.reset()
@@ -303,6 +305,7 @@ def test_the_trainer_staggers_the_first_episodes_unless_told_not_to(tmp_path):
                 "algo.minibatches=1",
                 "algo.epochs=1",
                 f"train.stagger_episodes={flag}",
+                *COARSE,
             ]
         )
         trainer = Trainer(cfg, tmp_path / flag)
@@ -334,6 +337,7 @@ def test_training_with_autoreset_has_finite_losses_and_episode_stats(tmp_path):
             "agent.critic_hidden=[32]",
             "algo.minibatches=2",
             "algo.epochs=1",
+            *COARSE,
         ]
     )
     m = Trainer(cfg, tmp_path).train()
