@@ -11,6 +11,7 @@ import sys
 import numpy as np
 import pytest
 import torch
+from sims import COARSE_GROUND
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 
 from humanoid_rl import PROJECT_ROOT
@@ -48,7 +49,7 @@ def test_the_controller_sees_and_acts_as_the_training_env(shipped_export):
     """Over a walk of our env with the shipped policy: the controller builds the env's observation
     from the robot's state, and its ONNX policy gives the env actor's actions for it."""
     changes = {"command": {"fixed": list(PAPER_COMMAND), "resample_s": 0.0}, "autoreset": False}
-    policy = load_policy(SHIPPED, num_envs=1, device="cpu", env_changes=changes)
+    policy = load_policy(SHIPPED, num_envs=1, device="cpu", env_changes=changes, config_changes=COARSE_GROUND)
     env, base = policy.env, policy.env.base_env
     ctrl = WalkController(shipped_export)
     td = env.reset()
@@ -94,7 +95,9 @@ def test_the_controller_follows_a_family_of_clips_as_the_env_does(tmp_path):
 
     course = [(0.4, 0.0), (0.0, 0.0), (0.6, 0.35), (1.0, 0.0)]  # clips 1, 0 (stand), 2, 3
     changes = {"command": {"fixed": list(course[0]), "resample_s": 0.0}, "autoreset": False}
-    policy = load_policy(tmp_path / "family.pt", num_envs=1, device="cpu", env_changes=changes)
+    policy = load_policy(
+        tmp_path / "family.pt", num_envs=1, device="cpu", env_changes=changes, config_changes=COARSE_GROUND
+    )
     env, base = policy.env, policy.env.base_env
     ctrl = WalkController(tmp_path / "exported")
     td = env.reset()
