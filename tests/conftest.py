@@ -19,8 +19,8 @@ DEVICE = os.environ.get("HUMANOID_RL_TEST_DEVICE", "cpu")
 
 # One torch thread in each worker and in the processes tests start (set here, before the workers
 # start, so they inherit it): the workers already fill every core, and torch's extra threads only
-# spin-wait for a core. Alone on a 2-core machine beside one busy process, the shipped policy's short
-# walk took 16-17 s and 39-40 s of CPU with one thread, 21-23 s and 46-50 s with two (2026-12-23).
+# spin-wait for a core. On a 2-core machine, with one busy process beside it, the shipped policy's
+# short walk took 16-17 s and 39-40 s of CPU with one thread, 21-23 s and 46-50 s with two (2026-12-23).
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 # The largest of Warp's modules that building the default env compiles (a cold build on a 2-core
