@@ -617,7 +617,9 @@ def test_two_gloo_ranks_end_with_identical_parameters(tmp_path, compiled_kernels
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    mp.spawn(_ddp_worker, args=(2, port, str(tmp_path)), nprocs=2, join=True)
+    # forked, the ranks start with this process's imports (a spawned rank imports the stack anew: 39 s
+    # against 4 s for this test on a 2-core machine); what is tested is what the ranks do once they run
+    mp.start_processes(_ddp_worker, args=(2, port, str(tmp_path)), nprocs=2, join=True, start_method="fork")
     a = torch.load(tmp_path / "actor_rank0.pt", weights_only=True)
     b = torch.load(tmp_path / "actor_rank1.pt", weights_only=True)
     for k in a:
