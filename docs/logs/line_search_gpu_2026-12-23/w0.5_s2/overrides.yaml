@@ -1,0 +1,10 @@
+- reward.w_imitation=0.5
+- +experiment=ppo_line_search
+- seed=2
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=5.1
+- train.progress=False
+- sim.ground_contact=feet
+- terrain.resolution=0.4
