@@ -104,6 +104,19 @@ def compiled_kernels() -> None:
     env.close()
 
 
+@pytest.fixture(scope="session")
+def shipped_export(tmp_path_factory):
+    """``pretrained/ppo_walk.pt`` exported for deployment (``policy.onnx``, ``policy.json``) once per
+    worker, for the tests that read it (sim-to-sim, the exported files' bad-input tests): an export
+    costs several seconds of ONNX tracing. Tests copy what they change; none writes here."""
+    from humanoid_rl import PROJECT_ROOT
+    from humanoid_rl.evaluation.export import export_policy
+
+    out = tmp_path_factory.mktemp("shipped_export")
+    export_policy(str(PROJECT_ROOT / "pretrained" / "ppo_walk.pt"), out)
+    return out
+
+
 def pytest_collection_modifyitems(config, items) -> None:
     """The longest tests (marker ``duration``, seconds on two cores) start first, so that the
     pytest-xdist workers finish together: a worker holds its next few tests, and a long one among

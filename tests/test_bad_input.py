@@ -211,21 +211,11 @@ def test_the_checkpoint_loader(tmp_path_factory, checkpoint_bytes, data):
     assert not Path("/tmp/humanoid_rl_pwned").exists()
 
 
-@pytest.fixture(scope="module")
-def export_dir(tmp_path_factory) -> Path:
-    """A real export of the shipped policy, whose policy.json the mutations start from."""
-    from humanoid_rl.evaluation.export import export_policy
-
-    out = tmp_path_factory.mktemp("export")
-    export_policy(str(PROJECT_ROOT / "pretrained" / "ppo_walk.pt"), out)
-    return out
-
-
 @given(data=st.data())
-def test_the_exported_policy(tmp_path_factory, export_dir, data):
+def test_the_exported_policy(tmp_path_factory, shipped_export, data):
     folder = tmp_path_factory.mktemp("policy")
-    (folder / "policy.onnx").write_bytes((export_dir / "policy.onnx").read_bytes())
-    good = (export_dir / "policy.json").read_text()
+    (folder / "policy.onnx").write_bytes((shipped_export / "policy.onnx").read_bytes())
+    good = (shipped_export / "policy.json").read_text()
     if data.draw(st.booleans()):
         text = _mutate(good, data)
     else:  # valid JSON with one field of the wrong type, or missing
@@ -276,7 +266,7 @@ def _robot_yaml(tmp_path, **changes) -> Path:
     return path
 
 
-def test_each_failure_the_property_tests_found_is_refused_by_name(tmp_path, spec, small_bvh, export_dir):
+def test_each_failure_the_property_tests_found_is_refused_by_name(tmp_path, spec, small_bvh, shipped_export):
     """The inputs that once crashed a loader (docs/reliability.md), each refused now with the project's error."""
     bad = tmp_path / "latin1.txt"
     bad.write_bytes("é".encode("latin-1") + (PROJECT_ROOT / "clips" / "walk.txt").read_bytes())
@@ -306,10 +296,10 @@ def test_each_failure_the_property_tests_found_is_refused_by_name(tmp_path, spec
     hips.write_text(re.sub(r"(JOINT (?:Left|Right)UpLeg\s*\{\s*OFFSET) [^\n]*", r"\1 0 0 0", small_bvh))
     with pytest.raises(InputError, match=r"hips.bvh: the hips coincide at frame 0"):
         import_bvh(hips, spec, contact=False)  # was a clip of NaN
-    meta = json.loads((export_dir / "policy.json").read_text())
+    meta = json.loads((shipped_export / "policy.json").read_text())
     folder = tmp_path / "policy"
     folder.mkdir()
-    (folder / "policy.onnx").write_bytes((export_dir / "policy.onnx").read_bytes())
+    (folder / "policy.onnx").write_bytes((shipped_export / "policy.onnx").read_bytes())
     for key, value, message in (
         ("policy_hz", None, r"'policy_hz' must be a number > 0 \[Hz\] \(got 'None'\)"),  # was TypeError
         ("base_link", "nowhere", r"'base_link' must be one of link_names"),  # was ValueError
@@ -338,14 +328,14 @@ SIM2SIM_KEYS = (
 
 
 @given(data=st.data())
-def test_the_exported_policy_in_mujoco(tmp_path_factory, export_dir, data):
+def test_the_exported_policy_in_mujoco(tmp_path_factory, shipped_export, data):
     """The fields only ``sim2sim`` reads: wrong-typed, missing or out of range, each is refused up front
     by name, or the robot is built and steps."""
     from humanoid_rl.sim2sim import MujocoWalk
 
     folder = tmp_path_factory.mktemp("policy")
-    (folder / "policy.onnx").write_bytes((export_dir / "policy.onnx").read_bytes())
-    meta = json.loads((export_dir / "policy.json").read_text())
+    (folder / "policy.onnx").write_bytes((shipped_export / "policy.onnx").read_bytes())
+    meta = json.loads((shipped_export / "policy.json").read_text())
     value = st.one_of(
         st.none(),
         st.floats(allow_nan=True),

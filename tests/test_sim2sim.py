@@ -25,13 +25,6 @@ SHIPPED = PROJECT_ROOT / "pretrained" / "ppo_walk.pt"
 PAPER_COMMAND = (0.8660254, 0.5)
 
 
-@pytest.fixture(scope="module")
-def shipped_export(tmp_path_factory):
-    out = tmp_path_factory.mktemp("exported")
-    export_policy(SHIPPED, out)
-    return out
-
-
 def _state(sim) -> RobotState:
     f = lambda t: t[0].detach().cpu().numpy().astype(float)  # noqa: E731
     return RobotState(
