@@ -1,15 +1,17 @@
 #!/bin/bash
 # usage: bash tools/device/job_cells.sh MINUTES K CELL...   (after unpack.sh and prep.sh)
-# The cells of the Table 2 ablation and of the w_I line search at GPU size, K side by side on the card
-# and the rest queued behind them (xargs -P K): a cell starts as soon as one ends, with the minutes
-# left of this call's MINUTES. CELL is
+# The cells of the Table 2 ablation, of the w_I line search and of a robot's seeds at GPU size, K side by
+# side on the card and the rest queued behind them (xargs -P K): a cell starts as soon as one ends, with
+# the minutes left of this call's MINUTES. CELL is
 #   abl:ALGO:REWARD:SEED   (e.g. abl:ppo:paper:2)  into runs/sweeps/abl_gpu/<algo>_<reward>_s<seed>
 #   w:W_I:SEED             (e.g. w:0.3:0)          into runs/sweeps/line_gpu/w<w_I>_s<seed>
+#   robot:ROBOT:SEED       (e.g. robot:g1:1)       PPO on the paper's reward for conf/robot/<ROBOT>.yaml, the
+#                          walking test every 50 iterations, into runs/sweeps/robots_gpu/<robot>_s<seed>
 # Each trains with train.resume=auto to train.max_iterations=300 (a cell that has them is skipped),
 # then runs its walking test; the same call again on a warm machine, or with the sweep directories
-# and their last.pt files carried to a new one, goes on. Back in $OUT: abl_gpu.tar and line_gpu.tar
-# (the sweep directories without checkpoints and TensorBoard files; each call's output of a cell is its
-# stdout_HHMMSS.log), policies.tar (each cell's tested best.pt as a policy-only checkpoint,
+# and their last.pt files carried to a new one, goes on. Back in $OUT: abl_gpu.tar, line_gpu.tar and
+# robots_gpu.tar (the sweep directories without checkpoints and TensorBoard files; each call's output of
+# a cell is its stdout_HHMMSS.log), policies.tar (each cell's tested best.pt as a policy-only checkpoint,
 # runs/sweeps/<sweep>/<cell>/best_policy.pt, about 1.5 MB each, for `python -m humanoid_rl.evaluate
 # checkpoint=... device=cpu` here) and <cell>_last.pt for each unfinished cell (at most 5), to put back
 # as runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is more overrides for every cell; unset, it is
@@ -24,6 +26,9 @@ if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
   if [ "$KIND" = abl ]; then
     S=runs/sweeps/abl_gpu; NAME=${A}_${B}_s$C
     ARGS="+experiment=ablation algo=$A reward=$B seed=$C"
+  elif [ "$KIND" = robot ]; then
+    S=runs/sweeps/robots_gpu; NAME=${A}_s$B
+    ARGS="+experiment=ppo robot=$A seed=$B train.walk_test_every=50 train.evaluate=true hydra.run.dir=$S/$NAME"
   else
     S=runs/sweeps/line_gpu; NAME=w${A}_s$B
     ARGS="+experiment=ppo_line_search reward.w_imitation=$A seed=$B hydra.sweep.subdir=w\${reward.w_imitation}_s\${seed} hydra.launcher.n_jobs=1"
@@ -44,7 +49,7 @@ EXTRA=${EXTRA-sim.ground_contact=feet terrain.resolution=0.4}
 export DEVICE EXTRA
 printf '%s\n' "$@" | xargs -P "$K" -I{} bash "$0" --one {}
 n=0
-for d in runs/sweeps/abl_gpu/*/ runs/sweeps/line_gpu/*/; do
+for d in runs/sweeps/abl_gpu/*/ runs/sweeps/line_gpu/*/ runs/sweeps/robots_gpu/*/; do
   [ -f "$d/checkpoints/last.pt" ] || continue
   grep -q "iter $ITERS/$ITERS" "$d/train.log" 2>/dev/null && continue
   [ $n -lt 5 ] && cp "$d/checkpoints/last.pt" "$OUT/$(basename "$d")_last.pt" && n=$((n + 1))
@@ -53,13 +58,13 @@ done
 python3 - <<'PY'
 from pathlib import Path
 from humanoid_rl.agents.checkpoint import save_policy_checkpoint
-for sweep in ("abl_gpu", "line_gpu"):
+for sweep in ("abl_gpu", "line_gpu", "robots_gpu"):
     for best in sorted(Path("runs/sweeps", sweep).glob("*/checkpoints/best.pt")):
         if (best.parents[1] / "eval" / "metrics.json").is_file():
             save_policy_checkpoint(best, best.parents[1] / "best_policy.pt")
 PY
 find runs/sweeps -name best_policy.pt | tar -cf $OUT/policies.tar -T -
-for s in abl_gpu line_gpu; do
+for s in abl_gpu line_gpu robots_gpu; do
   [ -d runs/sweeps/$s ] || continue
   python3 -m humanoid_rl.results runs/sweeps/$s > /dev/null 2>&1
   tar -cf $OUT/$s.tar --exclude='*.pt' --exclude='tensorboard' runs/sweeps/$s
