@@ -26,6 +26,8 @@ TINY_TRAINING = ["device=cpu", "+size=tiny"]
 # sixteenth of the samples, MuJoCo's triangles between): on a CPU half the cost of building and
 # stepping the 0.1 m default, for the tests of shipped policies where the fine ground is not the subject.
 COARSE_GROUND = {"terrain": {"resolution": 0.4}}
+# the same as command-line overrides, for make_env and compose_config
+COARSE_OVERRIDES = [f"terrain.resolution={COARSE_GROUND['terrain']['resolution']}"]
 
 NO_RANDOMIZATION = RandomizationConfig(
     friction=FrictionRandomization(enabled=False),

@@ -7,6 +7,7 @@ import math
 
 import pytest
 import torch
+from sims import COARSE_OVERRIDES as COARSE  # the rough ground at its bump grid: half the CPU cost
 from torchrl.envs.utils import check_env_specs
 
 from humanoid_rl.config import compose_config
@@ -15,7 +16,6 @@ from humanoid_rl.motion.reference import heading_yaw, yaw_quat
 from humanoid_rl.rewards import RewardConfig
 
 FLAT = ["terrain=flat", "randomization=none"]
-COARSE = ["terrain.resolution=0.4"]  # the rough ground at its bump grid: half the CPU cost (sims.COARSE_GROUND)
 
 
 @pytest.fixture(scope="module")

@@ -46,25 +46,27 @@ MIN=$1; K=$2; shift 2
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 export DEADLINE=$(python3 -c "import time; print(time.time() + 60 * $MIN)") MARGIN=${MARGIN:-1.5} ITERS=${ITERS:-300}
 EXTRA=${EXTRA-sim.ground_contact=feet terrain.resolution=0.4}
-export DEVICE EXTRA
+SWEEPS="abl_gpu line_gpu robots_gpu"   # where the three kinds of cell train (runs/sweeps/<sweep>)
+export DEVICE EXTRA SWEEPS
 printf '%s\n' "$@" | xargs -P "$K" -I{} bash "$0" --one {}
 n=0
-for d in runs/sweeps/abl_gpu/*/ runs/sweeps/line_gpu/*/ runs/sweeps/robots_gpu/*/; do
+for d in $(for s in $SWEEPS; do echo runs/sweeps/$s/*/; done); do
   [ -f "$d/checkpoints/last.pt" ] || continue
   grep -q "iter $ITERS/$ITERS" "$d/train.log" 2>/dev/null && continue
   [ $n -lt 5 ] && cp "$d/checkpoints/last.pt" "$OUT/$(basename "$d")_last.pt" && n=$((n + 1))
 done
 # each cell's tested policy, policy-only (the walking test after each chunk ran on its best.pt)
 python3 - <<'PY'
+import os
 from pathlib import Path
 from humanoid_rl.agents.checkpoint import save_policy_checkpoint
-for sweep in ("abl_gpu", "line_gpu", "robots_gpu"):
+for sweep in os.environ["SWEEPS"].split():
     for best in sorted(Path("runs/sweeps", sweep).glob("*/checkpoints/best.pt")):
         if (best.parents[1] / "eval" / "metrics.json").is_file():
             save_policy_checkpoint(best, best.parents[1] / "best_policy.pt")
 PY
 find runs/sweeps -name best_policy.pt | tar -cf $OUT/policies.tar -T -
-for s in abl_gpu line_gpu robots_gpu; do
+for s in $SWEEPS; do
   [ -d runs/sweeps/$s ] || continue
   python3 -m humanoid_rl.results runs/sweeps/$s > /dev/null 2>&1
   tar -cf $OUT/$s.tar --exclude='*.pt' --exclude='tensorboard' runs/sweeps/$s
