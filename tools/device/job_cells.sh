@@ -7,6 +7,7 @@
 #   w:W_I:SEED             (e.g. w:0.3:0)          into runs/sweeps/line_gpu/w<w_I>_s<seed>
 #   robot:ROBOT:SEED       (e.g. robot:g1:1)       PPO on the paper's reward for conf/robot/<ROBOT>.yaml, the
 #                          walking test every 50 iterations, into runs/sweeps/robots_gpu/<robot>_s<seed>
+#                          (the T1's at its clip's speed, 0.6 m/s)
 # Each trains with train.resume=auto to train.max_iterations=300 (a cell that has them is skipped),
 # then runs its walking test; the same call again on a warm machine, or with the sweep directories
 # and their last.pt files carried to a new one, goes on. Back in $OUT: abl_gpu.tar, line_gpu.tar and
@@ -21,6 +22,7 @@
 # minutes kept for the walking test and the packing) are for a CPU try.
 set -u
 if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
+  set -f   # no globbing of the overrides (eval.command=[...])
   IFS=: read -r KIND A B C <<< "$2"
   LEFT=$(python3 -c "import time; print(round(($DEADLINE - time.time()) / 60 - $MARGIN, 2))")
   if [ "$KIND" = abl ]; then
@@ -29,6 +31,8 @@ if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
   elif [ "$KIND" = robot ]; then
     S=runs/sweeps/robots_gpu; NAME=${A}_s$B
     ARGS="+experiment=ppo robot=$A seed=$B train.walk_test_every=50 train.evaluate=true hydra.run.dir=$S/$NAME"
+    # the T1's clip walks at 0.58 m/s (conf/clip/t1_walk.yaml): its walking test at 0.6 m/s, 30 deg left
+    [ "$A" = t1 ] && ARGS="$ARGS eval.command=[0.5196,0.3]"
   else
     S=runs/sweeps/line_gpu; NAME=w${A}_s$B
     ARGS="+experiment=ppo_line_search reward.w_imitation=$A seed=$B hydra.sweep.subdir=w\${reward.w_imitation}_s\${seed} hydra.launcher.n_jobs=1"
