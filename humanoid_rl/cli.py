@@ -7,21 +7,24 @@ The shipped policies (the README's table and ``docs/results.md`` say where each 
 - ``humanoid16``: ``pretrained/steer_walk.pt``, trained on a clip family with a stand, so it slows
   down and stops when asked (the viewer's W/S and X);
 - ``g1`` and ``g1_stiff``: ``pretrained/g1_walk.pt``, the Unitree G1 on the stiff servos of
-  ``robot=g1_stiff`` (its checkpoint carries them); no policy on the deployed gains of ``robot=g1``
-  has been trained yet.
+  ``robot=g1_stiff`` (its checkpoint carries them), which passes the walking test.
 
 ``pretrained/ppo_walk.pt`` is the paper's policy (one clip, one speed: Table 2's PPO row); pass it
-as ``checkpoint=pretrained/ppo_walk.pt``.
+as ``checkpoint=pretrained/ppo_walk.pt``. ``pretrained/g1_deployed_walk.pt`` is the G1 on the gains
+a real G1 is deployed with (``robot=g1``): it walks in Unitree's own model of the G1 in plain MuJoCo
+and falls in 5 of 64 episodes of the walking test, over its 5% bound; pass it as
+``checkpoint=pretrained/g1_deployed_walk.pt``.
 """
 
 from __future__ import annotations
 
 from humanoid_rl import PROJECT_ROOT
 
-__all__ = ["PAPER_POLICY", "SHIPPED_POLICIES", "checkpoint_or_shipped", "required_checkpoint"]
+__all__ = ["DEPLOYED_G1_POLICY", "PAPER_POLICY", "SHIPPED_POLICIES", "checkpoint_or_shipped", "required_checkpoint"]
 
 PRETRAINED = PROJECT_ROOT / "pretrained"
 PAPER_POLICY = PRETRAINED / "ppo_walk.pt"
+DEPLOYED_G1_POLICY = PRETRAINED / "g1_deployed_walk.pt"
 SHIPPED_POLICIES = {
     "humanoid16": PRETRAINED / "steer_walk.pt",
     "g1": PRETRAINED / "g1_walk.pt",

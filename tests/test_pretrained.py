@@ -91,6 +91,20 @@ def test_each_robot_has_a_shipped_policy_that_the_commands_pick_without_a_checkp
         assert ckpt["config"]["robot"]["name"] == robot.removesuffix("_stiff"), robot
 
 
+def test_the_deployed_g1_policy_was_trained_on_the_robot_as_it_is_deployed():
+    """pretrained/g1_deployed_walk.pt carries conf/robot/g1.yaml as it is: Unitree's deployment
+    gains and mjlab's per-joint action scales, so an export of it sets the real robot's servos."""
+    from humanoid_rl.cli import DEPLOYED_G1_POLICY
+    from humanoid_rl.config import compose_config
+
+    ckpt = load_checkpoint(DEPLOYED_G1_POLICY)
+    assert ckpt["kind"] == "policy" and DEPLOYED_G1_POLICY.stat().st_size < 4_000_000
+    robot, yaml_robot = ckpt["config"]["robot"], compose_config(["robot=g1"])["robot"]
+    for key in ("name", "description", "stiffness", "damping", "armature", "effort", "action_scale"):
+        assert robot[key] == yaml_robot[key], key
+    assert robot["stiffness"]["*_ankle_*_joint"] == 40.0 and robot["action_scale"]["rule"] == "effort_over_stiffness"
+
+
 @pytest.mark.duration(30)
 def test_the_shipped_g1_policy_walks_towards_the_command_in_short_episodes(tmp_path):
     """pretrained/g1_walk.pt (2026-12-21, H200): on a 2-core CPU machine its full walking test

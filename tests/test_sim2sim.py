@@ -155,17 +155,19 @@ UNITREE_G1 = PROJECT_ROOT / "assets" / "g1_unitree" / "g1_29dof.xml"
 
 
 @pytest.mark.duration(40)
-def test_the_shipped_g1_policy_walks_in_unitrees_own_g1_model(tmp_path):
-    """``sim2sim --model``: the G1 policy, trained on mjlab's MJCF, drives Unitree's own MJCF of the
-    G1 (``assets/g1_unitree``, another mass, armature, joint friction and collision meshes) from
-    ``policy.json`` and ``policy.onnx`` alone; that model's motors' torque ranges limit the servos."""
+def test_the_deployed_g1_policy_walks_in_unitrees_own_g1_model(tmp_path):
+    """``sim2sim --model``: the G1 policy on the deployed gains, trained on mjlab's MJCF, drives
+    Unitree's own MJCF of the G1 (``assets/g1_unitree``, another mass, armature, joint friction and
+    collision meshes) from ``policy.json`` and ``policy.onnx`` alone; that model's motors' torque
+    ranges limit the servos. (16 episodes of 20 s, 2026-12-23: 0 falls on flat and rough ground,
+    0.116 and 0.138 m/s; docs/results.md.)"""
     import mujoco
 
-    from humanoid_rl.cli import SHIPPED_POLICIES
+    from humanoid_rl.cli import DEPLOYED_G1_POLICY
     from humanoid_rl.sim2sim import MujocoWalk
     from humanoid_rl.sim2sim import main as sim2sim
 
-    export_policy(SHIPPED_POLICIES["g1"], tmp_path)
+    export_policy(DEPLOYED_G1_POLICY, tmp_path)
     walk = MujocoWalk(tmp_path, robot_model=UNITREE_G1)
     m = walk.model
     knee = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, "left_knee_joint")

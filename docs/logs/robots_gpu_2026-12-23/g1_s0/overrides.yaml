@@ -1,0 +1,12 @@
+- +experiment=ppo
+- robot=g1
+- seed=0
+- train.walk_test_every=50
+- train.evaluate=true
+- device=cuda
+- train.resume=auto
+- train.max_iterations=450
+- train.max_minutes=7.8
+- train.progress=false
+- sim.ground_contact=feet
+- terrain.resolution=0.4

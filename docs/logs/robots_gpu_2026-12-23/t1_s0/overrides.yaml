@@ -1,0 +1,13 @@
+- +experiment=ppo
+- robot=t1
+- seed=0
+- train.walk_test_every=50
+- train.evaluate=true
+- eval.command=[0.5196,0.3]
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=7.1
+- train.progress=false
+- sim.ground_contact=feet
+- terrain.resolution=0.4
