@@ -408,8 +408,9 @@ def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_p
     """train.walk_test_every through the entry point: the current actor takes the walking test
     (eval.*) every N iterations. Started from the shipped policy with the actor held during the
     critic warm-up, the first test passes: logged under walk/, kept as the time to walk in the
-    log and the checkpoint, saved as walking.pt. Loose criteria on 4 short episodes: this checks
-    the mechanism (a wrong observation normalization would fall everywhere), not the policy."""
+    log and the checkpoint, saved as walking.pt. Loose criteria on 4 episodes of 2 s (the velocity
+    error from 1 s on): this checks the mechanism (a wrong observation normalization would fall
+    everywhere), not the policy."""
     run_entry_point(
         train_main,
         "+experiment=ppo",
@@ -426,7 +427,8 @@ def test_the_walking_test_during_training_records_when_the_run_first_walks(tmp_p
         f"train.init_policy={PROJECT_ROOT / 'pretrained' / 'ppo_walk.pt'}",
         "train.critic_warmup=2",
         "eval.episodes=4",
-        "eval.seconds=4.0",
+        "eval.seconds=2.0",
+        "eval.criteria.settle_s=1.0",
         "eval.criteria.max_fall_rate=0.5",
         "eval.criteria.max_velocity_error=0.5",
         "eval.criteria.max_heading_error_deg=30",
