@@ -5,9 +5,11 @@
 # the minutes left of this call's MINUTES. CELL is
 #   abl:ALGO:REWARD:SEED   (e.g. abl:ppo:paper:2)  into runs/sweeps/abl_gpu/<algo>_<reward>_s<seed>
 #   w:W_I:SEED             (e.g. w:0.3:0)          into runs/sweeps/line_gpu/w<w_I>_s<seed>
-#   robot:ROBOT:SEED       (e.g. robot:g1:1)       PPO on the paper's reward for conf/robot/<ROBOT>.yaml, the
-#                          walking test every 50 iterations, into runs/sweeps/robots_gpu/<robot>_s<seed>
-#                          (the T1's at its clip's speed, 0.6 m/s)
+#   robot:ROBOT:SEED[:V]   (e.g. robot:g1:1)       PPO on the paper's reward for conf/robot/<ROBOT>.yaml, the
+#                          walking test every 50 iterations at the middle of the clip's trained speeds
+#                          (its command_speed), 30 degrees left, into runs/sweeps/robots_gpu/<robot>_s<seed>;
+#                          V, a variant: a conf/randomization/ name (robot:g1:0:sim2real) or a conf/clip/
+#                          name (robot:humanoid16:0:deepmimic_walk), into <robot>_<V>_s<seed>
 # Each trains with train.resume=auto to train.max_iterations=300 (a cell that has them is skipped),
 # then runs its walking test; the same call again on a warm machine, or with the sweep directories
 # and their last.pt files carried to a new one, goes on. Back in $OUT: abl_gpu.tar, line_gpu.tar and
@@ -29,10 +31,15 @@ if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
     S=runs/sweeps/abl_gpu; NAME=${A}_${B}_s$C
     ARGS="+experiment=ablation algo=$A reward=$B seed=$C"
   elif [ "$KIND" = robot ]; then
-    S=runs/sweeps/robots_gpu; NAME=${A}_s$B
-    ARGS="+experiment=ppo robot=$A seed=$B train.walk_test_every=50 train.evaluate=true hydra.run.dir=$S/$NAME"
-    # the T1's clip walks at 0.58 m/s (conf/clip/t1_walk.yaml): its walking test at 0.6 m/s, 30 deg left
-    [ "$A" = t1 ] && ARGS="$ARGS eval.command=[0.5196,0.3]"
+    S=runs/sweeps/robots_gpu; NAME=${A}${C:+_$C}_s$B; V=""
+    if [ -n "$C" ] && [ -f conf/randomization/$C.yaml ]; then V="randomization=$C"
+    elif [ -n "$C" ] && [ -f conf/clip/$C.yaml ]; then V="clip=$C"
+    elif [ -n "$C" ]; then echo "$2: no conf/randomization/$C.yaml or conf/clip/$C.yaml"; exit 0; fi
+    # the walking test at the middle of the clip's trained speeds, 30 degrees left (the paper's c for 0.8-1.2 m/s)
+    CMD=$(python3 -c "import math, sys; from humanoid_rl.config import compose_config
+lo, hi = compose_config(sys.argv[1:])['clip']['command_speed']; v = (lo + hi) / 2
+print(f'[{v * math.cos(math.pi / 6):.4f},{v * math.sin(math.pi / 6):.4f}]')" robot=$A $V)
+    ARGS="+experiment=ppo robot=$A seed=$B $V eval.command=$CMD train.walk_test_every=50 train.evaluate=true hydra.run.dir=$S/$NAME"
   else
     S=runs/sweeps/line_gpu; NAME=w${A}_s$B
     ARGS="+experiment=ppo_line_search reward.w_imitation=$A seed=$B hydra.sweep.subdir=w\${reward.w_imitation}_s\${seed} hydra.launcher.n_jobs=1"
