@@ -206,26 +206,30 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
     }
     for name, (compiled, eager, key, params) in pairs.items():
         got = []
-        for fn in (compiled, eager):
+        # eager first: its first call registers the loss's TensorDictParams with tensordict, a state the
+        # compiled graphs guard on; compiled first, training would compile them again
+        for fn in (eager, compiled):
             for p in params:
                 p.grad = None
             loss = fn(mb.clone())[key]
             loss.backward()
             got.append((loss.detach(), [p.grad.clone() for p in params]))
-        torch.testing.assert_close(got[0][0], got[1][0], rtol=1e-4, atol=1e-6, msg=lambda m, name=name: f"{name}: {m}")
-        for gc, ge in zip(got[0][1], got[1][1], strict=True):  # fused kernels sum in another order: relative norms
+        torch.testing.assert_close(got[1][0], got[0][0], rtol=1e-4, atol=1e-6, msg=lambda m, name=name: f"{name}: {m}")
+        for ge, gc in zip(got[0][1], got[1][1], strict=True):  # fused kernels sum in another order: relative norms
             assert (gc - ge).norm() <= 1e-4 * ge.norm() + 1e-8, (name, (gc - ge).norm().item(), ge.norm().item())
     with torch.no_grad():
         kl_c, kl_e = trainer.policy_update.kl(mb.clone()), trainer.policy_update.policy_kl(mb.clone())
     assert kl_e > 0
     torch.testing.assert_close(kl_c, kl_e, rtol=1e-4, atol=1e-7)
-    assert torch._dynamo.utils.counters["stats"]["unique_graphs"] > 0
+    graphs = torch._dynamo.utils.counters["stats"]["unique_graphs"]
+    assert graphs > 0
     m = trainer.train()
     assert (
         math.isfinite(m["loss/actor"])
         and math.isfinite(m["loss/critic"])
         and trainer.policy_update.skipped_updates == 0
     )
+    assert torch._dynamo.utils.counters["stats"]["unique_graphs"] == graphs  # training compiled nothing more
 
 
 def test_max_minutes_stops_after_the_iteration_that_passes_it(tmp_path, caplog):
