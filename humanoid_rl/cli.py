@@ -12,7 +12,7 @@ The shipped policies (the README's table and ``docs/results.md`` say where each 
 ``pretrained/ppo_walk.pt`` is the paper's policy (one clip, one speed: Table 2's PPO row); pass it
 as ``checkpoint=pretrained/ppo_walk.pt``. ``pretrained/g1_deployed_walk.pt`` is the G1 on the gains
 a real G1 is deployed with (``robot=g1``): it walks in Unitree's own model of the G1 in plain MuJoCo
-and falls in 5 of 64 episodes of the walking test, over its 5% bound; pass it as
+and falls in 5 of 64 episodes of the walking test on the CPU, over its 5% bound; pass it as
 ``checkpoint=pretrained/g1_deployed_walk.pt``.
 """
 
