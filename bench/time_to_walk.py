@@ -5,8 +5,9 @@ Each (config, seed) trains in its own run directory with ``train.walk_test_every
 A run resumes where it stopped (``train.resume=auto``): the same command again, on the same machine
 or with the run directories carried to another, goes on with the unfinished runs and skips the
 finished ones, so a cap longer than one command's time limit is made in several calls
-(``--call-minutes`` bounds each). ``--parallel K`` trains K runs side by side on the card (one
-process each; ``bench/train_concurrency.py`` says what K costs); the headline time to walk is made
+(``--call-minutes`` bounds each; ``--wall-minutes`` bounds the whole command, so that runs one after
+another fit a machine's time limit and the table is written). ``--parallel K`` trains K runs side by
+side on the card (one process each; ``bench/train_concurrency.py`` says what K costs); the headline time to walk is made
 with ``--parallel 1``, alone on the card. The table (``--out``, markdown, and the same as JSON
 beside it) has, per run: iterations, frames and training minutes at the first pass (or the cap),
 how many runs shared the device, and the walking test's figures at the pass; and per config the
@@ -50,6 +51,13 @@ def _args(argv=None) -> argparse.Namespace:
     p.add_argument("--cap-iterations", type=int, default=400, help="a run that has not walked by then stops")
     p.add_argument("--walk-test-every", type=int, default=25, help="iterations between in-training walking tests")
     p.add_argument("--call-minutes", type=float, default=None, help="training minutes of each run in this call")
+    p.add_argument(
+        "--wall-minutes",
+        type=float,
+        default=None,
+        help="this command's whole wall time: a batch starts only with time left for its start, some training "
+        "and its end, and trains at most until then; the table is written either way",
+    )
     p.add_argument("--runs", default="runs/time_to_walk", help="the folder of the run directories")
     p.add_argument("--out", default=None, help="the table (markdown; .json beside it); default: RUNS/table.md")
     p.add_argument("--extra", nargs="*", default=[], help="overrides added to every config (eval.episodes=...)")
@@ -77,7 +85,24 @@ def _done(state: dict | None, cap: int) -> bool:
     return state is not None and (state["first_walking"] is not None or state["iteration"] >= cap)
 
 
-def _command(args, overrides: list[str], seed: int, run: Path) -> list[str]:
+# what a run spends outside train.max_minutes: imports, building the worlds, loading the kernels, the last
+# checkpoint (about 25 s on a card, docs/performance.md), with room to spare
+RUN_OVERHEAD_MINUTES = 0.75
+SHORTEST_TRAINING_MINUTES = 0.5  # a batch that would train less than this is not started
+
+
+def _minutes_for_batch(args, started: float) -> float | None:
+    """train.max_minutes for the next batch: --call-minutes, shortened to what --wall-minutes leaves;
+    0 when too little is left to start one."""
+    if args.wall_minutes is None:
+        return args.call_minutes
+    left = args.wall_minutes - (time.time() - started) / 60 - RUN_OVERHEAD_MINUTES
+    if left < SHORTEST_TRAINING_MINUTES:
+        return 0.0
+    return left if args.call_minutes is None else min(args.call_minutes, left)
+
+
+def _command(args, overrides: list[str], seed: int, run: Path, minutes: float | None = None) -> list[str]:
     cmd = [sys.executable, "-m", "humanoid_rl.train", "+experiment=ppo"]
     cmd += [f"+size={args.size}"] if args.size else []
     cmd += [
@@ -92,8 +117,9 @@ def _command(args, overrides: list[str], seed: int, run: Path) -> list[str]:
         f"train.checkpoint_every={args.walk_test_every}",
         "train.progress=false",
     ]
-    if args.call_minutes:
-        cmd.append(f"train.max_minutes={args.call_minutes}")
+    minutes = args.call_minutes if minutes is None else minutes
+    if minutes:
+        cmd.append(f"train.max_minutes={minutes:.3f}")
     return cmd + list(overrides) + list(args.extra)
 
 
@@ -195,14 +221,20 @@ def main(argv=None) -> int:
                 f"it stays a shared run; for one alone, name another --runs folder",
                 flush=True,
             )
+    started = time.time()
     while todo:
+        minutes = _minutes_for_batch(args, started)
+        if minutes == 0.0:
+            left = f"{len(todo)} run(s) not started"
+            print(f"  --wall-minutes={args.wall_minutes:g} leaves too little time: {left}", flush=True)
+            break
         batch, todo = todo[: args.parallel], todo[args.parallel :]
         procs = []
         for name, seed, run in batch:
             run.mkdir(parents=True, exist_ok=True)
             (run / "shared_by.txt").write_text(str(max(_shared_by(run), len(batch))))
             log = open(run / "stdout.log", "ab")
-            cmd = _command(args, configs[name], seed, run)
+            cmd = _command(args, configs[name], seed, run, minutes)
             procs.append((name, seed, subprocess.Popen(cmd, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT), log))
         t0 = time.time()
         for name, seed, proc, log in procs:

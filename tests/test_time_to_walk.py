@@ -84,3 +84,37 @@ def test_every_lever_of_the_benchmark_composes():
         cfg = compose_config(["+experiment=ppo", *overrides])
         dataclass_from_dict(AlgoConfig, cfg["algo"], where="algo")
         assert cfg["sim"]["ground_contact"] == "feet", name  # every lever is measured on the candidate ground
+
+
+def test_a_wall_time_too_short_to_train_starts_no_run_and_still_writes_the_table(tmp_path, capsys):
+    """--wall-minutes: a batch that would not have time to train is not started; the table says so."""
+    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
+    import time_to_walk
+
+    configs = tmp_path / "configs.yaml"
+    configs.write_text("baseline: []\nlever: [train.lr=2.0e-3]\n")
+    argv = [
+        *("--configs", str(configs), "--seeds", "0", "--device", "cpu", "--size", "tiny"),
+        *("--runs", str(tmp_path / "runs"), "--wall-minutes", "1.0"),
+    ]
+    assert time_to_walk.main(argv) == 0
+    assert "2 run(s) not started" in capsys.readouterr().out
+    rows = json.loads((tmp_path / "runs" / "table.json").read_text())
+    assert [(r["config"], r["status"]) for r in rows] == [("baseline", "not started"), ("lever", "not started")]
+
+
+def test_a_wall_time_shortens_each_runs_training_to_what_is_left():
+    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
+    import argparse
+    import time
+
+    import time_to_walk
+
+    args = argparse.Namespace(wall_minutes=10.0, call_minutes=8.0)
+    assert time_to_walk._minutes_for_batch(args, time.time()) == 8.0  # the call's minutes fit
+    four_minutes_ago = time.time() - 240
+    left = time_to_walk._minutes_for_batch(args, four_minutes_ago)
+    assert left == pytest.approx(10.0 - 4.0 - time_to_walk.RUN_OVERHEAD_MINUTES, abs=0.01)
+    assert time_to_walk._minutes_for_batch(args, time.time() - 9.0 * 60) == 0.0  # too little left
+    args.wall_minutes = None
+    assert time_to_walk._minutes_for_batch(args, four_minutes_ago) == 8.0

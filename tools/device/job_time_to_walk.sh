@@ -5,6 +5,8 @@
 # run in this call (the same call again on a warm machine continues the unfinished runs). Returns the
 # table ($OUT/time_to_walk.md and .json), the card, and each run's train.log. The runs of each K have
 # their own folder (/root/runs/ttw_kK), so a run made alone is never one finished side by side.
+# WALL=M bounds the whole call to M minutes (--wall-minutes): with K=1 the runs go one after another,
+# each starting only with time left to train, and the table comes back either way.
 set -u
 K=$1; MIN=$2; CAP=$3; shift 3; CONFIGS=(); while [ $# -gt 0 ] && [ "$1" != "--" ]; do CONFIGS+=("$1"); shift; done
 [ $# -gt 0 ] && shift; SEEDS=("$@"); [ ${#SEEDS[@]} -gt 0 ] || SEEDS=(0)
@@ -13,7 +15,7 @@ nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | 
 git rev-parse HEAD 2>/dev/null | tee $OUT/commit.txt
 python3 bench/time_to_walk.py --configs bench/time_to_walk.yaml --only "${CONFIGS[@]}" --seeds "${SEEDS[@]}" \
   --device cuda --parallel "$K" --cap-iterations "$CAP" --call-minutes "$MIN" --runs /root/runs/ttw_k$K \
-  --out $OUT/time_to_walk.md
+  --out $OUT/time_to_walk.md ${WALL:+--wall-minutes "$WALL"}
 for r in /root/runs/ttw_k$K/*/; do
   n=$(basename "$r"); cp "$r/train.log" "$OUT/ttw_${n}_train.log" 2>/dev/null
   grep -v -i deprecat "$r/stdout.log" 2>/dev/null | grep -E "Error|Traceback" | tail -n 3
