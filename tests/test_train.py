@@ -279,6 +279,21 @@ def test_resume_continues_from_the_saved_iteration(ppo_run, caplog):
     assert "resumed from" in (run / "train.log").read_text()
 
 
+def test_resume_auto_takes_last_pt_over_a_best_pt_of_the_same_iteration(ppo_run, tmp_path):
+    """best.pt is written before the iteration's walking test and last.pt after it: at the same
+    iteration, last.pt holds the whole record of the run."""
+    import shutil
+
+    from humanoid_rl.agents.checkpoint import newest_checkpoint
+
+    run, _, _ = ppo_run
+    for name in ("best.pt", "last.pt"):
+        shutil.copy(run / "checkpoints" / "last.pt", tmp_path / name)
+    assert newest_checkpoint(tmp_path) == str(tmp_path / "last.pt")
+    (tmp_path / "last.pt").unlink()
+    assert newest_checkpoint(tmp_path) == str(tmp_path / "best.pt")  # a run killed before its last.pt
+
+
 def test_a_run_continued_in_its_own_directory_logs_each_line_once(ppo_run, tmp_path):
     """Under Hydra the job log is already <run>/train.log: resuming there must not add a second writer."""
     import shutil

@@ -147,9 +147,11 @@ def check_compatible(
 
 def newest_checkpoint(folder: Path) -> str | None:
     """The training checkpoint of the highest iteration in ``folder`` (``last.pt``, ``iter_*.pt``, or the
-    ``best.pt`` a run killed before its first ``last.pt`` leaves), or None if it holds none."""
+    ``best.pt`` a run killed before its first ``last.pt`` leaves), or None if it holds none. Of two at
+    the same iteration ``last.pt`` wins: it is written after that iteration's walking test, so its
+    record of the run (the first pass included) is the whole one."""
     newest, best = None, -1
-    for path in sorted(folder.glob("*.pt")):
+    for path in sorted(folder.glob("*.pt"), key=lambda f: (f.name != "last.pt", f.name)):
         try:
             ckpt = load_checkpoint(path)
         except CheckpointError as e:
