@@ -261,7 +261,7 @@ class HumanoidSim:
             ]
             scale = np.ones((n, self.bodies_per_world), dtype=np.float32)
             scale[:, chosen] = self._np_rng.uniform(lo, hi, size=(n, len(chosen)))
-            self.set_mass_scale(torch.as_tensor(scale, device=self.device))
+            self._scale_masses(torch.as_tensor(scale, device=self.device))  # the solver hears of it below
         self._randomize_gains()
         self._randomize_motor_strength()
         self._randomize_payload()
@@ -356,6 +356,13 @@ class HumanoidSim:
 
     def set_mass_scale(self, scale: torch.Tensor) -> None:
         """Scale each world's link masses and inertias by ``scale`` (N, B) relative to the URDF."""
+        self._scale_masses(scale)
+        with self._warp_after_torch():
+            self.solver.notify_model_changed(newton.ModelFlags.BODY_INERTIAL_PROPERTIES)
+
+    def _scale_masses(self, scale: torch.Tensor) -> None:
+        """The model's part of :meth:`set_mass_scale`, without telling the solver (start-up tells it
+        once of everything it randomized: each call recomputes MuJoCo's constants, 0.1 s on a CPU)."""
         self._sync()  # rare (start-up, tests): let Warp's pending writes to the model land first
         flat = (scale / self.mass_scale).reshape(-1)
         mass, inv_mass = wp.to_torch(self.model.body_mass), wp.to_torch(self.model.body_inv_mass)
@@ -365,8 +372,6 @@ class HumanoidSim:
         inertia.mul_(flat[:, None, None])
         inv_inertia.div_(flat[:, None, None])
         self.mass_scale.copy_(scale)
-        with self._warp_after_torch():
-            self.solver.notify_model_changed(newton.ModelFlags.BODY_INERTIAL_PROPERTIES)
 
     @property
     def world_mass(self) -> torch.Tensor:
