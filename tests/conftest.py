@@ -93,18 +93,6 @@ def flat_sim(spec):
 
 
 @pytest.fixture(scope="session")
-def compiled_kernels() -> None:
-    """Steps the default training env (rough randomized ground, as the tests' small trainings use) in
-    this process, so that Warp's kernel cache holds its kernels before a test starts processes of its
-    own: on an empty cache each new process would compile the same kernels at the same time."""
-    from humanoid_rl.envs import make_env
-
-    env = make_env(num_envs=4, device=DEVICE)
-    env.rollout(2)
-    env.close()
-
-
-@pytest.fixture(scope="session")
 def shipped_export(tmp_path_factory):
     """``pretrained/ppo_walk.pt`` exported for deployment (``policy.onnx``, ``policy.json``) once per
     worker, for the tests that read it (sim-to-sim, the exported files' bad-input tests): an export

@@ -19,6 +19,7 @@ from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.agents import CheckpointError, Trainer, load_checkpoint
 from humanoid_rl.agents.checkpoint import check_compatible, save_checkpoint
 from humanoid_rl.config import compose_config
+from humanoid_rl.envs import make_env
 from humanoid_rl.envs.training import TRAIN_INFO_KEYS
 from humanoid_rl.train import main as train_main
 
@@ -44,6 +45,16 @@ class RunsCode:
 
 def tiny_cfg(*overrides: str) -> dict:
     return compose_config([*TINY, *overrides])
+
+
+@pytest.fixture(scope="module")
+def compiled_kernels() -> None:
+    """Steps the tiny training env in this process, so that Warp's kernel cache holds its kernels
+    before a test starts processes of its own that train it: on an empty cache each new process
+    would compile the same kernels at the same time."""
+    env = make_env(num_envs=4, device="cpu", overrides=TINY)  # TINY trains on the CPU
+    env.rollout(2)
+    env.close()
 
 
 @pytest.mark.parametrize("name", sorted(EXPERIMENTS))

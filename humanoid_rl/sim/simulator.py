@@ -372,6 +372,7 @@ class HumanoidSim:
         inertia.mul_(flat[:, None, None])
         inv_inertia.div_(flat[:, None, None])
         self.mass_scale.copy_(scale)
+        self._sync()  # and torch's writes land before Warp reads the model (the solver, the payload)
 
     @property
     def world_mass(self) -> torch.Tensor:
