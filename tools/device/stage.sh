@@ -34,9 +34,10 @@ while [ $# -gt 0 ]; do
 done
 HERE=$(cd "$(dirname "$0")" && pwd)
 bytes=$(numfmt --from=iec "$PART") || { echo "stage.sh: --part-size '$PART' is not a size like 64M" >&2; exit 2; }
-# a part travels with the project's files (the checkout) and the scripts: it leaves room for them
+# a part travels with the project's files (the checkout) and the scripts: it leaves room for them,
+# and 8 MiB for what the checkout gains before the parts are used (a shipped policy is about 2 MB)
 tree=$(git ls-files -z | xargs -0 cat 2>/dev/null | wc -c)
-piece=$((bytes - tree - 2 * 1024 * 1024))
+piece=$((bytes - tree - 8 * 1024 * 1024))
 [ "$piece" -gt 0 ] || { echo "stage.sh: --part-size $PART leaves no room beside the project's $tree bytes" >&2; exit 2; }
 mkdir -p .git/info; grep -qxF "/$OUTD/" .git/info/exclude 2>/dev/null || echo "/$OUTD/" >> .git/info/exclude
 rm -rf "$OUTD"; mkdir -p "$OUTD/dl" "$OUTD/site"
