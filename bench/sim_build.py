@@ -51,15 +51,14 @@ SECONDS: dict[str, float] = {}  # what the wrapped steps of the build under way 
 
 def measure(overrides: list[str], worlds: int, device: str, builds: int) -> dict:
     cfg = compose_config(overrides)
-    seconds = SECONDS
     sim_from_config(cfg, world_count=worlds, device=device)  # loads the kernels
     rows = []
     for _ in range(builds):
-        seconds.clear()
+        SECONDS.clear()
         t0 = time.perf_counter()
         sim_from_config(cfg, world_count=worlds, device=device)
         total = time.perf_counter() - t0
-        rows.append({"total": total, **seconds, "rest": total - sum(seconds.values())})
+        rows.append({"total": total, **SECONDS, "rest": total - sum(SECONDS.values())})
     return {k: statistics.median(r[k] for r in rows) for k in rows[0]}
 
 

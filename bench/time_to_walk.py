@@ -102,7 +102,8 @@ def _minutes_for_batch(args, started: float) -> float | None:
     return left if args.call_minutes is None else min(args.call_minutes, left)
 
 
-def _command(args, overrides: list[str], seed: int, run: Path, minutes: float | None = None) -> list[str]:
+def _command(args, overrides: list[str], seed: int, run: Path, minutes: float | None) -> list[str]:
+    """The run's training command; ``minutes`` (train.max_minutes) from :func:`_minutes_for_batch`."""
     cmd = [sys.executable, "-m", "humanoid_rl.train", "+experiment=ppo"]
     cmd += [f"+size={args.size}"] if args.size else []
     cmd += [
@@ -117,7 +118,6 @@ def _command(args, overrides: list[str], seed: int, run: Path, minutes: float | 
         f"train.checkpoint_every={args.walk_test_every}",
         "train.progress=false",
     ]
-    minutes = args.call_minutes if minutes is None else minutes
     if minutes:
         cmd.append(f"train.max_minutes={minutes:.3f}")
     return cmd + list(overrides) + list(args.extra)

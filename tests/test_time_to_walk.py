@@ -3,26 +3,36 @@ table written, and the same command again skipping the finished run."""
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
+import time
 
 import pytest
 
 from humanoid_rl import PROJECT_ROOT
 
+sys.path.insert(0, str(PROJECT_ROOT / "bench"))
+import time_to_walk  # noqa: E402  (bench/time_to_walk.py)
+
+
+def _tiny_argv(tmp_path, configs: str, seeds: str, *more: str) -> list[str]:
+    """The benchmark's command line on the CPU: ``configs`` (yaml) as its configs, tiny runs."""
+    path = tmp_path / "configs.yaml"
+    path.write_text(configs)
+    common = ("--configs", str(path), "--seeds", seeds, "--device", "cpu", "--size", "tiny")
+    return [*common, "--runs", str(tmp_path / "runs"), *more]
+
 
 @pytest.mark.duration(40)
 def test_time_to_walk_tabulates_each_run_and_skips_finished_ones(tmp_path, capsys):
-    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
-    import time_to_walk
-
-    configs = tmp_path / "configs.yaml"
-    configs.write_text("baseline: []\n")
-    argv = [
-        *("--configs", str(configs), "--seeds", "3", "--device", "cpu", "--size", "tiny"),
-        *("--cap-iterations", "1", "--walk-test-every", "1", "--runs", str(tmp_path / "runs")),
+    argv = _tiny_argv(
+        tmp_path,
+        "baseline: []\n",
+        "3",
+        *("--cap-iterations", "1", "--walk-test-every", "1"),
         *("--extra", "eval.episodes=2", "eval.seconds=0.5", "eval.criteria.settle_s=0.1"),
-    ]
+    )
     assert time_to_walk.main(argv) == 0
     (row,) = json.loads((tmp_path / "runs" / "table.json").read_text())
     # a tiny net does not walk in one iteration: it stops at the cap, having had the device alone
@@ -49,10 +59,6 @@ def test_time_to_walk_tabulates_each_run_and_skips_finished_ones(tmp_path, capsy
 def test_the_median_is_over_runs_alone_or_runs_shared_never_both():
     """Minutes on a shared card are not minutes alone: a config's seeds are summarised apart by how
     they ran, so a seed finished side by side cannot enter the headline made alone."""
-    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
-    import argparse
-
-    import time_to_walk
 
     def walked(seed, shared_by, minutes, iterations):
         return {
@@ -88,15 +94,7 @@ def test_every_lever_of_the_benchmark_composes():
 
 def test_a_wall_time_too_short_to_train_starts_no_run_and_still_writes_the_table(tmp_path, capsys):
     """--wall-minutes: a batch that would not have time to train is not started; the table says so."""
-    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
-    import time_to_walk
-
-    configs = tmp_path / "configs.yaml"
-    configs.write_text("baseline: []\nlever: [train.lr=2.0e-3]\n")
-    argv = [
-        *("--configs", str(configs), "--seeds", "0", "--device", "cpu", "--size", "tiny"),
-        *("--runs", str(tmp_path / "runs"), "--wall-minutes", "1.0"),
-    ]
+    argv = _tiny_argv(tmp_path, "baseline: []\nlever: [train.lr=2.0e-3]\n", "0", "--wall-minutes", "1.0")
     assert time_to_walk.main(argv) == 0
     assert "2 run(s) not started" in capsys.readouterr().out
     rows = json.loads((tmp_path / "runs" / "table.json").read_text())
@@ -104,12 +102,6 @@ def test_a_wall_time_too_short_to_train_starts_no_run_and_still_writes_the_table
 
 
 def test_a_wall_time_shortens_each_runs_training_to_what_is_left():
-    sys.path.insert(0, str(PROJECT_ROOT / "bench"))
-    import argparse
-    import time
-
-    import time_to_walk
-
     args = argparse.Namespace(wall_minutes=10.0, call_minutes=8.0)
     assert time_to_walk._minutes_for_batch(args, time.time()) == 8.0  # the call's minutes fit
     four_minutes_ago = time.time() - 240
