@@ -8,6 +8,7 @@ w`` (Newton's order) everywhere in this package; only the clip file stores ``w, 
 from __future__ import annotations
 
 import dataclasses
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -124,6 +125,16 @@ class _Step:
     joint: KinJoint
     dof: int  # index into the joint-angle vector, -1 for fixed joints
 
+    @functools.cached_property
+    def turns_origin(self) -> bool:
+        """The joint frame is turned in its parent's (a product with an identity changes nothing, so
+        :meth:`Kinematics.link_transforms` leaves those out: a third of its time on a URDF's legs)."""
+        return not np.array_equal(self.joint.origin[:3, :3], np.eye(3))
+
+    @functools.cached_property
+    def has_post(self) -> bool:
+        return not np.array_equal(self.joint.post, np.eye(4))
+
 
 def _transform(pos, rot) -> np.ndarray:
     t = np.eye(4)
@@ -193,8 +204,10 @@ class Kinematics:
             j = step.joint
             local = np.broadcast_to(j.origin, (f, 4, 4)).copy()
             if step.dof >= 0:
-                local[:, :3, :3] = j.origin[:3, :3] @ axis_angle_matrix(j.axis, joint_pos[:, step.dof])
-            out[:, step.child] = out[:, step.parent] @ local @ j.post
+                turn = axis_angle_matrix(j.axis, joint_pos[:, step.dof])
+                local[:, :3, :3] = j.origin[:3, :3] @ turn if step.turns_origin else turn
+            child = out[:, step.parent] @ local
+            out[:, step.child] = child @ j.post if step.has_post else child
         return out
 
     def _steps_to(self, links: tuple[int, ...]) -> list[_Step]:

@@ -463,15 +463,19 @@ class HumanoidSim:
         )
 
     def _capture(self) -> None:
-        # One uncaptured step first (the solver allocates lazily), then restore the state. Build
-        # time only, so plain device syncs keep torch and Warp in order here.
-        saved_q, saved_qd = self._q.clone(), self._qd.clone()
-        self._sync()
-        self._simulate()
-        self._sync()
-        self._q.copy_(saved_q)
-        self._qd.copy_(saved_qd)
-        self._sync()
+        # On a GPU, one uncaptured step first (the solver allocates lazily, and a CUDA graph cannot
+        # allocate), then restore the state. Build time only, so plain device syncs keep torch and
+        # Warp in order here. A CPU graph is recorded without that step: the rollouts are the same
+        # bit for bit (humanoid16 and the G1, 30 random actions) and a small CPU build takes about a
+        # fifth less time (bench/sim_build.py).
+        if self.wp_device.is_cuda:
+            saved_q, saved_qd = self._q.clone(), self._qd.clone()
+            self._sync()
+            self._simulate()
+            self._sync()
+            self._q.copy_(saved_q)
+            self._qd.copy_(saved_qd)
+            self._sync()
         newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
         self.solver.reset(self.state_0, flags=0)
         with wp.ScopedCapture(device=self.wp_device) as capture:
