@@ -3,6 +3,8 @@ process loads it too, and runs no test. The simulation helpers are in ``sims.py`
 
 from __future__ import annotations
 
+import atexit
+import gc
 import logging
 import os
 import sys
@@ -13,6 +15,11 @@ try:
     import fcntl  # the lock of warp_kernels (Linux, macOS); without it each worker compiles on its own
 except ImportError:
     fcntl = None
+
+# A worker's heap holds millions of objects (torch, Warp's kernels, Newton, sympy): the full garbage
+# collection the interpreter makes as it exits took 3.2 s of a core (2026-12-23). Frozen objects are
+# left out of it; registered here, before the stack is imported, this runs last of the exit handlers.
+atexit.register(gc.freeze)
 
 # The suite runs on the CPU Warp device; HUMANOID_RL_TEST_DEVICE=cuda:0 runs it on a GPU instead.
 DEVICE = os.environ.get("HUMANOID_RL_TEST_DEVICE", "cpu")
