@@ -3,8 +3,8 @@ files from public datasets (when present in the mocap cache folder), and bad fil
 
 from __future__ import annotations
 
-import dataclasses
 import os
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -12,9 +12,12 @@ import pytest
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.clips import main
-from humanoid_rl.motion import ClipError, GaitParams, clip_report, generate_walk, load_clip, plausibility_problems
+from humanoid_rl.motion import ClipError, GaitParams, clip_report, load_clip, plausibility_problems
 from humanoid_rl.motion.bvh import export_bvh, find_limbs, import_bvh, joint_side, load_skeleton_map, parse_bvh
 from humanoid_rl.robot import load_robot_spec
+
+sys.path.insert(0, str(PROJECT_ROOT / "bench"))
+from bvh_import import CONVENTIONS, _long_walk  # noqa: E402  (bench/bvh_import.py: the takes it times)
 
 CMU = load_skeleton_map(PROJECT_ROOT / "conf" / "bvh" / "cmu.yaml")
 MOCAP = Path(os.environ.get("HUMANOID_RL_MOCAP", Path.home() / ".cache" / "humanoid_rl" / "mocap"))
@@ -165,27 +168,6 @@ def test_a_t_pose_skeleton_gives_the_angles_of_its_limbs(tmp_path, spec):
 )
 def test_joint_names_tell_their_side(name, side, part):
     assert joint_side(name) == (None if side is None else (side, part))
-
-
-def _long_walk(spec, fps: float, cycles: int = 3):
-    """Our walk as a long take: several cycles, starting and ending mid-stride."""
-    one = generate_walk(spec, GaitParams(fps=fps))
-    n = one.num_frames - 1
-    step = one.root_pos[-1] - one.root_pos[0]
-    rows = [np.r_[[one.joint_pos[:n]] * cycles].reshape(-1, one.joint_pos.shape[1])]
-    root = np.concatenate([one.root_pos[:n] + k * step for k in range(cycles)])
-    quat = np.tile(one.root_quat[:n], (cycles, 1))
-    cut = slice(n // 3, len(root) - n // 5)
-    return dataclasses.replace(one, loop="none", root_pos=root[cut], root_quat=quat[cut], joint_pos=rows[0][cut])
-
-
-CONVENTIONS = {
-    # what real files do: Bandai Namco's rest pose along +x, cm, 6 channels on every joint, a root above the hips
-    "bandai": dict(names="bandai", rest="x", units="cm", up="y", positions="all", root_above_hips=True),
-    "z_up_metres_t_pose": dict(names="lafan", rest="t-pose", units="m", up="z"),
-    "inches_mixamo": dict(names="mixamo", rest="down", units="inch", up="y"),
-    "cmu_units_left_handed": dict(names="cmu", rest="t-pose", units="cmu", up="y", mirror=True),
-}
 
 
 @pytest.mark.parametrize("convention", list(CONVENTIONS))
