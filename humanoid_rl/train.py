@@ -61,7 +61,7 @@ def main(cfg: DictConfig) -> float:
 
 if __name__ == "__main__":
     # The interpreter's last garbage collection walks every object torch, Warp and Newton made: 3.2 s
-    # of a core after a run's end (2026-12-23). Frozen objects are left out of it; registered before
+    # of a core after a run's end (2026-12-24). Frozen objects are left out of it; registered before
     # the run, this runs last of the exit handlers, after the loggers' and TensorBoard's.
     atexit.register(gc.freeze)
     main()

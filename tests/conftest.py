@@ -17,7 +17,7 @@ except ImportError:
     fcntl = None
 
 # A worker's heap holds millions of objects (torch, Warp's kernels, Newton, sympy): the full garbage
-# collection the interpreter makes as it exits took 3.2 s of a core (2026-12-23). Frozen objects are
+# collection the interpreter makes as it exits took 3.2 s of a core (2026-12-24). Frozen objects are
 # left out of it; registered here, before the stack is imported, this runs last of the exit handlers.
 atexit.register(gc.freeze)
 

@@ -467,7 +467,7 @@ class HumanoidSim:
         # allocate), then restore the state. Build time only, so plain device syncs keep torch and
         # Warp in order here. A CPU graph is recorded without that step: the rollouts are the same
         # bit for bit (humanoid16 and the G1, 30 random actions), and the capture of four worlds
-        # takes 15-25% less time (bench/sim_build.py, 2026-12-23).
+        # takes 15-25% less time (bench/sim_build.py, 2026-12-24).
         if self.wp_device.is_cuda:
             saved_q, saved_qd = self._q.clone(), self._qd.clone()
             self._sync()
