@@ -12,6 +12,7 @@
 # back as runs/sweeps/abl_gpu/<cell>/checkpoints/last.pt, it continues the cell on a new machine.
 # DEVICE (default cuda) and EXTRA (more overrides) are for trying it on a CPU.
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 MIN=$1; shift
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 S=runs/sweeps/abl_gpu

@@ -3,6 +3,7 @@
 # bench/train_throughput.py on the card: eager, then train.compile_update=true, each with --profile-update;
 # results in $OUT/train_bench_{eager,compiled}.json and .log.
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 W=${*:-1024 2048 4096 8192}
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee $OUT/bench_card.txt

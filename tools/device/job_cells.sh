@@ -23,6 +23,7 @@
 # ground, which takes more GPU memory a run. DEVICE (default cuda), ITERS (300) and MARGIN (1.5, the
 # minutes kept for the walking test and the packing) are for a CPU try.
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
   set -f   # no globbing of the overrides (eval.command=[...])
   IFS=: read -r KIND A B C <<< "$2"

@@ -2,6 +2,7 @@
 # usage: bash .devwheels/job_chunk.sh NAME MINUTES [overrides...]
 # Trains run /root/runs/NAME for MINUTES (resumes its last.pt; seeds it from .devwheels/ckpt/NAME_last.pt on a new machine).
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 NAME=$1; MIN=$2; shift 2
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 R=/root/runs/$NAME; mkdir -p $R/checkpoints

@@ -4,6 +4,7 @@
 # and stop_and_go, COURSE_EPISODES (32) each) of run /root/runs/NAME's last.pt, best.pt and walking.pt
 # (or the checkpoints given), all at once on the card. Prints one line per test; $OUT/NAME_course.json.
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 NAME=$1; shift
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 C=/root/runs/$NAME/checkpoints; S=/root/course/$NAME; mkdir -p $S

@@ -9,6 +9,7 @@
 # ROUGH_PARTS (default "core levers train"; any of "core levers extra train") picks the parts to run.
 # Results: $OUT/rough_sim.jsonl (one JSON object a variant), $OUT/rough_train_*.json and the logs.
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 S=${1:-3}
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 OLD="sim.ground_contact=all terrain.resolution=0.1"   # the default config

@@ -9,6 +9,7 @@
 # A part done is not run again on the same machine.
 # carry: .devwheels/sN (the last part) N unpack.sh prep.sh cache.tar.xz job_rough.sh job_seeds.sh job_rough_all.sh
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 LIMIT=${LIMIT:-570}; CAP=${CAP:-5}; D=.devwheels; N=$(cat $D/N)
 left() { echo $((LIMIT - SECONDS)); }
 if [ ! -f /root/hrl-site/.ready ]; then

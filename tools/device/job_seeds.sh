@@ -5,6 +5,7 @@
 # seed. train.resume=auto: the same call on a warm machine continues a seed that ran out of time.
 # Returns each seed's train.log and walking.pt; prints the walking-test lines.
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 MIN=$1; shift; SEEDS=(); while [ $# -gt 0 ] && [ "$1" != "--" ]; do SEEDS+=("$1"); shift; done; [ $# -gt 0 ] && shift
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | tee $OUT/card.txt

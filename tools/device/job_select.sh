@@ -2,6 +2,7 @@
 # usage: bash .devwheels/job_select.sh NAME N [extra checkpoints...]
 # Walking tests (seed 1 / 64 episodes and seed 0 / 32 episodes, GPU) of last.pt, best.pt and the last N iter_*.pt, in parallel.
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 NAME=$1; N=$2; shift 2
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 C=/root/runs/$NAME/checkpoints; S=/root/sel/$NAME; mkdir -p $S

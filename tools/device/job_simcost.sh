@@ -3,6 +3,7 @@
 # bench/sim_throughput.py on the card, captured, box soles vs 2 x 2 sole studs, back to back;
 # results in $OUT/sim_{box,studs}.json (logs in /root).
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 W=${*:-4096 8192}
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 STUDS='robot.sole_spheres={grid:[2,2],radius:0.015,below:0.004}'

@@ -9,6 +9,7 @@
 # INIT names another policy to start from (the shipped one of 2026-12-22 was made from the first
 # steering policy: `git show 9a4ea44:pretrained/steer_walk.pt > steer_walk_2026-12-21.pt`).
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 NAME=$1; MIN=$2; SEED=$3; shift 3; INIT=${INIT:-pretrained/steer_walk.pt}
 exec bash "$(dirname "$0")/job_chunk.sh" "$NAME" "$MIN" seed="$SEED" clip=family env.command.direction_frame=heading \
   'env.command.direction_range=[-3.1416,3.1416]' sim.ground_contact=feet terrain.resolution=0.4 \

@@ -8,6 +8,7 @@
 # WALL=M bounds the whole call to M minutes (--wall-minutes): with K=1 the runs go one after another,
 # each starting only with time left to train, and the table comes back either way.
 set -u
+. "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 K=$1; MIN=$2; CAP=$3; shift 3; CONFIGS=(); while [ $# -gt 0 ] && [ "$1" != "--" ]; do CONFIGS+=("$1"); shift; done
 [ $# -gt 0 ] && shift; SEEDS=("$@"); [ ${#SEEDS[@]} -gt 0 ] || SEEDS=(0)
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1

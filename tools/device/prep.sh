@@ -17,3 +17,4 @@ deps = tomllib.load(open("pyproject.toml", "rb"))["project"]["dependencies"]
 missing = [d for d in deps if not have(re.match(r"[A-Za-z0-9_.-]+", d).group())]
 print("not installed here:", ", ".join(missing) if missing else "none")
 PY
+touch "${HRL_SITE:-/root/hrl-site}/.prepared"   # what the jobs check first (prepared.sh)

@@ -13,7 +13,7 @@
 #   cache.tar.xz    Warp's CUDA kernels for --arch (90: H100/H200, 89: L40/RTX 4090, 80: A100), compiled
 #                   ahead of time on this machine (tools/device/aot.py), so the target skips a cold compile
 #                   of about 150 s;
-#   unpack.sh, prep.sh and the job scripts (tools/device/job_*.sh).
+#   unpack.sh, prep.sh and the job scripts (tools/device/job_*.sh, with prepared.sh, their first check).
 # On the target, from the project root, one transfer at a time (each carries one part):
 #   bash .devwheels/unpack.sh K N      part K of N; the last one unpacks into $HRL_SITE (/root/hrl-site)
 #   bash .devwheels/prep.sh            the kernel cache, an import check, the card
@@ -71,7 +71,7 @@ for d in "$OUTD"/cache/*/*/; do ls "$d" | grep -q cubin && cp -r "$d" "$OUTD/cac
 tar -C "$OUTD/cache_gpu" -cJf "$OUTD/cache.tar.xz" .; rm -rf "$OUTD/cache_gpu" "$OUTD/cache"
 
 # 3. the scripts that run there
-cp "$HERE"/unpack.sh "$HERE"/prep.sh "$HERE"/job_*.sh "$OUTD/"
+cp "$HERE"/unpack.sh "$HERE"/prep.sh "$HERE"/prepared.sh "$HERE"/job_*.sh "$OUTD/"
 du -sh "$OUTD"/s* "$OUTD/cache.tar.xz"
 echo "carry [\"$OUTD/s1\", \"$OUTD/unpack.sh\"] and run 'bash $OUTD/unpack.sh 1 $n', then s2 with '... 2 $n', ...;"
 echo "the last part's transfer also carries $OUTD/prep.sh and $OUTD/cache.tar.xz: 'bash $OUTD/unpack.sh $n $n && bash $OUTD/prep.sh'"
