@@ -36,7 +36,7 @@ CONVENTIONS = {  # tests/test_bvh.py writes these too
 }
 
 
-def _long_walk(spec, fps: float, cycles: int = 3):
+def long_walk(spec, fps: float, cycles: int = 3):
     """The generated walk as a long take that starts and ends mid-stride."""
     one = generate_walk(spec, GaitParams(fps=fps))
     n = one.num_frames - 1
@@ -52,7 +52,7 @@ def _generated(folder: Path) -> list[Path]:
     paths = []
     for name, kw in CONVENTIONS.items():
         path = folder / f"{name}.bvh"
-        export_bvh(_long_walk(spec, fps=30.0 if name == "bandai" else 60.0), spec, path, size=1.5, **kw)
+        export_bvh(long_walk(spec, fps=30.0 if name == "bandai" else 60.0), spec, path, size=1.5, **kw)
         paths.append(path)
     return paths
 

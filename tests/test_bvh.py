@@ -17,7 +17,7 @@ from humanoid_rl.motion.bvh import export_bvh, find_limbs, import_bvh, joint_sid
 from humanoid_rl.robot import load_robot_spec
 
 sys.path.insert(0, str(PROJECT_ROOT / "bench"))
-from bvh_import import CONVENTIONS, _long_walk  # noqa: E402  (bench/bvh_import.py: the takes it times)
+from bvh_import import CONVENTIONS, long_walk  # noqa: E402  (bench/bvh_import.py: the takes it times)
 
 CMU = load_skeleton_map(PROJECT_ROOT / "conf" / "bvh" / "cmu.yaml")
 MOCAP = Path(os.environ.get("HUMANOID_RL_MOCAP", Path.home() / ".cache" / "humanoid_rl" / "mocap"))
@@ -175,7 +175,7 @@ def test_each_convention_imports_without_a_map_into_a_plausible_cycle(tmp_path, 
     kw = CONVENTIONS[convention]
     path = tmp_path / f"{convention}.bvh"
     # a human-sized subject (legs of 0.84 m): the units are told by the legs' length
-    export_bvh(_long_walk(spec, fps=30.0 if convention == "bandai" else 60.0), spec, path, size=1.5, **kw)
+    export_bvh(long_walk(spec, fps=30.0 if convention == "bandai" else 60.0), spec, path, size=1.5, **kw)
     clip, info = import_bvh(path, spec, cycle="auto")
     assert info["units"] == kw["units"] and info["up"] == ("+y" if kw["up"] == "y" else "+z")
     assert info["mirrored"] == kw.get("mirror", False)
@@ -191,7 +191,7 @@ def test_each_convention_imports_without_a_map_into_a_plausible_cycle(tmp_path, 
 def test_the_g1_takes_the_same_file(tmp_path):
     g1 = load_robot_spec("g1")
     path = tmp_path / "walk.bvh"
-    export_bvh(_long_walk(load_robot_spec("humanoid16"), fps=60.0), load_robot_spec("humanoid16"), path)
+    export_bvh(long_walk(load_robot_spec("humanoid16"), fps=60.0), load_robot_spec("humanoid16"), path)
     clip, _ = import_bvh(path, g1, cycle="auto")
     assert plausibility_problems(clip_report(clip, g1)) == []
     assert _largest_spike(clip) < 0.5  # no leg solve took another branch for a frame (the G1's hips turn 158 deg)
@@ -226,7 +226,7 @@ def test_real_walks_import_without_a_map(tmp_path, name):
 
 def test_an_implausible_import_is_refused_and_not_written(tmp_path, spec, capsys):
     path = tmp_path / "walk.bvh"
-    export_bvh(_long_walk(spec, fps=60.0), spec, path, names="lafan", up="y")
+    export_bvh(long_walk(spec, fps=60.0), spec, path, names="lafan", up="y")
     out = tmp_path / "never.txt"
     # told the wrong up axis, the importer makes nonsense of it: it says so and writes nothing
     with pytest.raises(SystemExit) as e:  # the one-line error of a bad input, exit status 2
@@ -257,7 +257,7 @@ def test_bad_bvh_files_are_named(tmp_path, spec):
 
 def test_the_source_is_drawn_above_the_clip(tmp_path, spec):
     path = tmp_path / "walk.bvh"
-    export_bvh(_long_walk(spec, fps=60.0), spec, path, size=1.5)
+    export_bvh(long_walk(spec, fps=60.0), spec, path, size=1.5)
     out = tmp_path / "walk.txt"
     assert main(["import-bvh", str(path), "--cycle", "auto", "--out", str(out)]) == 0
     assert main(["show", str(out), "--source", str(path), "--out", str(tmp_path / "walk.png")]) == 0
@@ -273,7 +273,7 @@ def test_the_shipped_skeleton_map_names_the_same_joints_as_the_names_do(tmp_path
 
 def test_a_given_forward_decides_the_handedness(tmp_path, spec):
     path = tmp_path / "walk.bvh"
-    export_bvh(_long_walk(spec, fps=60.0), spec, path, size=1.5, up="y")  # faces +z
+    export_bvh(long_walk(spec, fps=60.0), spec, path, size=1.5, up="y")  # faces +z
     _, straight = import_bvh(path, spec, cycle="auto", contact=False, forward="z")
     _, flipped = import_bvh(path, spec, cycle="auto", contact=False, forward="-z")
     assert straight["mirrored"] is False and flipped["mirrored"] is True

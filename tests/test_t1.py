@@ -80,13 +80,13 @@ def test_the_t1s_clip_is_a_plausible_walk_from_motion_capture(t1):
 def test_a_bvh_walk_goes_onto_the_t1_with_both_feet_planted(tmp_path, t1):
     """Our walk written as a Bandai-like BVH file onto the T1: both stance feet stay put, though both
     legs hang from the one waist joint (each leg's solve leaves it alone)."""
-    from test_bvh import CONVENTIONS, _long_walk
+    from test_bvh import CONVENTIONS, long_walk
 
     from humanoid_rl.motion.bvh import export_bvh, import_bvh
 
     h16 = load_robot_spec("humanoid16")
     path = tmp_path / "walk.bvh"
-    export_bvh(_long_walk(h16, fps=30.0), h16, path, size=1.5, **CONVENTIONS["bandai"])
+    export_bvh(long_walk(h16, fps=30.0), h16, path, size=1.5, **CONVENTIONS["bandai"])
     clip, info = import_bvh(path, t1, cycle="auto")
     report = clip_report(clip, t1)
     assert plausibility_problems(report) == [], report

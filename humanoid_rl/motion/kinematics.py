@@ -127,8 +127,9 @@ class _Step:
 
     @functools.cached_property
     def turns_origin(self) -> bool:
-        """The joint frame is turned in its parent's (a product with an identity changes nothing, so
-        :meth:`Kinematics.link_transforms` leaves those out: a third of its time on a URDF's legs)."""
+        """The joint frame is turned in its parent's. A product with an identity changes nothing, so
+        :meth:`Kinematics.link_transforms` leaves those out (it then takes a quarter to a third less
+        time on a leg; ``bench/bvh_import.py``)."""
         return not np.array_equal(self.joint.origin[:3, :3], np.eye(3))
 
     @functools.cached_property
