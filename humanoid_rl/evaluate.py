@@ -23,6 +23,7 @@ import numpy as np
 from humanoid_rl.cli import checkpoint_or_shipped
 from humanoid_rl.config import compose_command_line
 from humanoid_rl.errors import reported
+from humanoid_rl.startup import heavy_imports
 
 log = logging.getLogger("humanoid_rl.evaluate")
 
@@ -30,9 +31,10 @@ log = logging.getLogger("humanoid_rl.evaluate")
 def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, changes: dict | None = None) -> dict:
     """The walking test of ``checkpoint`` under its training config, with ``changes`` deep-merged into
     that config first (for example ``{"terrain": {"size": 60.0}}``: test it on other ground)."""
-    from humanoid_rl.evaluation import load_policy, run_walking_test, walking_test_env_changes
-    from humanoid_rl.evaluation.course import load_course, run_course
-    from humanoid_rl.evaluation.figures import plot_walk
+    with heavy_imports():
+        from humanoid_rl.evaluation import load_policy, run_walking_test, walking_test_env_changes
+        from humanoid_rl.evaluation.course import load_course, run_course
+        from humanoid_rl.evaluation.figures import plot_walk
 
     env_changes, criteria = walking_test_env_changes(eval_cfg)
     course = load_course(eval_cfg["course"]) if eval_cfg.get("course") else None
@@ -63,7 +65,8 @@ def evaluate(checkpoint: str, *, device: str, eval_cfg: dict, output: Path, chan
 
 @reported
 def main(argv: list[str] | None = None) -> None:
-    import warp as wp
+    with heavy_imports():
+        import warp as wp
 
     cfg = compose_command_line(
         sys.argv[1:] if argv is None else argv,

@@ -20,6 +20,7 @@ from pathlib import Path
 from humanoid_rl.cli import checkpoint_or_shipped
 from humanoid_rl.config import compose_command_line
 from humanoid_rl.errors import reported
+from humanoid_rl.startup import heavy_imports
 
 
 @reported
@@ -33,10 +34,11 @@ def main(argv: list[str] | None = None) -> None:
             f"python -m humanoid_rl.export: {sorted(cfg['changes'])} would change the training config, and an export "
             "carries the checkpoint's own; train or fine-tune with the change instead"
         )
-    import warp as wp
+    with heavy_imports():
+        import warp as wp
 
-    from humanoid_rl.agents.checkpoint import save_policy_checkpoint
-    from humanoid_rl.evaluation.export import export_policy
+        from humanoid_rl.agents.checkpoint import save_policy_checkpoint
+        from humanoid_rl.evaluation.export import export_policy
 
     wp.config.log_level = wp.LOG_WARNING
     if cfg["policy_checkpoint"]:

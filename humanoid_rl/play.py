@@ -21,6 +21,7 @@ from humanoid_rl.cli import checkpoint_or_shipped
 from humanoid_rl.config import compose_command_line
 from humanoid_rl.deploy.controller import PolicyFileError
 from humanoid_rl.errors import reported
+from humanoid_rl.startup import heavy_imports
 
 log = logging.getLogger("humanoid_rl.play")
 
@@ -31,10 +32,11 @@ def main(argv: list[str] | None = None) -> None:
         sys.argv[1:] if argv is None else argv, config_name="play", doc=__doc__, prog="python -m humanoid_rl.play"
     )
     checkpoint = checkpoint_or_shipped(cfg, "play")
-    import warp as wp
+    with heavy_imports():
+        import warp as wp
 
-    from humanoid_rl.evaluation import load_policy
-    from humanoid_rl.evaluation.render import render_walk
+        from humanoid_rl.evaluation import load_policy
+        from humanoid_rl.evaluation.render import render_walk
 
     wp.config.log_level = wp.LOG_WARNING
     logging.basicConfig(level=logging.INFO, format="%(message)s")

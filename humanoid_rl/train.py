@@ -18,6 +18,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from humanoid_rl.config import CONFIG_DIR, register_resolvers
 from humanoid_rl.errors import reported
+from humanoid_rl.startup import heavy_imports
 
 register_resolvers()
 
@@ -25,10 +26,11 @@ register_resolvers()
 @hydra.main(config_path=str(CONFIG_DIR), config_name="config", version_base="1.3")
 @reported
 def main(cfg: DictConfig) -> float:
-    import warp as wp
+    with heavy_imports():
+        import warp as wp
 
-    from humanoid_rl.agents import Trainer
-    from humanoid_rl.evaluation.figures import plot_training
+        from humanoid_rl.agents import Trainer
+        from humanoid_rl.evaluation.figures import plot_training
 
     wp.config.log_level = wp.LOG_WARNING
     logging.getLogger("humanoid_rl").setLevel(logging.INFO)

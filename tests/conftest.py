@@ -112,6 +112,16 @@ def shipped_export(tmp_path_factory):
     return out
 
 
+@pytest.hookimpl(wrapper=True)
+def pytest_collection(session):
+    """Collecting imports the test modules and with them the stack: with the garbage collector
+    paused, as the entry points import it (``humanoid_rl.startup``; 2-3 s less of each worker's import)."""
+    from humanoid_rl.startup import heavy_imports
+
+    with heavy_imports():
+        return (yield)
+
+
 def pytest_collection_modifyitems(config, items) -> None:
     """The longest tests (marker ``duration``, seconds on two cores) start first, so that the
     pytest-xdist workers finish together: a worker holds its next few tests, and a long one among

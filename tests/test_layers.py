@@ -11,7 +11,8 @@ import pytest
 from humanoid_rl import PROJECT_ROOT
 
 PACKAGE = PROJECT_ROOT / "humanoid_rl"
-FOUNDATION = {"errors", "config", "rotations", "faults", "files", ""}  # "": the package itself (PROJECT_ROOT)
+# "": the package itself (PROJECT_ROOT)
+FOUNDATION = {"errors", "config", "rotations", "faults", "files", "startup", ""}
 ENTRY_POINTS = {"train", "evaluate", "play", "view", "export", "sim2sim", "clips", "results", "cli"}
 # each layer and what it may import from this package (besides itself and the foundation)
 ALLOWED = {

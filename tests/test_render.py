@@ -22,10 +22,12 @@ FRAMES = r"""
 import json, sys
 import numpy as np
 sys.path.insert(0, "tests")
-from sims import make_sim
-from humanoid_rl.evaluation.render import WalkRenderer
-from humanoid_rl.robot import load_robot_spec
-from humanoid_rl.sim import TerrainConfig
+from humanoid_rl.startup import heavy_imports
+with heavy_imports():  # as the entry points import the stack
+    from sims import make_sim
+    from humanoid_rl.evaluation.render import WalkRenderer
+    from humanoid_rl.robot import load_robot_spec
+    from humanoid_rl.sim import TerrainConfig
 
 for name in sys.argv[1:]:  # rough ground sampled at its bump grid: the same bumps, a sixteenth of the samples
     sim = make_sim(load_robot_spec(name), world_count=1, terrain=TerrainConfig(kind="rough", resolution=0.4))

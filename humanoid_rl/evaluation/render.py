@@ -18,7 +18,6 @@ from pathlib import Path
 import mujoco  # its GL backend was chosen by humanoid_rl/__init__.py (MUJOCO_GL, default egl)
 import numpy as np
 import torch
-from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 
 from humanoid_rl.errors import ConfigError
 
@@ -151,6 +150,7 @@ def render_walk(
     """Run the deterministic policy for ``seconds`` in world 0 and record ``fps`` frames per second
     into ``output`` (mp4, H.264) and, if given, ``frames_dir/frame_00000.png``..."""
     import imageio.v2 as imageio
+    from torchrl.envs.utils import ExplorationType, set_exploration_type, step_mdp
 
     base = env.base_env
     policy_hz = round(1.0 / base.dt)
