@@ -3,8 +3,9 @@
 Every env, walking test, export check and test builds a :class:`HumanoidSim`; on a CPU a build of
 a few worlds takes longer than stepping them for seconds. The table splits a build into the named
 steps of ``HumanoidSim.__init__`` (the robot from its URDF, the model's finalize, MuJoCo's solver,
-the start-up randomization, the step's graph capture) and the rest. The first build of a process
-also loads the kernels and is left out.
+the start-up randomization, the step's graph capture) and the rest; then the first step, apart
+(``first_step``: on the CPU the step's graph is recorded there, ``record``). The first build of a
+process also loads the kernels and is left out.
 
     python bench/sim_build.py --device cpu --worlds 4 --overrides "terrain.resolution=0.4" "terrain=flat"
 """
@@ -43,6 +44,7 @@ def _timed(seconds: dict[str, float]):
 
     for step in STEPS:
         wrap(HumanoidSim, step, step.lstrip("_"))
+    wrap(HumanoidSim, "_record", "record")
     wrap(newton.ModelBuilder, "finalize", "finalize")
 
 
@@ -56,9 +58,14 @@ def measure(overrides: list[str], worlds: int, device: str, builds: int) -> dict
     for _ in range(builds):
         SECONDS.clear()
         t0 = time.perf_counter()
-        sim_from_config(cfg, world_count=worlds, device=device)
+        sim = sim_from_config(cfg, world_count=worlds, device=device)
         total = time.perf_counter() - t0
-        rows.append({"total": total, **SECONDS, "rest": total - sum(SECONDS.values())})
+        built = {"total": total, **SECONDS, "rest": total - sum(SECONDS.values())}
+        SECONDS.clear()
+        t0 = time.perf_counter()
+        sim.step()
+        sim._sync()
+        rows.append({**built, "first_step": time.perf_counter() - t0, "record": SECONDS.get("record", 0.0)})
     return {k: statistics.median(r[k] for r in rows) for k in rows[0]}
 
 
@@ -74,6 +81,7 @@ def main(argv=None) -> None:
     _timed(SECONDS)
     out = []
     cols = ("total", "build_robot", "finalize", "init_solver", "randomize_dynamics", "capture", "rest")
+    cols += ("first_step", "record")
     print(f"{'config':<40} " + " ".join(f"{c:>18}" for c in cols))
     for config in args.overrides:
         row = {"config": config or "(default)", "worlds": args.worlds, "device": args.device}

@@ -183,11 +183,12 @@ def test_nan_in_one_world_is_reported_for_that_world_only_and_reset_clears_it(fl
 def test_graph_capture_matches_the_uncaptured_loop(spec):
     a = make_sim(spec, 2, seed=0)
     b = make_sim(spec, 2, seed=0, sim=SimConfig(graph_capture=False))
-    assert a.graph is not None and b.graph is None
+    assert (a.graph is not None) == a.wp_device.is_cuda  # a CPU graph is recorded at the first step
     for sim in (a, b):
         sim.reset(torch.ones(2, dtype=torch.bool), random_xy=False)
         sim.push(torch.ones(2, dtype=torch.bool), torch.tensor([[0.2, -0.1, 0.0]]).expand(2, 3))
         run(sim, 0.5)
+    assert a.graph is not None and b.graph is None
     assert torch.allclose(a._q, b._q, atol=1e-5)
 
 

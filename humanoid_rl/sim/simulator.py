@@ -86,7 +86,7 @@ class HumanoidSim:
         self._make_views()
         self._randomize_dynamics()
         self._init_pushes_and_targets()
-        self.graph = None
+        self.graph, self._record_at_first_step = None, False
         self._sync()
         if self.cfg.graph_capture:
             self._capture()
@@ -467,7 +467,9 @@ class HumanoidSim:
         # allocate), then restore the state. Build time only, so plain device syncs keep torch and
         # Warp in order here. A CPU graph is recorded without that step: the rollouts are the same
         # bit for bit (humanoid16 and the G1, 30 random actions), and the capture of four worlds
-        # takes 15-25% less time (bench/sim_build.py, 2026-12-24).
+        # takes 15-25% less time (bench/sim_build.py, 2026-12-24). On the CPU the recording itself
+        # waits for the first step (recording runs no kernel there: it leaves the state as it is),
+        # so that a simulator built and never stepped (an export, a spec or config check) skips it.
         if self.wp_device.is_cuda:
             saved_q, saved_qd = self._q.clone(), self._qd.clone()
             self._sync()
@@ -478,10 +480,17 @@ class HumanoidSim:
             self._sync()
         newton.eval_fk(self.model, self.state_0.joint_q, self.state_0.joint_qd, self.state_0)
         self.solver.reset(self.state_0, flags=0)
+        self._record_at_first_step = not self.wp_device.is_cuda
+        if not self._record_at_first_step:
+            self._record()
+
+    def _record(self) -> None:
+        """Record :meth:`_simulate` as the graph that :meth:`step` launches."""
         with wp.ScopedCapture(device=self.wp_device) as capture:
             self._simulate()
         self.graph = capture.graph
         self._sync()
+        self._record_at_first_step = False
 
     def _sync(self) -> None:
         wp.synchronize_device(self.wp_device)
@@ -492,6 +501,8 @@ class HumanoidSim:
         """Advance one policy step (1 / policy_hz s) holding ``joint_targets``, then refresh the flags."""
         self._apply_scheduled_pushes()
         with self._warp_after_torch():
+            if self._record_at_first_step:
+                self._record()
             if self.graph is not None:
                 wp.capture_launch(self.graph)
             else:
