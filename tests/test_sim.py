@@ -192,6 +192,27 @@ def test_graph_capture_matches_the_uncaptured_loop(spec):
     assert torch.allclose(a._q, b._q, atol=1e-5)
 
 
+def test_a_description_file_is_parsed_once_while_it_stays_as_it_is(spec, tmp_path):
+    """Each build copies the parse of the robot's description that the process made first, unless
+    the file changed since: a changed file is read again, and the change is in the model."""
+    from humanoid_rl.sim.simulator import _parsed_description
+
+    urdf = tmp_path / "robot.urdf"
+    urdf.write_text(spec.description.read_text())
+    mine = dataclasses.replace(spec, description=urdf)
+    before = _parsed_description.cache_info()
+    a, b = make_sim(mine, 1), make_sim(mine, 1)
+    after = _parsed_description.cache_info()
+    assert (after.misses - before.misses, after.hits - before.hits) == (1, 1)
+    assert np.array_equal(a.model.body_mass.numpy(), b.model.body_mass.numpy())
+    heavier = urdf.read_text().replace('<mass value="2.64"/>', '<mass value="3.64"/>', 1)
+    assert heavier != urdf.read_text()
+    urdf.write_text(heavier)
+    c = make_sim(mine, 1)
+    assert _parsed_description.cache_info().misses - after.misses == 1
+    assert np.isclose(c.model.body_mass.numpy().sum() - a.model.body_mass.numpy().sum(), 1.0)
+
+
 def test_rough_ground_heights_and_contact(spec):
     for resolution in (0.1, 0.4):  # samples between the bumps, or at the bump grid itself
         cfg = TerrainConfig(kind="rough", seed=4, resolution=resolution)

@@ -8,9 +8,11 @@ nothing forces a host sync and the substep loop runs as one captured Warp graph.
 from __future__ import annotations
 
 import contextlib
+import copy
 import fnmatch
 import functools
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco_warp as mjw
 import newton
@@ -34,6 +36,35 @@ _ROOT_DOFS = 6  # free joint: linear (3) + angular (3) velocity, world frame
 # Hitting the solver's iteration limits leaves a valid (slightly less converged) state; every other
 # overflow bit means a buffer dropped constraints or contacts, so that world is flagged invalid.
 _ITERATION_LIMITS = int(mjw.OverflowType.ITERATIONS | mjw.OverflowType.LS_ITERATIONS)
+
+
+@functools.lru_cache(maxsize=8)
+def _parsed_description(path: str, is_mjcf: bool, spawn_height: float, stamp: tuple[int, int]) -> newton.ModelBuilder:
+    """The robot's description file as Newton parses it, once per process while the file stays as
+    it is (``stamp``: its modification time and size); each build changes a copy. The G1's MJCF with
+    its meshes takes 1.1 s to parse and 0.05 s to copy, humanoid16's URDF 0.13 and 0.02 s (2-core
+    CPU, 2026-12-24)."""
+    b = newton.ModelBuilder()
+    SolverMuJoCo.register_custom_attributes(b)
+    spawn = wp.transform((0.0, 0.0, spawn_height), wp.quat_identity())
+    if is_mjcf:
+        b.add_mjcf(
+            path,
+            xform=spawn,
+            floating=True,
+            override_root_xform=True,  # the base at spawn_height, whatever pose the file gives it
+            enable_self_collisions=False,
+            parse_mujoco_options=False,  # the physics settings are sim.*'s
+        )
+    else:
+        b.add_urdf(
+            path,
+            xform=spawn,
+            floating=True,
+            enable_self_collisions=False,
+            collapse_fixed_joints=False,  # keep torso and hands as bodies: their poses are observed
+        )
+    return b
 
 
 class HumanoidSim:
@@ -171,26 +202,9 @@ class HumanoidSim:
 
     # ------------------------------------------------------------------ building
     def _build_robot(self, spec: RobotSpec) -> tuple[RobotSpec, newton.ModelBuilder]:
-        b = newton.ModelBuilder()
-        SolverMuJoCo.register_custom_attributes(b)
-        spawn = wp.transform((0.0, 0.0, spec.spawn_height), wp.quat_identity())
-        if spec.is_mjcf:
-            b.add_mjcf(
-                str(spec.description),
-                xform=spawn,
-                floating=True,
-                override_root_xform=True,  # the base at spawn_height, whatever pose the file gives it
-                enable_self_collisions=False,
-                parse_mujoco_options=False,  # the physics settings are sim.*'s
-            )
-        else:
-            b.add_urdf(
-                str(spec.description),
-                xform=spawn,
-                floating=True,
-                enable_self_collisions=False,
-                collapse_fixed_joints=False,  # keep torso and hands as bodies: their poses are observed
-            )
+        path = Path(spec.description)
+        stamp = (path.stat().st_mtime_ns, path.stat().st_size)
+        b = copy.deepcopy(_parsed_description(str(path), spec.is_mjcf, float(spec.spawn_height), stamp))
         # Newton orders joints depth-first; the spec follows whatever order it chose.
         dof_joints = [
             (label.split("/")[-1], b.joint_qd_start[j])
