@@ -203,7 +203,8 @@ class HumanoidSim:
     # ------------------------------------------------------------------ building
     def _build_robot(self, spec: RobotSpec) -> tuple[RobotSpec, newton.ModelBuilder]:
         path = Path(spec.description)
-        stamp = (path.stat().st_mtime_ns, path.stat().st_size)
+        stat = path.stat()
+        stamp = (stat.st_mtime_ns, stat.st_size)
         b = copy.deepcopy(_parsed_description(str(path), spec.is_mjcf, float(spec.spawn_height), stamp))
         # Newton orders joints depth-first; the spec follows whatever order it chose.
         dof_joints = [
