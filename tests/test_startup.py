@@ -28,9 +28,9 @@ try:
         import no_such_module_here
 except ImportError:
     seen["enabled_after_a_failed_import"] = gc.isenabled()
-gc.disable()
+gc.disable()  # a caller that had turned the collector off: it stays off, new modules or not
 with heavy_imports():
-    pass
+    import second_module
 seen["off_stays_off"] = not gc.isenabled()
 print(json.dumps(seen))
 """
@@ -38,6 +38,7 @@ print(json.dumps(seen))
 
 def test_heavy_imports_pause_the_collector_and_freeze_only_what_new_modules_made(tmp_path):
     (tmp_path / "fresh_module.py").write_text("OBJECTS = [[i] for i in range(10_000)]\n")
+    (tmp_path / "second_module.py").write_text("VALUE = 1\n")
     out = subprocess.run(
         [sys.executable, "-c", CHECK, str(tmp_path)], capture_output=True, text=True, check=True, cwd=PROJECT_ROOT
     )
