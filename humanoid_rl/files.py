@@ -1,13 +1,13 @@
-"""Files written whole or not at all: a text goes to a temporary file beside its target, then is
-renamed over it, so a reader (or a run killed mid-write) never sees half of it, and jobs finishing
-together each replace the file whole."""
+"""Files written whole or not at all: a text or a figure goes to a temporary file beside its
+target, then is renamed over it, so a reader (or a run killed mid-write) never sees half of it, and
+jobs finishing together each replace the file whole."""
 
 from __future__ import annotations
 
 import os
 from pathlib import Path
 
-__all__ = ["write_text_atomic"]
+__all__ = ["save_figure", "write_text_atomic"]
 
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
@@ -15,6 +15,24 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> Path:
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
         tmp.write_text(text)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return path
+
+
+def save_figure(fig, path: str | os.PathLike, *, dpi: int) -> Path:
+    """A matplotlib figure laid out tightly (``tight_layout``) and written whole to ``path``, in the
+    format its suffix names. The layout is made once: ``tight_layout`` leaves a placeholder layout
+    engine on the figure, and with one there ``savefig`` draws the whole figure once more before
+    it renders it (a fifth of the time of a walk's figures, 2026-12-24); the placeholder is
+    removed first, and the pixels are the same."""
+    path = Path(path)
+    fig.tight_layout()
+    fig.set_layout_engine(None)
+    tmp = path.with_name(f".{path.stem}.{os.getpid()}.tmp{path.suffix}")
+    try:
+        fig.savefig(tmp, dpi=dpi, format=path.suffix.lstrip(".") or None)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)

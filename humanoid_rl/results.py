@@ -25,7 +25,7 @@ import yaml
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
-from humanoid_rl.files import write_text_atomic
+from humanoid_rl.files import save_figure, write_text_atomic
 
 __all__ = [
     "WriteResults",
@@ -301,8 +301,7 @@ def _plot_line_search(rows: list[dict], path: Path) -> None:
         ax.set(xlabel="w_I (w_C = 1 - w_I)", title=label)
         ax.grid(alpha=0.3)
     fig.suptitle("Line search over w_I (dots: seeds; line: their mean)", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
 
 
 class WriteResults(Callback):

@@ -85,6 +85,34 @@ def test_training_figures_are_written(tiny_run, tmp_path):
     assert all(p.stat().st_size > 10_000 for p in paths)
 
 
+def test_a_figure_is_laid_out_once_and_saved_with_the_same_pixels(tmp_path):
+    """save_figure draws the figure once (no layout engine left for savefig to draw it again for)
+    and writes what tight_layout and savefig write, pixel for pixel, with no temporary file left."""
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    from humanoid_rl.files import save_figure
+
+    def figure() -> Figure:
+        fig = Figure(figsize=(6, 3))
+        for ax, label in zip(fig.subplots(1, 2), ("a long label on the left", "right")):
+            ax.plot(np.sin(np.linspace(0, 6, 50)), label=label)
+            ax.set(xlabel=label, ylabel="a label that needs room")
+            ax.legend()
+        fig.suptitle("two panels")
+        return fig
+
+    plain = figure()
+    plain.tight_layout()
+    plain.savefig(tmp_path / "plain.png", dpi=80)
+    fig = figure()
+    assert save_figure(fig, tmp_path / "once.png", dpi=80) == tmp_path / "once.png"
+    assert fig.get_layout_engine() is None
+    a, b = (np.asarray(Image.open(tmp_path / f"{n}.png")) for n in ("plain", "once"))
+    assert a.shape == b.shape and (a == b).all()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["once.png", "plain.png"]
+
+
 def test_an_untrained_policy_is_not_walking(tiny_run, tmp_path):
     m = evaluate(str(tiny_run), device="cpu", eval_cfg={**EVAL, "seconds": 5.0}, output=tmp_path)
     assert m["walking"] is False  # two tiny iterations do not make a walker: the test must say so

@@ -19,6 +19,8 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure  # no pyplot: no global backend, works headless
 
+from humanoid_rl.files import save_figure
+
 __all__ = ["plot_training", "plot_walk", "read_scalars", "smooth"]
 
 
@@ -71,8 +73,7 @@ def plot_training(run_dir: str | Path, out_dir: str | Path | None = None) -> lis
         ax.set(xlabel="iteration", ylabel=label)
         ax.grid(alpha=0.3)
     fig.suptitle(f"Mean reward (cf. paper Fig. 5): {run_dir.name}")
-    fig.tight_layout()
-    written.append(_save(fig, out_dir / "reward.png"))
+    written.append(save_figure(fig, out_dir / "reward.png", dpi=110))
 
     fig = Figure(figsize=(11, 3.8))
     axes = fig.subplots(1, 2)
@@ -88,8 +89,7 @@ def plot_training(run_dir: str | Path, out_dir: str | Path | None = None) -> lis
         ax.set(xlabel="iteration", title=title)
         ax.grid(alpha=0.3)
     fig.suptitle("Losses (cf. paper Fig. 4)")
-    fig.tight_layout()
-    written.append(_save(fig, out_dir / "losses.png"))
+    written.append(save_figure(fig, out_dir / "losses.png", dpi=110))
     return written
 
 
@@ -119,8 +119,7 @@ def plot_walk(trace: str | Path | dict, out_dir: str | Path, *, joint_names: lis
         if float(tr.get("survival_s", t[-1])) < t[-1]:
             ax.axvline(float(tr["survival_s"]), color="k", ls="--", lw=1)
     fig.suptitle("Joint positions and torques during a walk (cf. paper Fig. 7)")
-    fig.tight_layout()
-    written.append(_save(fig, out_dir / "joints.png"))
+    written.append(save_figure(fig, out_dir / "joints.png", dpi=110))
 
     fig = Figure(figsize=(8, 3.8))
     ax = fig.subplots()
@@ -131,14 +130,8 @@ def plot_walk(trace: str | Path | dict, out_dir: str | Path, *, joint_names: lis
     ax.set(xlabel="time [s]", ylabel="heading [deg, world]", title="Turning to follow the command")
     ax.grid(alpha=0.3)
     ax.legend()
-    fig.tight_layout()
-    written.append(_save(fig, out_dir / "heading.png"))
+    written.append(save_figure(fig, out_dir / "heading.png", dpi=110))
     return written
-
-
-def _save(fig: Figure, path: Path) -> Path:
-    fig.savefig(path, dpi=110)
-    return path
 
 
 def main() -> None:

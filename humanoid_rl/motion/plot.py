@@ -8,6 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from humanoid_rl.files import save_figure  # noqa: E402
 from humanoid_rl.robot import RobotSpec  # noqa: E402
 
 from .clip import Clip  # noqa: E402
@@ -90,8 +91,7 @@ def plot_clip(
     ax1.set_ylabel("joint angle [rad]")
     ax1.legend(ncol=4, fontsize=7, loc="upper right")
     ax1.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    save_figure(fig, out, dpi=110)
     plt.close(fig)
 
 
@@ -123,6 +123,5 @@ def plot_dataset(rows: list, out: str, title: str) -> None:
         ax.legend(fontsize=8)
     counts = {v: sum(r.verdict == v for r in rows) for v in ("plausible", "refused", "failed")}
     fig.suptitle(f"{title}: {len(rows)} files, " + ", ".join(f"{n} {v}" for v, n in counts.items()))
-    fig.tight_layout()
-    fig.savefig(out, dpi=100)
+    save_figure(fig, out, dpi=100)
     plt.close(fig)
