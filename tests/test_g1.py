@@ -198,8 +198,9 @@ def test_only_the_collision_shapes_the_yaml_names_collide(g1):
 
 
 def _survival(robot: str, actions=None, *, worlds: int = 8, steps: int = 90):
-    """Each world's time to its first fall [s] (at most ``steps``/60) under a zero or scripted action,
-    from the clip's own state (reference-state initialization) on flat ground, and the PD torques."""
+    """Each world's time to its first fall [s] under a zero or scripted action, from the clip's own
+    state (reference-state initialization) on flat ground, and the PD torques until then: it steps
+    until every world has fallen, at most ``steps`` (or as many as there are scripted actions)."""
     from torchrl.envs.utils import step_mdp
 
     from humanoid_rl.envs import make_env
@@ -207,6 +208,7 @@ def _survival(robot: str, actions=None, *, worlds: int = 8, steps: int = 90):
     overrides = [f"robot={robot}", "terrain=flat", "randomization=none", "env.autoreset=false", "seed=0"]
     env = make_env(num_envs=worlds, device="cpu", overrides=[*overrides, "env.command.fixed=[1.0,0.0]"])
     sim, td = env.base_env.sim, env.reset()
+    steps = steps if actions is None else min(steps, len(actions))
     fell_at, torques = torch.full((worlds,), steps / 60), []
     for i in range(steps):
         td["action"] = torch.zeros(worlds, sim.num_joints) if actions is None else actions[i].clamp(-1, 1)
@@ -214,6 +216,8 @@ def _survival(robot: str, actions=None, *, worlds: int = 8, steps: int = 90):
         fell = (td["next", "info", "fallen"] | td["next", "info", "invalid"]).reshape(worlds)
         fell_at = torch.where(fell & (fell_at == steps / 60), torch.tensor((i + 1) / 60), fell_at)
         torques.append(sim.joint_torque.clone())
+        if (fell_at < steps / 60).all():
+            break
         td = step_mdp(td)
     return fell_at, torch.stack(torques), sim.robot
 
