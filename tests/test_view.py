@@ -103,12 +103,18 @@ def test_the_page_renders_the_robot_and_its_turn_button_turns_it(viewer, browser
         return turn_left is not None
 
     assert _wait(button_ready, 60), "the page never showed its controls"
-    time.sleep(3)  # let the scene arrive and draw
-    # not blank: the 3D view shows the orange robot and the grey ground
-    scene = _rendered_scene(viewer)
-    r, g, b = scene[..., 0], scene[..., 1], scene[..., 2]
-    robot = (r > 120) & (r - b > 70) & (r > g) & (g > b)  # the robot's orange, lit or shaded; the ground is bluish
-    assert robot.sum() > 200, f"no robot in the rendered view ({robot.sum()} orange pixels of 480 x 320)"
+    # not blank: the 3D view shows the orange robot and the grey ground (the scene arrives after the
+    # controls: rendered again until it is there, for up to 20 s)
+    scene = robot = None
+
+    def robot_drawn() -> bool:
+        nonlocal scene, robot
+        scene = _rendered_scene(viewer)
+        r, g, b = scene[..., 0], scene[..., 1], scene[..., 2]
+        robot = (r > 120) & (r - b > 70) & (r > g) & (g > b)  # the robot's orange, lit or shaded; the ground is bluish
+        return robot.sum() > 200
+
+    assert _wait(robot_drawn, 20), f"no robot in the rendered view ({robot.sum()} orange pixels of 480 x 320)"
     assert scene.std() > 10
     walk = viewer.walk
 
