@@ -102,8 +102,9 @@ def flat_sim(spec):
 @pytest.fixture(scope="session")
 def shipped_export(tmp_path_factory):
     """``pretrained/ppo_walk.pt`` exported for deployment (``policy.onnx``, ``policy.json``) once per
-    worker, for the tests that read it (sim-to-sim, the exported files' bad-input tests): an export
-    costs several seconds of ONNX tracing. Tests copy what they change; none writes here."""
+    worker, for the tests that read it (the exported files' bad-input tests, which share an
+    ``xdist_group`` so that one worker exports it): an export costs several seconds of ONNX tracing.
+    Tests copy what they change; none writes here."""
     from humanoid_rl import PROJECT_ROOT
     from humanoid_rl.evaluation.export import export_policy
 

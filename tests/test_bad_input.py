@@ -211,6 +211,7 @@ def test_the_checkpoint_loader(tmp_path_factory, checkpoint_bytes, data):
     assert not Path("/tmp/humanoid_rl_pwned").exists()
 
 
+@pytest.mark.xdist_group("shipped_export")  # one export of the shipped policy for the three
 @given(data=st.data())
 def test_the_exported_policy(tmp_path_factory, shipped_export, data):
     folder = tmp_path_factory.mktemp("policy")
@@ -266,6 +267,7 @@ def _robot_yaml(tmp_path, **changes) -> Path:
     return path
 
 
+@pytest.mark.xdist_group("shipped_export")  # one export of the shipped policy for the three
 def test_each_failure_the_property_tests_found_is_refused_by_name(tmp_path, spec, small_bvh, shipped_export):
     """The inputs that once crashed a loader (docs/reliability.md), each refused now with the project's error."""
     bad = tmp_path / "latin1.txt"
@@ -327,6 +329,7 @@ SIM2SIM_KEYS = (
 )
 
 
+@pytest.mark.xdist_group("shipped_export")  # one export of the shipped policy for the three
 @given(data=st.data())
 def test_the_exported_policy_in_mujoco(tmp_path_factory, shipped_export, data):
     """The fields only ``sim2sim`` reads: wrong-typed, missing or out of range, each is refused up front
