@@ -592,9 +592,9 @@ def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_ta
     tmp_path, compiled_kernels
 ):
     """The w_I line search as users run it: a Hydra multirun over reward.w_imitation, two jobs at a
-    time through the joblib launcher. Run again with train.resume=auto, each job goes on where it
-    stopped (here one job after the other, in this process); after each run results.md and the plot
-    sum up the jobs' walking tests."""
+    time through the joblib launcher (here training only). Run again with train.resume=auto, each job
+    goes on where it stopped (here one job after the other, in this process) and runs its walking
+    test; after each run results.md and the plot sum up the jobs."""
 
     def sweep(*extra):
         run_entry_point(
@@ -611,7 +611,7 @@ def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_ta
         )
 
     sweep(
-        "train.max_iterations=1", "hydra.launcher.n_jobs=2"
+        "train.max_iterations=1", "hydra.launcher.n_jobs=2", "train.evaluate=false"
     )  # no checkpoints yet: auto starts each job, two processes
     runs = sorted(p for p in tmp_path.iterdir() if p.is_dir() and (p / "config.yaml").exists())
     assert len(runs) == 2
@@ -621,10 +621,12 @@ def test_line_search_sweep_runs_one_job_per_value_resumes_each_and_writes_the_ta
     )
     assert weights == [(0.2, pytest.approx(0.8)), (0.8, pytest.approx(0.2))]
     assert all(load_checkpoint(r)["iteration"] == 1 for r in runs)
+    assert not any((r / "eval").exists() for r in runs)
     (tmp_path / "w_imitation.png").unlink()
     sweep("train.max_iterations=2", "hydra.launcher.n_jobs=1")  # the same sweep again goes on where each job stopped
     assert all(load_checkpoint(r)["iteration"] == 2 for r in runs)
     assert all((r / "config_resumed_at_1.yaml").is_file() for r in runs)
+    assert all((r / "eval" / "metrics.json").is_file() for r in runs)
     table = (tmp_path / "results.md").read_text()
     assert "## Line search over w_I" in table and "| 0.2 | 0.8 | 1 |" in table and "| 0.8 | 0.2 | 1 |" in table
     assert "## Not yet run" not in table  # values of one's own: the experiment's planned 0.1 ... 0.9 are not asked for
