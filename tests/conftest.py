@@ -124,11 +124,27 @@ def pytest_collection(session):
 
 
 def pytest_collection_modifyitems(config, items) -> None:
-    """The longest tests (marker ``duration``, seconds on two cores) start first, so that the
-    pytest-xdist workers finish together: a worker holds its next few tests, and a long one among
-    a worker's last would keep the run going after the other has finished."""
+    """The tests of a module that share a module-scoped fixture run in one pytest-xdist worker (an
+    ``xdist_group`` named after it, unless the test has one), so that the fixture is made once, not
+    once in each worker. The longest tests (marker ``duration``, seconds on two cores) start first,
+    so that the workers finish together: a worker holds its next few tests, and a long one among a
+    worker's last would keep the run going after the other has finished."""
+    for item in items:
+        shared = _module_fixture(item)
+        if shared and not item.get_closest_marker("xdist_group"):
+            item.add_marker(pytest.mark.xdist_group(f"{item.module.__name__}.{shared}"))
     seconds = lambda item: item.get_closest_marker("duration").args[0] if item.get_closest_marker("duration") else 0  # noqa: E731
     items.sort(key=lambda item: -seconds(item))
+
+
+def _module_fixture(item) -> str | None:
+    """The first module-scoped fixture that ``item`` uses, itself or through another fixture."""
+    info = getattr(item, "_fixtureinfo", None)
+    for name in getattr(item, "fixturenames", ()):
+        defs = info.name2fixturedefs.get(name) if info is not None else None
+        if defs and defs[-1].scope == "module":
+            return name
+    return None
 
 
 def run_entry_point(main, *args: str) -> None:
