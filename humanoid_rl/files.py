@@ -25,8 +25,8 @@ def save_figure(fig, path: str | os.PathLike, *, dpi: int) -> Path:
     """A matplotlib figure laid out tightly (``tight_layout``) and written whole to ``path``, in the
     format its suffix names. The layout is made once: ``tight_layout`` leaves a placeholder layout
     engine on the figure, and with one there ``savefig`` draws the whole figure once more before
-    it renders it (a fifth of the time of a walk's figures, 2026-12-24); the placeholder is
-    removed first, and the pixels are the same."""
+    it renders it (a walk's two figures: 4 draws instead of 2, ``savefig`` 1.85 s instead of 1.44 s
+    under cProfile, 2026-12-24); the placeholder is removed first, and the pixels are the same."""
     path = Path(path)
     fig.tight_layout()
     fig.set_layout_engine(None)

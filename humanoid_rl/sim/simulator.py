@@ -250,7 +250,7 @@ class HumanoidSim:
     def _randomize_dynamics(self) -> None:
         """Start-up randomization: per-world friction, link masses, gains, motor strength and payload,
         written into the model before MuJoCo's solver is made from it (the solver takes each world's
-        values as it converts the model: no second pass over MuJoCo's constants, 0.06-0.1 s of a
+        values as it converts the model: no second pass over MuJoCo's constants, 0.04-0.1 s of a
         build of 4 worlds on a CPU; rollouts the same bit for bit, 2026-12-24)."""
         n, rc = self.world_count, self.rand_cfg
         self.friction = torch.full((n,), self.terrain_cfg.friction, device=self.device)
