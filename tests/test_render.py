@@ -57,7 +57,6 @@ def frames() -> dict[str, dict]:
     return {row["name"]: row for row in rows}
 
 
-@pytest.mark.xdist_group("render")  # one process renders all three
 @pytest.mark.duration(30)
 @pytest.mark.parametrize("robot", list(MESHES))
 def test_a_video_frame_shows_the_robot(robot, frames):

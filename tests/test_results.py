@@ -42,7 +42,6 @@ def ablation(tmp_path_factory):
     return sweep, first_part
 
 
-@pytest.mark.xdist_group("ablation")  # one ablation sweep for the four
 @pytest.mark.duration(45)
 def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     sweep, _ = ablation
@@ -73,7 +72,6 @@ def test_ablation_command_trains_evaluates_and_writes_the_table(ablation):
     assert [line for line in missing.splitlines() if line.startswith("- ")] == expected
 
 
-@pytest.mark.xdist_group("ablation")  # one ablation sweep for the four
 @pytest.mark.duration(45)
 def test_an_ablation_run_a_part_at_a_time_adds_to_one_table(ablation):
     sweep, first_part = ablation  # the first part's table holds its own cells only; the second's holds both parts
@@ -127,7 +125,6 @@ def test_a_line_search_run_in_part_lists_the_planned_values_not_yet_run():
     assert not_yet_run([row(0.3), row(0.5, "ablation")]) == []  # two experiments in one directory: no single plan
 
 
-@pytest.mark.xdist_group("ablation")  # one ablation sweep for the four
 @pytest.mark.duration(45)
 def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
     import jupytext
@@ -151,7 +148,6 @@ def test_results_notebook_executes_and_pairs_with_its_py(ablation, monkeypatch):
     assert os.environ["HRL_SWEEP_DIR"] in text
 
 
-@pytest.mark.xdist_group("ablation")  # one ablation sweep for the four
 def test_the_table_and_the_training_curves_are_made_without_torch(ablation):
     """``python -m humanoid_rl.results`` and the notebook's curves read files only: they start without
     torch and the simulator, as the notebook's kernel does."""
