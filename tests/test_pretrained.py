@@ -154,6 +154,9 @@ def test_the_viewer_walks_on_when_viser_refuses_a_frame():
 
     viewer.update = update_refused_once
     try:
+        # the first step records the CPU graph (0.3-0.7 s, more on a loaded machine): made before the
+        # 0.6 s of walking, which must hold at least 9 steps and 3 redraws
+        viewer.walk.step()
         viewer.run(seconds=0.6)
         assert viewer.dropped_frames == 1 and len(calls) >= 3 and viewer.walk.steps >= 9, (calls, viewer.walk.steps)
         viewer.update = lambda: (_ for _ in ()).throw(RuntimeError("another error"))
