@@ -9,16 +9,22 @@ from __future__ import annotations
 import copy
 import dataclasses
 import functools
+import hashlib
+import json
+import os
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any, TypeVar
 
 from humanoid_rl import PROJECT_ROOT
 from humanoid_rl.errors import ConfigError
+from humanoid_rl.files import write_text_atomic
 
 __all__ = [
     "CONFIG_DIR",
     "compose_command_line",
     "compose_config",
+    "config_cache_dir",
     "dataclass_from_dict",
     "split_overrides",
     "register_dataclass",
@@ -84,16 +90,91 @@ def compose_config(
     overrides: Sequence[str] = (), *, config_name: str = "config", return_hydra_config: bool = False
 ) -> dict:
     """The resolved config as plain containers, as ``python -m humanoid_rl.train`` would see it
-    (with ``return_hydra_config``, Hydra's own section too, unresolved). A process composes the same
-    overrides once while the config files stay as they are (a composition costs Hydra about 0.4 s);
-    each call gets a copy of its own."""
-    stamp = tuple((str(p), p.stat().st_mtime_ns, p.stat().st_size) for p in sorted(CONFIG_DIR.rglob("*.yaml")))
-    return copy.deepcopy(_composed(tuple(overrides), config_name, return_hydra_config, stamp))
+    (with ``return_hydra_config``, Hydra's own section too, unresolved). Each call gets a copy of
+    its own.
+
+    A composition costs Hydra about 0.45 s, so it is kept, keyed by the overrides and the config
+    files' contents (:func:`_composition_key`): in the process, and in :func:`config_cache_dir` as
+    JSON, which a later process reads back in a few milliseconds. A changed, added or removed
+    config file, another Hydra or OmegaConf version or another ``config.py`` composes anew."""
+    overrides = tuple(overrides)
+    key = _composition_key(overrides, config_name, return_hydra_config)
+    return copy.deepcopy(_composed(key, overrides, config_name, return_hydra_config))
+
+
+def config_cache_dir() -> Path | None:
+    """Where compositions are kept: ``$HUMANOID_RL_CONFIG_CACHE``, by default
+    ``~/.cache/humanoid_rl/configs``; set to an empty string, none are kept on disk."""
+    folder = os.environ.get("HUMANOID_RL_CONFIG_CACHE", str(Path.home() / ".cache" / "humanoid_rl" / "configs"))
+    return Path(folder) if folder else None
+
+
+@functools.cache
+def _composer_versions() -> str:
+    """Hydra's, OmegaConf's and each Hydra plugin's version (a plugin can add config groups)."""
+    import importlib
+    import pkgutil
+
+    import hydra
+    import hydra_plugins
+    import omegaconf
+
+    plugins = sorted(m.name for m in pkgutil.iter_modules(hydra_plugins.__path__))
+    versions = [getattr(importlib.import_module(f"hydra_plugins.{m}"), "__version__", "?") for m in plugins]
+    return repr((hydra.__version__, omegaconf.__version__, list(zip(plugins, versions)), _COMPOSITION_FORMAT))
+
+
+_COMPOSITION_FORMAT = 1  # of the files in config_cache_dir()
+
+
+def _composition_key(overrides: tuple[str, ...], config_name: str, return_hydra_config: bool) -> str:
+    """A digest of all that a composition depends on: the overrides, the primary config's name, the
+    bytes of every file under ``conf/``, this module's source (its resolvers), the composer's
+    versions, and for Hydra's own section the working directory it records."""
+    h = hashlib.sha256(repr((overrides, config_name, return_hydra_config, _composer_versions())).encode())
+    if return_hydra_config:
+        h.update(os.getcwd().encode())
+    h.update(Path(__file__).read_bytes())
+    for path in sorted(CONFIG_DIR.rglob("*")):
+        if path.is_file():
+            h.update(str(path.relative_to(CONFIG_DIR)).encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()
 
 
 @functools.lru_cache(maxsize=64)
-def _composed(overrides: tuple[str, ...], config_name: str, return_hydra_config: bool, stamp: tuple) -> dict:
-    """:func:`compose_config`'s work; ``stamp`` (the config files, their times and sizes) keys it to the files."""
+def _composed(key: str, overrides: tuple[str, ...], config_name: str, return_hydra_config: bool) -> dict:
+    """:func:`compose_config`'s work, read back from :func:`config_cache_dir` when it holds ``key``."""
+    folder = config_cache_dir()
+    path = folder / f"{key}.json" if folder else None
+    if path is not None and path.is_file():
+        try:
+            return json.loads(path.read_text())
+        except (OSError, ValueError):  # unreadable or half-written by hand: composed again below
+            pass
+    cfg = _compose_with_hydra(overrides, config_name, return_hydra_config)
+    if path is not None:
+        try:
+            text = json.dumps(cfg)
+        except TypeError:  # Hydra's own section holds enums (its run mode): kept in the process only
+            return cfg
+        if json.loads(text) == cfg:  # and only what JSON gives back as it is
+            try:
+                path.parent.mkdir(parents=True, exist_ok=True)
+                write_text_atomic(path, text)
+                _prune(path.parent)
+            except OSError:  # a read-only home: no cache, the composition stands
+                pass
+    return cfg
+
+
+def _prune(folder: Path, keep: int = 1000) -> None:
+    """The newest ``keep`` compositions stay (each config change adds its own; about 8 kB each)."""
+    kept = sorted(folder.glob("*.json"), key=lambda p: p.stat().st_mtime_ns, reverse=True)
+    for old in kept[keep:]:
+        old.unlink(missing_ok=True)
+
+
+def _compose_with_hydra(overrides: tuple[str, ...], config_name: str, return_hydra_config: bool) -> dict:
     from hydra import compose, initialize_config_dir
     from omegaconf import OmegaConf
 

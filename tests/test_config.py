@@ -82,6 +82,7 @@ def test_a_composition_is_made_once_and_made_anew_when_a_config_file_changes(tmp
     conf = tmp_path / "conf"
     shutil.copytree(config.CONFIG_DIR, conf)
     monkeypatch.setattr(config, "CONFIG_DIR", conf)
+    monkeypatch.setenv("HUMANOID_RL_CONFIG_CACHE", str(tmp_path / "kept"))
     first = compose_plain(["train.lr=0.002"])
     first["train"]["lr"] = -1.0  # a caller's changes stay its own
     again = compose_plain(["train.lr=0.002"])
@@ -90,3 +91,39 @@ def test_a_composition_is_made_once_and_made_anew_when_a_config_file_changes(tmp
     yaml = conf / "train" / "default.yaml"
     yaml.write_text(yaml.read_text().replace("steps_per_env: 24", "steps_per_env: 12"))
     assert compose_plain(["train.lr=0.002"])["train"]["steps_per_env"] == 12
+
+
+def test_a_composition_is_read_back_from_disk_by_the_next_process(tmp_path, monkeypatch):
+    """A process that composes what an earlier one composed reads it back from the cache folder
+    (here the in-process cache is emptied, as in a new process), without Hydra; a changed config
+    file composes anew; a damaged cache file is composed again and replaced; an empty
+    ``HUMANOID_RL_CONFIG_CACHE`` keeps nothing on disk."""
+    import json
+    import shutil
+
+    import humanoid_rl.config as config
+
+    conf, kept = tmp_path / "conf", tmp_path / "kept"
+    shutil.copytree(config.CONFIG_DIR, conf)
+    monkeypatch.setattr(config, "CONFIG_DIR", conf)
+    monkeypatch.setenv("HUMANOID_RL_CONFIG_CACHE", str(kept))
+    hydra_runs, real = [], config._compose_with_hydra
+    monkeypatch.setattr(config, "_compose_with_hydra", lambda *a: hydra_runs.append(a) or real(*a))
+    first = compose_plain(["train.lr=0.002", "robot=g1"])
+    (stored,) = kept.glob("*.json")
+    assert json.loads(stored.read_text()) == first and first["train"]["lr"] == 0.002
+    config._composed.cache_clear()
+    assert compose_plain(["train.lr=0.002", "robot=g1"]) == first and len(hydra_runs) == 1
+    yaml = conf / "train" / "default.yaml"
+    original = yaml.read_text()
+    yaml.write_text(original.replace("steps_per_env: 24", "steps_per_env: 12"))
+    assert compose_plain(["train.lr=0.002", "robot=g1"])["train"]["steps_per_env"] == 12 and len(hydra_runs) == 2
+    yaml.write_text(original)  # the first files again: the first composition's key
+    stored.write_text('{"train": ')  # half a file
+    config._composed.cache_clear()
+    assert compose_plain(["train.lr=0.002", "robot=g1"]) == first and len(hydra_runs) == 3
+    assert json.loads(stored.read_text()) == first  # written whole again
+    monkeypatch.setenv("HUMANOID_RL_CONFIG_CACHE", "")
+    shutil.rmtree(kept)
+    compose_plain(["seed=7"])
+    assert not kept.exists() and len(hydra_runs) == 4
