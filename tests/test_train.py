@@ -188,12 +188,19 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
     import torch._dynamo
 
     from humanoid_rl.agents.losses import compute_advantage, critic_loss
+    from humanoid_rl.agents.runner import make_collector
     from humanoid_rl.agents.update import UPDATE_KEYS
 
     torch._dynamo.reset()
     trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=1", "train.compile_update=true"), tmp_path)
+    # a batch from the training collector, made before anything is compiled, as in training: making
+    # it registers the actor's parameters with tensordict, a state the compiled graphs guard on
+    collector = make_collector(
+        trainer.env, trainer.actor, trainer.frames_per_batch, device=trainer.device, train=trainer.tcfg
+    )
+    batch = next(iter(collector))
+    collector.shutdown()
     with torch.no_grad():
-        batch = trainer.env.rollout(8, trainer.actor, break_when_any_done=False)
         batch.set(("next", "observation"), torch.nan_to_num(batch.get(("next", "observation"))))
         compute_advantage(trainer.algo, trainer.policy_update.estimator, batch)
         for p in trainer.policy_update.actor_params:
@@ -217,8 +224,6 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
     }
     for name, (compiled, eager, key, params) in pairs.items():
         got = []
-        # eager first: its first call registers the loss's TensorDictParams with tensordict, a state the
-        # compiled graphs guard on; compiled first, training would compile them again
         for fn in (eager, compiled):
             for p in params:
                 p.grad = None

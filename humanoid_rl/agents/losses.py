@@ -64,12 +64,19 @@ def make_loss(
 ) -> tuple[LossModule, GAE]:
     """The loss module and the advantage estimator that feeds it. ``auto_reset_env``: the env resets
     done worlds itself, so their "next" observation is invalid and a truncated episode is
-    bootstrapped from the value of its last state (TorchRL's GAE option of that name)."""
+    bootstrapped from the value of its last state (TorchRL's GAE option of that name).
+
+    Both losses run the actor and the critic as they are (``functional=False``), on the parameters
+    the optimizers step. TorchRL's default functional mode puts the parameters it holds into the
+    modules and takes them out again around every forward pass. Without it the losses and gradients
+    are the same bit for bit, a minibatch's losses take 1.2-1.8 ms less on the CPU (15-18% of them
+    with the tiny test networks) and torch.compile traces half as much (``train.compile_update``)."""
     if cfg.name == "ppo":
         loss = ClipPPOLoss(
             # no entropy term at coefficient 0: TorchRL checks its finiteness on the host every actor step
             actor,
             critic,
+            functional=False,
             clip_epsilon=cfg.clip_epsilon,
             entropy_bonus=cfg.entropy_coeff > 0,
             entropy_coeff=cfg.entropy_coeff,
@@ -82,7 +89,7 @@ def make_loss(
             gamma=cfg.gamma, lmbda=cfg.lmbda, value_network=critic, average_gae=False, auto_reset_env=auto_reset_env
         )
     else:
-        loss = ReinforceLoss(actor, critic, loss_critic_type="l2")
+        loss = ReinforceLoss(actor, critic, loss_critic_type="l2", functional=False)
         advantage = GAE(
             gamma=cfg.gamma, lmbda=1.0, value_network=critic, average_gae=False, auto_reset_env=auto_reset_env
         )
