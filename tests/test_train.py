@@ -194,7 +194,7 @@ def test_the_compiled_update_computes_the_eager_losses_gradients_and_kl(tmp_path
     torch._dynamo.reset()
     trainer = Trainer(tiny_cfg("+experiment=ppo", "train.max_iterations=1", "train.compile_update=true"), tmp_path)
     # a batch from the training collector, made before anything is compiled, as in training: making
-    # it registers the actor's parameters with tensordict, a state the compiled graphs guard on
+    # it registers the parameters' type with tensordict, a state the compiled graphs guard on
     collector = make_collector(
         trainer.env, trainer.actor, trainer.frames_per_batch, device=trainer.device, train=trainer.tcfg
     )

@@ -69,7 +69,7 @@ def make_loss(
     Both losses run the actor and the critic as they are (``functional=False``), on the parameters
     the optimizers step. TorchRL's default functional mode puts the parameters it holds into the
     modules and takes them out again around every forward pass. Without it the losses and gradients
-    are the same bit for bit, a minibatch's losses take 1.2-1.8 ms less on the CPU (15-18% of them
+    are the same bit for bit, a minibatch's losses take 1.1-1.8 ms less on the CPU (15-18% of them
     with the tiny test networks) and torch.compile traces half as much (``train.compile_update``)."""
     if cfg.name == "ppo":
         loss = ClipPPOLoss(
