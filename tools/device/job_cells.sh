@@ -20,8 +20,11 @@
 # as runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is more overrides for every cell; unset, it is
 # the cheaper rough ground that docs/results.md's GPU tables were made on
 # ("sim.ground_contact=feet terrain.resolution=0.4"); EXTRA= (empty) trains on the paper's default
-# ground, which takes more GPU memory a run. DEVICE (default cuda), ITERS (300) and MARGIN (1.5, the
-# minutes kept for the walking test and the packing) are for a CPU try.
+# ground, which takes more GPU memory a run. MARGIN (3) is the minutes of MINUTES a cell does not train:
+# its start, which train.max_minutes does not count (up to 1.7 minutes for a G1 among four starting at
+# once on a fresh machine), its walking test (about 0.5) and the packing (about 0.5); with 1.5, a call of
+# four G1 and T1 runs on 2026-12-24 ran past its 10 minutes before packing. DEVICE (default cuda) and
+# ITERS (300) are for a CPU try.
 set -u
 . "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
 if [ "${1:-}" = "--one" ]; then   # one cell, run by the queue below
@@ -56,7 +59,7 @@ print(f'[{v * math.cos(math.pi / 6):.4f},{v * math.sin(math.pi / 6):.4f}]')" rob
 fi
 MIN=$1; K=$2; shift 2
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
-export DEADLINE=$(python3 -c "import time; print(time.time() + 60 * $MIN)") MARGIN=${MARGIN:-1.5} ITERS=${ITERS:-300}
+export DEADLINE=$(python3 -c "import time; print(time.time() + 60 * $MIN)") MARGIN=${MARGIN:-3} ITERS=${ITERS:-300}
 EXTRA=${EXTRA-sim.ground_contact=feet terrain.resolution=0.4}
 SWEEPS="abl_gpu line_gpu robots_gpu"   # where the three kinds of cell train (runs/sweeps/<sweep>)
 export DEVICE EXTRA SWEEPS
