@@ -1,0 +1,13 @@
+- +experiment=ppo
+- robot=t1
+- seed=0
+- eval.command=[0.5196,0.3000]
+- train.walk_test_every=50
+- train.evaluate=true
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=4.4
+- train.progress=false
+- sim.ground_contact=feet
+- terrain.resolution=0.4
