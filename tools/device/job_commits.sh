@@ -6,7 +6,8 @@
 # PPO iterations, on the candidate rough ground unless OVERRIDEs are given (they replace
 # "+experiment=ppo sim.ground_contact=feet terrain.resolution=0.4"). OLD's tree comes from this
 # checkout's git objects (git archive); its assets and clips are this checkout's.
-# Back in $OUT: commits_card.txt, commits_<label>_r<round>.json and .log, and the table, commits.md.
+# Back in $OUT: commits_card.txt, the table commits.md, and commits_runs.tar (each run's
+# commits_<label>_r<round>.json and .log).
 # DEVICE (default cuda:0) and WORLDS (8192) are for a CPU try; the old tree goes to $ROOT (/root)/at_OLD.
 set -u
 . "$(dirname "$0")/prepared.sh"   # prep.sh has run here, or stop
@@ -24,22 +25,23 @@ export WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
 for tree in "$PWD" "$T"; do   # each tree's runs import its own package
   (cd "$tree" && PYTHONPATH=/root/hrl-site:$tree python3 -c "import humanoid_rl; print('package:', humanoid_rl.__file__)") | tee -a $OUT/commits_card.txt
 done
+W=${ROOT:-/root}/commits_runs; rm -rf "$W"; mkdir -p "$W"
 for r in $(seq 1 "$ROUNDS"); do
   for pair in "$NEW:$PWD" "$OLD:$T"; do
     label=${pair%%:*}; tree=${pair#*:}
     (cd "$tree" && PYTHONPATH=/root/hrl-site:$tree python3 bench/train_throughput.py --device ${DEVICE:-cuda:0} --worlds ${WORLDS:-8192} \
-      --iterations 10 --warmup 3 --seconds 1 --overrides "${OVERRIDES[@]}" --out $OUT/commits_${label}_r$r.json) \
-      > $OUT/commits_${label}_r$r.log 2>&1 || echo "$label round $r: exit $? (its log: commits_${label}_r$r.log)"
+      --iterations 10 --warmup 3 --seconds 1 --overrides "${OVERRIDES[@]}" --out $W/commits_${label}_r$r.json) \
+      > $W/commits_${label}_r$r.log 2>&1 || echo "$label round $r: exit $? (its log: commits_${label}_r$r.log)"
   done
 done
-python3 - "$OUT" "$NEW" "$OLD" "$ROUNDS" <<'PY'
+python3 - "$W" "$NEW" "$OLD" "$ROUNDS" "$OUT" <<'PY'
 import json, sys
 from pathlib import Path
-out, new, old, rounds = Path(sys.argv[1]), sys.argv[2], sys.argv[3], int(sys.argv[4])
+runs, new, old, rounds, out = Path(sys.argv[1]), sys.argv[2], sys.argv[3], int(sys.argv[4]), Path(sys.argv[5])
 lines = ["| round | commit | collect s | update s | samples/s |", "| ---: | --- | ---: | ---: | ---: |"]
 for r in range(1, rounds + 1):
     for label in (new, old):
-        f = out / f"commits_{label}_r{r}.json"
+        f = runs / f"commits_{label}_r{r}.json"
         if not f.is_file():
             lines.append(f"| {r} | {label} | (no result) | | |")
             continue
@@ -48,3 +50,4 @@ for r in range(1, rounds + 1):
 (out / "commits.md").write_text("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY
+tar -C "$W" -cf $OUT/commits_runs.tar .
