@@ -50,7 +50,12 @@ def _args(argv=None) -> argparse.Namespace:
     p.add_argument("--parallel", type=int, default=1, help="runs side by side on the device")
     p.add_argument("--cap-iterations", type=int, default=400, help="a run that has not walked by then stops")
     p.add_argument("--walk-test-every", type=int, default=25, help="iterations between in-training walking tests")
-    p.add_argument("--call-minutes", type=float, default=None, help="training minutes of each run in this call")
+    p.add_argument(
+        "--call-minutes",
+        type=float,
+        default=None,
+        help="each run's train.max_minutes in this call: its training loop, walking tests included",
+    )
     p.add_argument(
         "--wall-minutes",
         type=float,

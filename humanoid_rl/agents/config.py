@@ -29,7 +29,7 @@ class EarlyStopConfig:
 @dataclass(frozen=True)
 class TrainConfig:
     max_iterations: int | str = "auto"  # auto: 30000 on a GPU (§3.1's cap), 60 on a CPU
-    max_minutes: float | None = None  # stop (saving last.pt) once this invocation has trained this long
+    max_minutes: float | None = None  # stop (saving last.pt) once this invocation's loop ran this long, tests too
     steps_per_env: int = 24  # env steps of every world per iteration
     lr: float = 1e-3  # Adam (§4.2)
     lr_schedule: str = "constant"  # constant | linear (to 0 at max_iterations) | adaptive (on the KL)

@@ -1,8 +1,10 @@
 #!/bin/bash
 # usage: bash tools/device/job_time_to_walk.sh K MINUTES CAP CONFIG... [-- SEED...]   (after unpack.sh and prep.sh)
 # bench/time_to_walk.py on the card: the named configs of bench/time_to_walk.yaml from scratch, K side
-# by side, each until its walking test first passes or CAP iterations, at most MINUTES of training a
-# run in this call (the same call again on a warm machine continues the unfinished runs). Returns the
+# by side, each until its walking test first passes or CAP iterations, at most MINUTES of a run's
+# training loop in this call (train.max_minutes: its walking tests count too, the table's minutes only
+# collecting and updating; on an H200 on 2026-12-24, 3.2 gave the baseline 2.33 minutes of training by
+# iteration 164). The same call again on a warm machine continues the unfinished runs. Returns the
 # table ($OUT/time_to_walk.md and .json), the card, and each run's train.log. The runs of each K have
 # their own folder (/root/runs/ttw_kK), so a run made alone is never one finished side by side.
 # WALL=M bounds the whole call to M minutes (--wall-minutes): with K=1 the runs go one after another,
