@@ -38,7 +38,7 @@ def browser():
         "--use-gl=angle",
         "--use-angle=swiftshader",
         "--enable-unsafe-swiftshader",
-        "--window-size=480,320",
+        "--window-size=480,320",  # the size of the render the test reads back: less to draw in software
     ):
         options.add_argument(arg)
     driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
