@@ -16,8 +16,8 @@
 # robots_gpu.tar (the sweep directories without checkpoints and TensorBoard files; each call's output of
 # a cell is its stdout_HHMMSS.log), policies.tar (each cell's tested best.pt as a policy-only checkpoint,
 # runs/sweeps/<sweep>/<cell>/best_policy.pt, about 1.5 MB each, for `python -m humanoid_rl.evaluate
-# checkpoint=... device=cpu` here) and <cell>_last.pt for each unfinished cell (at most 5), to put back
-# as runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is more overrides for every cell; unset, it is
+# checkpoint=... device=cpu` here) and <cell>_last.pt for each cell that trained in the call (at most
+# 5, the unfinished first), to put back as runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is more overrides for every cell; unset, it is
 # the cheaper rough ground that docs/results.md's GPU tables were made on
 # ("sim.ground_contact=feet terrain.resolution=0.4"); EXTRA= (empty) trains on the paper's default
 # ground, which takes more GPU memory a run. MARGIN (3) is the minutes of MINUTES a cell does not train:
@@ -63,12 +63,17 @@ export DEADLINE=$(python3 -c "import time; print(time.time() + 60 * $MIN)") MARG
 EXTRA=${EXTRA-sim.ground_contact=feet terrain.resolution=0.4}
 SWEEPS="abl_gpu line_gpu robots_gpu"   # where the three kinds of cell train (runs/sweeps/<sweep>)
 export DEVICE EXTRA SWEEPS
-printf '%s\n' "$@" | xargs -P "$K" -I{} bash "$0" --one {}
+START=$(mktemp); printf '%s\n' "$@" | xargs -P "$K" -I{} bash "$0" --one {}
+# the last.pt of each cell that trained in this call, the unfinished first (at most 5): a finished
+# cell's lets it go on past its cap later (ITERS=450)
 n=0
-for d in $(for s in $SWEEPS; do echo runs/sweeps/$s/*/; done); do
-  [ -f "$d/checkpoints/last.pt" ] || continue
-  grep -q "iter $ITERS/$ITERS" "$d/train.log" 2>/dev/null && continue
-  [ $n -lt 5 ] && cp "$d/checkpoints/last.pt" "$OUT/$(basename "$d")_last.pt" && n=$((n + 1))
+for pass in unfinished finished; do
+  for d in $(for s in $SWEEPS; do echo runs/sweeps/$s/*/; done); do
+    [ "$d/checkpoints/last.pt" -nt "$START" ] || continue
+    if grep -q "iter $ITERS/$ITERS" "$d/train.log" 2>/dev/null; then [ $pass = finished ] || continue
+    else [ $pass = unfinished ] || continue; fi
+    [ $n -lt 5 ] && cp "$d/checkpoints/last.pt" "$OUT/$(basename "$d")_last.pt" && n=$((n + 1))
+  done
 done
 # each cell's tested policy, policy-only (the walking test after each chunk ran on its best.pt)
 python3 - <<'PY'

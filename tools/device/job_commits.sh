@@ -1,8 +1,10 @@
 #!/bin/bash
 # usage: bash tools/device/job_commits.sh OLD [ROUNDS] [-- OVERRIDE...]   (after unpack.sh and prep.sh)
 # Is a change faster or slower on the card? bench/train_throughput.py at this checkout and at commit
-# OLD, one after the other on the same card, ROUNDS times (default 3), so that the card's own drift
-# shows between rounds instead of between commits. Each run: 8,192 worlds, 3 warm-up and 10 timed
+# OLD, one after the other on the same card, ROUNDS times (default 3), the order turned round each round
+# (new, old; old, new; ...), so that the card's own drift shows between rounds instead of between
+# commits, and neither commit always runs first (on an H200 on 2026-12-24 the first of six runs was
+# the slowest, and both commits varied by up to 1.3x between rounds). Each run: 8,192 worlds, 3 warm-up and 10 timed
 # PPO iterations, on the candidate rough ground unless OVERRIDEs are given (they replace
 # "+experiment=ppo sim.ground_contact=feet terrain.resolution=0.4"). OLD's tree comes from this
 # checkout's git objects (git archive); its assets and clips are this checkout's.
@@ -27,7 +29,8 @@ for tree in "$PWD" "$T"; do   # each tree's runs import its own package
 done
 W=${ROOT:-/root}/commits_runs; rm -rf "$W"; mkdir -p "$W"
 for r in $(seq 1 "$ROUNDS"); do
-  for pair in "$NEW:$PWD" "$OLD:$T"; do
+  pairs=("$NEW:$PWD" "$OLD:$T"); [ $((r % 2)) = 0 ] && pairs=("$OLD:$T" "$NEW:$PWD")
+  for pair in "${pairs[@]}"; do
     label=${pair%%:*}; tree=${pair#*:}
     (cd "$tree" && PYTHONPATH=/root/hrl-site:$tree python3 bench/train_throughput.py --device ${DEVICE:-cuda:0} --worlds ${WORLDS:-8192} \
       --iterations 10 --warmup 3 --seconds 1 --overrides "${OVERRIDES[@]}" --out $W/commits_${label}_r$r.json) \
@@ -40,7 +43,7 @@ from pathlib import Path
 runs, new, old, rounds, out = Path(sys.argv[1]), sys.argv[2], sys.argv[3], int(sys.argv[4]), Path(sys.argv[5])
 lines = ["| round | commit | collect s | update s | samples/s |", "| ---: | --- | ---: | ---: | ---: |"]
 for r in range(1, rounds + 1):
-    for label in (new, old):
+    for label in (new, old) if r % 2 else (old, new):  # in the order they ran
         f = runs / f"commits_{label}_r{r}.json"
         if not f.is_file():
             lines.append(f"| {r} | {label} | (no result) | | |")
