@@ -17,8 +17,9 @@
 # a cell is its stdout_HHMMSS.log), policies.tar (each cell's tested best.pt as a policy-only checkpoint,
 # runs/sweeps/<sweep>/<cell>/best_policy.pt, about 1.5 MB each, for `python -m humanoid_rl.evaluate
 # checkpoint=... device=cpu` here) and <cell>_last.pt for each cell that trained in the call (at most
-# 5, the unfinished first), to put back as runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is more overrides for every cell; unset, it is
-# the cheaper rough ground that docs/results.md's GPU tables were made on
+# 5, the unfinished first), to put back as runs/sweeps/<sweep>/<cell>/checkpoints/last.pt. EXTRA is
+# more overrides for every cell; unset, it is the cheaper rough ground that docs/results.md's GPU
+# tables were made on
 # ("sim.ground_contact=feet terrain.resolution=0.4"); EXTRA= (empty) trains on the paper's default
 # ground, which takes more GPU memory a run. MARGIN (3) is the minutes of MINUTES a cell does not train:
 # its start, which train.max_minutes does not count (up to 1.7 minutes for a G1 among four starting at
@@ -75,6 +76,7 @@ for pass in unfinished finished; do
     [ $n -lt 5 ] && cp "$d/checkpoints/last.pt" "$OUT/$(basename "$d")_last.pt" && n=$((n + 1))
   done
 done
+rm -f "$START"
 # each cell's tested policy, policy-only (the walking test after each chunk ran on its best.pt)
 python3 - <<'PY'
 import os

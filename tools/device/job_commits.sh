@@ -1,13 +1,13 @@
 #!/bin/bash
 # usage: bash tools/device/job_commits.sh OLD [ROUNDS] [-- OVERRIDE...]   (after unpack.sh and prep.sh)
 # Is a change faster or slower on the card? bench/train_throughput.py at this checkout and at commit
-# OLD, one after the other on the same card, ROUNDS times (default 3), the order turned round each round
-# (new, old; old, new; ...), so that the card's own drift shows between rounds instead of between
-# commits, and neither commit always runs first (on an H200 on 2026-12-24 the first of six runs was
-# the slowest, and both commits varied by up to 1.3x between rounds). Each run: 8,192 worlds, 3 warm-up and 10 timed
-# PPO iterations, on the candidate rough ground unless OVERRIDEs are given (they replace
-# "+experiment=ppo sim.ground_contact=feet terrain.resolution=0.4"). OLD's tree comes from this
-# checkout's git objects (git archive); its assets and clips are this checkout's.
+# OLD, one after the other on the same card, ROUNDS times (default 3), the order turned round each
+# round (new, old; old, new; ...), so that the card's own drift shows between rounds instead of
+# between commits, and neither commit always runs first (on an H200 on 2026-12-24 the first of six
+# runs was the slowest, and both commits varied by up to 1.3x between rounds). Each run: 8,192
+# worlds, 3 warm-up and 10 timed PPO iterations, on the candidate rough ground unless OVERRIDEs are
+# given (they replace "+experiment=ppo sim.ground_contact=feet terrain.resolution=0.4"). OLD's tree
+# comes from this checkout's git objects (git archive); its assets and clips are this checkout's.
 # Back in $OUT: commits_card.txt, the table commits.md, and commits_runs.tar (each run's
 # commits_<label>_r<round>.json and .log).
 # DEVICE (default cuda:0) and WORLDS (8192) are for a CPU try; the old tree goes to $ROOT (/root)/at_OLD.
