@@ -1,0 +1,14 @@
+- +experiment=ppo
+- robot=g1
+- seed=1
+- clip=bandai2_g1
+- eval.command=[0.6885,0.3975]
+- train.walk_test_every=50
+- train.evaluate=true
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=6.3
+- train.progress=false
+- sim.ground_contact=feet
+- terrain.resolution=0.4

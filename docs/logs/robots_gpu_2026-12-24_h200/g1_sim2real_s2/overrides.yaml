@@ -1,0 +1,14 @@
+- +experiment=ppo
+- robot=g1
+- seed=2
+- randomization=sim2real
+- eval.command=[0.8660,0.5000]
+- train.walk_test_every=50
+- train.evaluate=true
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=6.3
+- train.progress=false
+- sim.ground_contact=feet
+- terrain.resolution=0.4

@@ -1,0 +1,14 @@
+- +experiment=ppo
+- robot=humanoid16
+- seed=1
+- clip=deepmimic_walk
+- eval.command=[0.5629,0.3250]
+- train.walk_test_every=50
+- train.evaluate=true
+- device=cuda
+- train.resume=auto
+- train.max_iterations=300
+- train.max_minutes=6.3
+- train.progress=false
+- sim.ground_contact=feet
+- terrain.resolution=0.4
