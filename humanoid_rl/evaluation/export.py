@@ -72,7 +72,10 @@ def export_policy(checkpoint: str | Path, out_dir: str | Path) -> dict[str, Path
 
     from humanoid_rl.evaluation.policy import load_policy
 
-    policy = load_policy(checkpoint, num_envs=1, device="cpu")
+    # The env gives the observation layout, its normalization and the robot's numbers; the ground is not
+    # exported (its config is, below), so the env is built on flat ground: a rough one costs Newton a
+    # collision mesh of the whole heightfield first (about 1.7 s on a CPU for the default 0.1 m field).
+    policy = load_policy(checkpoint, num_envs=1, device="cpu", config_changes={"terrain": {"kind": "flat"}})
     env, actor = policy.env, policy.actor
     base, sim = env.base_env, env.base_env.sim
     obs_dim = env.observation_spec["observation"].shape[-1]
@@ -167,7 +170,7 @@ def _metadata(policy, loc: torch.Tensor, scale: torch.Tensor) -> dict[str, Any]:
             "iterations": sim.cfg.iterations,
             "ls_iterations": sim.cfg.ls_iterations,
             "friction": sim.terrain_cfg.friction,
-            "terrain": dict(policy.config.get("terrain") or {}),
+            "terrain": dict(policy.checkpoint["config"].get("terrain") or {}),  # as trained, not the flat one above
         },
         "outputs": {"action": "[-1, 1] per joint", "joint_targets": targets},
     }
