@@ -47,6 +47,25 @@ def test_unknown_keys_fail_with_their_section():
         sim_from_config(cfg, world_count=1, device="cpu")
 
 
+def test_a_wrong_key_of_the_env_clip_or_reward_is_named_before_any_world_is_built(monkeypatch):
+    """The sections the env reads after its simulator are checked first: the error comes without the
+    seconds of building the worlds."""
+    import humanoid_rl.envs as envs
+
+    def no_build(*args, **kwargs):
+        raise AssertionError("the simulator was built before the config was checked")
+
+    monkeypatch.setattr(envs, "sim_from_config", no_build)
+    for overrides, where in (
+        (["+env.horizn=3"], r"'horizn'.*section 'env'"),
+        (["+clip.pth=clips/walk.txt"], r"'pth'.*section 'clip'"),
+        (["clip=family", "clip.family=[]"], "clip.family must be a list"),
+        (["+reward.w_imitaton=0.5"], "w_imitaton"),
+    ):
+        with pytest.raises(ValueError, match=where):
+            envs.env_from_config(compose_plain(overrides), num_envs=1, device="cpu")
+
+
 def test_every_checkpoint_command_takes_the_training_configs_overrides_as_changes():
     """``terrain=flat`` or ``env.command.fixed=...`` means the same in evaluate, play, view and export:
     what training would compose, kept as changes to the checkpoint's config; the command's own keys

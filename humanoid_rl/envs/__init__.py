@@ -20,6 +20,7 @@ __all__ = [
     "CommandConfig",
     "EnvConfig",
     "HumanoidWalkEnv",
+    "check_clip_config",
     "env_from_config",
     "make_env",
     "reference_from_config",
@@ -42,6 +43,21 @@ def reference_from_config(clip_cfg: dict, sim) -> ReferenceMotion | ReferenceFam
     """The reference of config section ``clip``: one clip (``path``), or a family of clips at
     several speeds (``family``: a list of ``{path, speed}``), each world following the one nearest
     its command's speed (``conf/clip/family.yaml``)."""
+    check_clip_config(clip_cfg)
+
+    def load(path) -> ReferenceMotion:
+        clip = load_clip(path if str(path).startswith("/") else PROJECT_ROOT / path)
+        return ReferenceMotion(clip, device=sim.device, joint_names=sim.joint_names, link_names=sim.body_names)
+
+    if "path" in clip_cfg:
+        return load(clip_cfg["path"])
+    family = clip_cfg["family"]
+    return ReferenceFamily([load(m["path"]) for m in family], [float(m["speed"]) for m in family])
+
+
+def check_clip_config(clip_cfg: dict) -> None:
+    """Config section ``clip``: its keys and its shape, a :class:`ConfigError` naming what is wrong
+    (the clip files themselves are read, and checked, as the reference is built)."""
     unknown = sorted(set(clip_cfg) - {"path", "family", "command_speed", "stand_fraction"})
     if unknown:
         raise ConfigError(
@@ -53,18 +69,10 @@ def reference_from_config(clip_cfg: dict, sim) -> ReferenceMotion | ReferenceFam
             "config section 'clip' needs either 'path' (a clip file) or "
             "'family' (a list of {path, speed}); see clips/README.md"
         )
-
-    def load(path) -> ReferenceMotion:
-        clip = load_clip(path if str(path).startswith("/") else PROJECT_ROOT / path)
-        return ReferenceMotion(clip, device=sim.device, joint_names=sim.joint_names, link_names=sim.body_names)
-
-    if "path" in clip_cfg:
-        return load(clip_cfg["path"])
-    family = clip_cfg["family"]
+    family = clip_cfg.get("family")
     bad = [m for m in family or [] if not isinstance(m, dict) or set(m) != {"path", "speed"}]
-    if not family or bad:
+    if "family" in clip_cfg and (not family or bad):
         raise ConfigError(f"clip.family must be a list of {{path, speed}} entries, got {bad or family!r}")
-    return ReferenceFamily([load(m["path"]) for m in family], [float(m["speed"]) for m in family])
 
 
 def env_from_config(cfg: dict, *, num_envs: int | None = None, device: str | None = None) -> TransformedEnv:
@@ -74,10 +82,15 @@ def env_from_config(cfg: dict, *, num_envs: int | None = None, device: str | Non
     cfg_num_envs = env_cfg.pop("num_envs", "auto")
     device = resolve_device(device or cfg.get("device", "auto"))
     num_envs = resolve_num_envs(cfg_num_envs if num_envs is None else num_envs, device)
+    # the sections used after the simulator, checked before it is built: a wrong key is named at
+    # once, not after the seconds of building the worlds
+    env_config = dataclass_from_dict(EnvConfig, env_cfg, where="env")
+    reward_config = RewardConfig.from_dict(cfg["reward"])
+    check_clip_config(cfg.get("clip") or {})
     sim = sim_from_config(cfg, world_count=num_envs, device=device)
     ref = reference_from_config(cfg.get("clip") or {}, sim)
-    env = HumanoidWalkEnv(sim, ref, dataclass_from_dict(EnvConfig, env_cfg, where="env"), seed=int(cfg.get("seed", 0)))
-    return TransformedEnv(env, WalkReward(RewardConfig.from_dict(cfg["reward"])))
+    env = HumanoidWalkEnv(sim, ref, env_config, seed=int(cfg.get("seed", 0)))
+    return TransformedEnv(env, WalkReward(reward_config))
 
 
 def make_env(
