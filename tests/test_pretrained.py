@@ -125,10 +125,10 @@ def test_the_viewer_keeps_the_command_to_what_the_policy_was_trained_on():
     from humanoid_rl.cli import PAPER_POLICY, SHIPPED_POLICIES
     from humanoid_rl.view import LiveWalk
 
-    steer = LiveWalk(SHIPPED_POLICIES["humanoid16"])
+    steer = LiveWalk(SHIPPED_POLICIES["humanoid16"], config_changes=COARSE_GROUND)  # the ground is not the subject
     assert steer.can_stand and steer.speed_range == (0.3, 1.2)
     assert [steer.trained_speed(v) for v in (0.0, 0.2, 0.28, 0.5, 1.5)] == [0.0, 0.0, 0.3, 0.5, 1.2]
-    paper = LiveWalk(PAPER_POLICY)
+    paper = LiveWalk(PAPER_POLICY, config_changes=COARSE_GROUND)
     assert not paper.can_stand and paper.speed_range == (0.8, 1.2)
     assert [paper.trained_speed(v) for v in (0.0, 0.7, 1.0, 1.3)] == [0.8, 0.8, 1.0, 1.2]
     paper.set_command(speed=0.0)
