@@ -60,7 +60,9 @@ print(f'[{v * math.cos(math.pi / 6):.4f},{v * math.sin(math.pi / 6):.4f}]')" rob
 fi
 MIN=$1; K=$2; shift 2
 export PYTHONPATH=/root/hrl-site:$PWD WARP_CACHE_PATH=/root/warpcache PYTHONUNBUFFERED=1
-export DEADLINE=$(python3 -c "import time; print(time.time() + 60 * $MIN)") MARGIN=${MARGIN:-3} ITERS=${ITERS:-300}
+# MINUTES from CALL_START (seconds since the epoch, `CALL_START=$(date +%s)` first on the call's command
+# line) when it is set, so that what ran before the job in the same call (prep.sh) counts; else from now
+export DEADLINE=$(python3 -c "import time; print(${CALL_START:-time.time()} + 60 * $MIN)") MARGIN=${MARGIN:-3} ITERS=${ITERS:-300}
 EXTRA=${EXTRA-sim.ground_contact=feet terrain.resolution=0.4}
 SWEEPS="abl_gpu line_gpu robots_gpu"   # where the three kinds of cell train (runs/sweeps/<sweep>)
 export DEVICE EXTRA SWEEPS
