@@ -20,7 +20,6 @@ __all__ = [
     "CommandConfig",
     "EnvConfig",
     "HumanoidWalkEnv",
-    "check_clip_config",
     "env_from_config",
     "make_env",
     "reference_from_config",
@@ -43,7 +42,7 @@ def reference_from_config(clip_cfg: dict, sim) -> ReferenceMotion | ReferenceFam
     """The reference of config section ``clip``: one clip (``path``), or a family of clips at
     several speeds (``family``: a list of ``{path, speed}``), each world following the one nearest
     its command's speed (``conf/clip/family.yaml``)."""
-    check_clip_config(clip_cfg)
+    _check_clip_config(clip_cfg)
 
     def load(path) -> ReferenceMotion:
         clip = load_clip(path if str(path).startswith("/") else PROJECT_ROOT / path)
@@ -55,7 +54,7 @@ def reference_from_config(clip_cfg: dict, sim) -> ReferenceMotion | ReferenceFam
     return ReferenceFamily([load(m["path"]) for m in family], [float(m["speed"]) for m in family])
 
 
-def check_clip_config(clip_cfg: dict) -> None:
+def _check_clip_config(clip_cfg: dict) -> None:
     """Config section ``clip``: its keys and its shape, a :class:`ConfigError` naming what is wrong
     (the clip files themselves are read, and checked, as the reference is built)."""
     unknown = sorted(set(clip_cfg) - {"path", "family", "command_speed", "stand_fraction"})
@@ -86,7 +85,7 @@ def env_from_config(cfg: dict, *, num_envs: int | None = None, device: str | Non
     # once, not after the seconds of building the worlds
     env_config = dataclass_from_dict(EnvConfig, env_cfg, where="env")
     reward_config = RewardConfig.from_dict(cfg["reward"])
-    check_clip_config(cfg.get("clip") or {})
+    _check_clip_config(cfg.get("clip") or {})
     sim = sim_from_config(cfg, world_count=num_envs, device=device)
     ref = reference_from_config(cfg.get("clip") or {}, sim)
     env = HumanoidWalkEnv(sim, ref, env_config, seed=int(cfg.get("seed", 0)))
